@@ -1,0 +1,77 @@
+cmake_minimum_required(VERSION 3.20)
+project(nkc LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra)
+
+find_package(OpenEXR CONFIG REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(OpenSSL REQUIRED)
+find_package(Threads REQUIRED)
+
+# The lookup header nkc writes into generated/, embedded from its one source file.
+file(READ ${CMAKE_SOURCE_DIR}/lib/templates/nk_lut.h NK_LUT_TEXT)
+file(WRITE ${CMAKE_BINARY_DIR}/lookup_header_text.cpp.in
+     "namespace nk { extern const char* const kLookupHeader; const char* const kLookupHeader = R\"nklut(@NK_LUT_TEXT@)nklut\"; }\n")
+configure_file(${CMAKE_BINARY_DIR}/lookup_header_text.cpp.in ${CMAKE_BINARY_DIR}/lookup_header_text.cpp @ONLY)
+
+add_library(nkcore STATIC
+  lib/text_fields.cpp lib/freesnell.cpp lib/refractiveindex_yaml.cpp lib/dataset.cpp
+  lib/spectral_grid.cpp lib/cie.cpp lib/color_space.cpp lib/lut.cpp lib/r0_validation.cpp
+  lib/sha256.cpp lib/atomic_file.cpp lib/data_path.cpp lib/catalog.cpp
+  lib/compile_catalog.cpp lib/lut_writers.cpp lib/exr_atlas.cpp
+  ${CMAKE_BINARY_DIR}/lookup_header_text.cpp)
+target_include_directories(nkcore PUBLIC lib)
+target_compile_definitions(nkcore PUBLIC NKC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(nkcore PUBLIC OpenEXR::OpenEXR nlohmann_json::nlohmann_json yaml-cpp OpenSSL::Crypto Threads::Threads)
+
+add_executable(nkc tools/nkc.cpp)
+target_link_libraries(nkc PRIVATE nkcore CLI11::CLI11)
+
+# Compile the catalog at build time when the datasets are present; otherwise build against the
+# committed generated/. Outputs regenerate only when the catalog, a dataset or nkc changes.
+set(NKC_DATA_DIR "$ENV{NKC_DATA_DIR}")
+if(NOT NKC_DATA_DIR)
+  set(NKC_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data")
+endif()
+option(NKC_REGENERATE "run nkc over the catalog at build time" ON)
+if(NKC_REGENERATE AND EXISTS "${NKC_DATA_DIR}/cie")
+  file(READ ${CMAKE_SOURCE_DIR}/nk_data/catalog.json CATALOG_TEXT)
+  string(REGEX MATCHALL "\"dataset\" *: *\"[^\"]+\"" DATASET_FIELDS "${CATALOG_TEXT}")
+  set(NKC_INPUTS ${CMAKE_SOURCE_DIR}/nk_data/catalog.json ${CMAKE_SOURCE_DIR}/cie/catalog.json
+      ${NKC_DATA_DIR}/cie/cie1931_2deg_xyz_1nm.csv ${NKC_DATA_DIR}/cie/cie_d65_1nm.csv)
+  foreach(field ${DATASET_FIELDS})
+    string(REGEX REPLACE ".*\"([^\"]+)\"$" "\\1" dataset "${field}")
+    if(EXISTS ${CMAKE_SOURCE_DIR}/nk_data/${dataset})
+      list(APPEND NKC_INPUTS ${CMAKE_SOURCE_DIR}/nk_data/${dataset})
+    else()
+      list(APPEND NKC_INPUTS ${NKC_DATA_DIR}/${dataset})
+    endif()
+  endforeach()
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/nk_data/catalog.json)
+  add_custom_command(
+    OUTPUT ${CMAKE_SOURCE_DIR}/generated/manifest.json ${CMAKE_SOURCE_DIR}/generated/example_lookup.cpp
+           ${CMAKE_SOURCE_DIR}/generated/metals.h ${CMAKE_SOURCE_DIR}/generated/nk_lut.h ${CMAKE_SOURCE_DIR}/generated/metals.exr
+    COMMAND nkc compile --catalog ${CMAKE_SOURCE_DIR}/nk_data/catalog.json --cie ${CMAKE_SOURCE_DIR}/cie/catalog.json
+            --data-dir ${NKC_DATA_DIR} --out ${CMAKE_SOURCE_DIR}/generated
+    DEPENDS nkc ${NKC_INPUTS}
+    COMMENT "nkc: compiling the material catalog into generated/"
+    VERBATIM)
+  add_custom_target(luts ALL DEPENDS ${CMAKE_SOURCE_DIR}/generated/manifest.json)
+else()
+  add_custom_target(luts)
+  message(STATUS "nkc: datasets not found at ${NKC_DATA_DIR}; building against the committed generated/")
+endif()
+
+add_executable(example_lookup ${CMAKE_SOURCE_DIR}/generated/example_lookup.cpp)
+target_include_directories(example_lookup PRIVATE generated)
+add_dependencies(example_lookup luts)
+
+enable_testing()
+add_subdirectory(tests)

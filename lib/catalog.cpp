@@ -1,0 +1,109 @@
+#include "catalog.h"
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "data_path.h"
+#include "input_error.h"
+
+namespace nk {
+namespace {
+
+using nlohmann::json;
+
+json read_json(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, "cannot open file for reading");
+  try {
+    return json::parse(in);
+  } catch (const json::parse_error& e) {
+    // nlohmann reports a byte offset; turn it into a line for the message.
+    std::ifstream again(path);
+    int line = 1;
+    for (size_t i = 0; i + 1 < e.byte && again; ++i)
+      if (again.get() == '\n') ++line;
+    throw InputError(path, line, std::string("JSON syntax error: ") + e.what());
+  }
+}
+
+std::string string_at(const std::string& path, const json& obj, const std::string& where, const char* key, bool required = true) {
+  if (!obj.contains(key)) {
+    if (!required) return {};
+    throw InputError(path, 0, where + "." + key + ": missing, expected a string");
+  }
+  if (!obj[key].is_string()) throw InputError(path, 0, where + "." + key + ": expected a string");
+  return obj[key].get<std::string>();
+}
+
+bool valid_identifier(const std::string& s) {
+  if (s.empty() || !(s[0] >= 'a' && s[0] <= 'z')) return false;
+  for (char c : s)
+    if (!((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_')) return false;
+  return true;
+}
+
+}  // namespace
+
+Catalog load_catalog(const std::string& path) {
+  const json j = read_json(path);
+  if (!j.is_object() || !j.contains("materials") || !j["materials"].is_array())
+    throw InputError(path, 0, "expected an object with a 'materials' array");
+  Catalog c{path, {}};
+  for (size_t i = 0; i < j["materials"].size(); ++i) {
+    const json& m = j["materials"][i];
+    const std::string where = "materials[" + std::to_string(i) + "]";
+    if (!m.is_object()) throw InputError(path, 0, where + ": expected an object");
+    CatalogEntry e{string_at(path, m, where, "name"), string_at(path, m, where, "display_name", false),
+                   string_at(path, m, where, "dataset"), string_at(path, m, where, "why", false)};
+    if (!valid_identifier(e.name)) throw InputError(path, 0, where + ".name: '" + e.name + "' is not an identifier ([a-z][a-z0-9_]*)");
+    for (const auto& other : c.materials)
+      if (other.name == e.name) throw InputError(path, 0, where + ".name: '" + e.name + "' is listed twice");
+    if (e.display_name.empty()) e.display_name = e.name;
+    c.materials.push_back(e);
+  }
+  if (c.materials.empty()) throw InputError(path, 0, "the 'materials' array is empty");
+  return c;
+}
+
+std::string resolve_catalog_file(const std::string& catalog_path, const std::string& file, const std::vector<std::string>& roots) {
+  const auto beside = std::filesystem::path(catalog_path).parent_path() / file;
+  if (std::filesystem::is_regular_file(beside)) return beside.lexically_normal().string();
+  return resolve_data_file(file, roots);
+}
+
+Colorimetry load_colorimetry(const std::string& path, const std::vector<std::string>& roots, const WavelengthGrid& grid,
+                             const std::string& name, const ColorSpace& space) {
+  const json j = read_json(path);
+  if (!j.contains("observer") || !j["observer"].is_object()) throw InputError(path, 0, "observer: missing, expected an object");
+  const json& o = j["observer"];
+  Observer obs;
+  obs.name = string_at(path, o, "observer", "name");
+  auto xyz = read_spectral_csv(resolve_catalog_file(path, string_at(path, o, "observer", "file"), roots), grid, 3);
+  obs.x = xyz[0], obs.y = xyz[1], obs.z = xyz[2];
+
+  const json& ills = j.value("illuminants", json::object());
+  if (!ills.contains(name)) {
+    std::string known;
+    for (auto it = ills.begin(); it != ills.end(); ++it) known += (known.empty() ? "" : ", ") + it.key();
+    throw InputError(path, 0, "unknown illuminant '" + name + "': the catalog has " + known);
+  }
+  const json& e = ills[name];
+  const std::string where = "illuminants." + name;
+  Illuminant ill{name, {}, {}};
+  if (e.contains("file")) {
+    const std::string file = string_at(path, e, where, "file");
+    ill.s = read_spectral_csv(resolve_catalog_file(path, file, roots), grid, 1)[0];
+    ill.definition = "tabulated " + file;
+  } else {
+    const std::string builtin = string_at(path, e, where, "builtin");
+    for (int i = 0; i < grid.size(); ++i)
+      ill.s.push_back(builtin == "equal-energy" ? 1.0 : cie_a(grid.at(i)));
+    if (builtin == "equal-energy") ill.definition = "equal-energy (S = 1)";
+    else if (builtin == "cie-a") ill.definition = "CIE A: Planck at 2856 K (CIE 15:2004 eq. 2.1)";
+    else throw InputError(path, 0, where + ".builtin: '" + builtin + "', expected equal-energy or cie-a");
+  }
+  return make_colorimetry(std::move(obs), std::move(ill), space);
+}
+
+}  // namespace nk

@@ -1,0 +1,33 @@
+// The catalogs: nk_data/catalog.json (the materials the project compiles) and cie/catalog.json
+// (the observer and the illuminants). Files they name are looked up beside the catalog first (datasets
+// users add), then in the data search path.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "lut.h"
+
+namespace nk {
+
+struct CatalogEntry {
+  std::string name;          // identifier: [a-z][a-z0-9_]*, used for file and C++ names
+  std::string display_name;
+  std::string dataset;       // as written in the catalog
+  std::string why;           // why this dataset was chosen
+};
+
+struct Catalog {
+  std::string path;
+  std::vector<CatalogEntry> materials;
+};
+
+Catalog load_catalog(const std::string& path);
+
+// The file a catalog names: beside the catalog, else in the data roots.
+std::string resolve_catalog_file(const std::string& catalog_path, const std::string& file, const std::vector<std::string>& roots);
+
+// The observer and the named illuminant (D65, E, A, or any the catalog adds) on the grid.
+Colorimetry load_colorimetry(const std::string& cie_catalog, const std::vector<std::string>& roots, const WavelengthGrid& grid,
+                             const std::string& illuminant, const ColorSpace& space);
+
+}  // namespace nk

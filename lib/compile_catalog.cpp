@@ -1,0 +1,85 @@
+#include "compile_catalog.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <thread>
+
+#include "atomic_file.h"
+#include "data_path.h"
+#include "dataset.h"
+#include "input_error.h"
+#include "sha256.h"
+
+namespace nk {
+
+MaterialLut compile_material(const CatalogEntry& e, const std::string& path, const Colorimetry& c, const CompileSettings& s) {
+  MaterialLut m;
+  m.entry = e;
+  m.table = load_dataset(path);
+  m.table.source = e.dataset;  // record the catalog's relative path, never this machine's absolute one
+  m.sha256 = sha256_file(path);
+  try {
+    m.nk = resample(m.table, s.grid, s.interpolation, s.extrapolation);
+  } catch (const InputError&) {
+    NkTable named = m.table;
+    named.source = path;
+    resample(named, s.grid, s.interpolation, s.extrapolation);  // rethrows, naming the file as found
+  }
+  const auto media = media_on_grid(m.nk, s.ambient_ior);
+  const int threads = s.threads > 0 ? s.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  m.rgb = compile_lut(media, c, s.param, s.angles, threads);
+  m.f0 = spectral_rgb(media, c, 1.0);
+  m.f82 = spectral_rgb(media, c, std::cos(82 * M_PI / 180));
+  for (const Vec3& v : m.rgb)
+    for (double x : v) m.negative += x < 0, m.above_one += x > 1;
+  m.r0 = validate_r0(m.table, s.grid);
+  return m;
+}
+
+CompileResult compile_catalog(const CompileSettings& s, const std::function<void(const std::string&)>& progress) {
+  if (s.angles < 2) throw std::invalid_argument("--angles must be at least 2, got " + std::to_string(s.angles));
+  if (!(s.ambient_ior > 0)) throw std::invalid_argument("--ambient-ior must be positive");
+  const auto roots = data_search_path(s.data_dir);
+  const Catalog catalog = load_catalog(s.catalog);
+  CompileResult r{load_colorimetry(s.cie_catalog, roots, s.grid, s.illuminant, color_space(s.space)), {}, {}, {}};
+  for (const CatalogEntry& e : catalog.materials) {
+    try {
+      MaterialLut m = compile_material(e, resolve_catalog_file(s.catalog, e.dataset, roots), r.colorimetry, s);
+      char buf[160];
+      if (!m.r0.warned_lines.empty()) {
+        std::string lines;
+        for (int l : m.r0.warned_lines) lines += (lines.empty() ? "" : ", ") + std::to_string(l);
+        std::snprintf(buf, sizeof buf, "%s: %s: computed R(0) differs from the R(th=0) column by more than %.3f (max %.4f at line %d) on lines ",
+                      e.name.c_str(), e.dataset.c_str(), kR0WarnThreshold, m.r0.max_abs_dr, m.r0.max_line);
+        r.warnings.push_back(buf + lines + (m.r0.inconsistent ? "; most rows disagree: the file is INCONSISTENT (its n, k are not those of its R column)" : ""));
+      }
+      if (m.nk.clamped > 0)
+        r.warnings.push_back(e.name + ": " + std::to_string(m.nk.clamped) + " grid wavelengths outside " + e.dataset + " were filled by clamping");
+      r.materials.push_back(std::move(m));
+    } catch (const std::exception& ex) {
+      r.failures.push_back(e.name + ": " + ex.what());
+    }
+    if (progress) progress(e.name);
+  }
+  return r;
+}
+
+void write_outputs(const CompileResult& r, const CompileSettings& s) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(s.out_dir, ec);
+  if (!fs::is_directory(s.out_dir)) throw std::runtime_error(s.out_dir + ": cannot create the output folder");
+  auto out = [&](const std::string& name) { return (fs::path(s.out_dir) / name).string(); };
+  write_text_atomically(out("nk_lut.h"), kLookupHeader);
+  for (const MaterialLut& m : r.materials) {
+    write_text_atomically(out(m.entry.name + ".h"), cpp_header(m, s));
+    write_text_atomically(out(m.entry.name + ".csv"), lut_csv(m, s));
+  }
+  write_text_atomically(out("metals.h"), catalog_header(r));
+  write_text_atomically(out("example_lookup.cpp"), example_program());
+  write_exr_atlas(out("metals.exr"), r, s);
+  write_text_atomically(out("manifest.json"), manifest_json(r, s));  // last: its presence says the set is complete
+}
+
+}  // namespace nk

@@ -1,0 +1,69 @@
+// nkc's job from catalog to outputs: each material parsed, resampled, integrated and validated; then
+// the outputs written, all or nothing.
+#pragma once
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "catalog.h"
+#include "lut.h"
+#include "nk_table.h"
+#include "r0_validation.h"
+
+namespace nk {
+
+struct CompileSettings {
+  std::string catalog = "nk_data/catalog.json";
+  std::string cie_catalog = "cie/catalog.json";
+  std::string data_dir;  // --data-dir; empty: the rest of the search path
+  std::string out_dir = "generated";
+  int angles = 1024;
+  AngleParam param = AngleParam::cos_theta;
+  WavelengthGrid grid;
+  Interpolation interpolation = Interpolation::wavelength;
+  Extrapolation extrapolation = Extrapolation::error;
+  std::string illuminant = "D65";
+  std::string space = "srgb";
+  double ambient_ior = 1.0;
+  int threads = 0;  // 0: all cores
+};
+
+struct MaterialLut {
+  CatalogEntry entry;
+  NkTable table;
+  std::string sha256;
+  Resampled nk;
+  std::vector<Vec3> rgb;  // the LUT
+  Vec3 f0, f82;           // exact integrals at 0° and 82°
+  int negative = 0, above_one = 0;  // out-of-gamut components in the LUT
+  R0Validation r0;
+};
+
+struct CompileResult {
+  Colorimetry colorimetry;
+  std::vector<MaterialLut> materials;
+  std::vector<std::string> failures;  // one message per failed material
+  std::vector<std::string> warnings;
+};
+
+// One material from its dataset (exposed for the renderer's spectral mode and for tests).
+MaterialLut compile_material(const CatalogEntry& e, const std::string& dataset_path, const Colorimetry& c, const CompileSettings& s);
+
+// Compiles every material of the catalog; `progress` is told each material's name as it finishes.
+CompileResult compile_catalog(const CompileSettings& s, const std::function<void(const std::string&)>& progress = {});
+
+// Writes the headers, CSVs, manifest and EXR atlas into s.out_dir, each atomically.
+void write_outputs(const CompileResult& r, const CompileSettings& s);
+
+// The individual writers (lut_writers.cpp, exr_atlas.cpp).
+std::string cpp_header(const MaterialLut& m, const CompileSettings& s);
+std::string catalog_header(const CompileResult& r);
+std::string example_program();
+std::string lut_csv(const MaterialLut& m, const CompileSettings& s);
+std::string manifest_json(const CompileResult& r, const CompileSettings& s);
+void write_exr_atlas(const std::string& path, const CompileResult& r, const CompileSettings& s);
+
+// The text of nk_lut.h (lib/templates/nk_lut.h, embedded at build time).
+extern const char* const kLookupHeader;
+
+}  // namespace nk

@@ -1,0 +1,49 @@
+// Exact unpolarised Fresnel reflectance at a smooth interface from a real ambient index n0 into n + ik.
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <complex>
+
+namespace nk {
+
+// Reference form with complex arithmetic (Born & Wolf, Principles of Optics, §1.5 and §14.2):
+// cosθt = sqrt(1 − sin²θi/η²) on the principal branch, η = (n + ik)/n0.
+inline double fresnel_reference(double n, double k, double n0, double cos_i) {
+  using C = std::complex<double>;
+  const C eta = C(n, k) / n0;
+  const double sin2 = std::max(0.0, 1 - cos_i * cos_i);
+  const C cos_t = std::sqrt(C(1.0) - sin2 / (eta * eta));
+  const C rs = (cos_i - eta * cos_t) / (cos_i + eta * cos_t);
+  const C rp = (eta * cos_i - cos_t) / (eta * cos_i + cos_t);
+  return 0.5 * (std::norm(rs) + std::norm(rp));
+}
+
+// The same reflectance in real arithmetic, with everything that depends only on the wavelength hoisted:
+// with η² = (n² − k²)/n0² + i 2nk/n0² and a + ib = sqrt(η² − sin²θ), (pbrt-v3 §8.2.1, FrConductor)
+//   Rs = (a² + b² + cos² − 2a cos)/(a² + b² + cos² + 2a cos),
+//   Rp = Rs (cos²(a² + b²) + sin⁴ − 2a cos sin²)/(cos²(a² + b²) + sin⁴ + 2a cos sin²).
+// Dielectrics (k = 0) are included: under total internal reflection a = 0 and R = 1.
+struct FresnelMedium {
+  double eta2_re, eta2_im;  // η²
+  FresnelMedium(double n, double k, double n0) : eta2_re((n * n - k * k) / (n0 * n0)), eta2_im(2 * n * k / (n0 * n0)) {}
+
+  double reflectance(double cos_i) const {
+    const double c2 = cos_i * cos_i, sin2 = 1 - c2;
+    const double t0 = eta2_re - sin2;
+    const double a2b2 = std::sqrt(t0 * t0 + eta2_im * eta2_im);
+    const double a = std::sqrt(std::max(0.0, 0.5 * (a2b2 + t0)));
+    const double t1 = a2b2 + c2, t2 = 2 * a * cos_i;
+    if (t1 + t2 == 0) return 1;  // η = 1 at grazing incidence: the limit of R as θ → 90° is 1
+    const double rs = (t1 - t2) / (t1 + t2);
+    const double t3 = c2 * a2b2 + sin2 * sin2, t4 = t2 * sin2;
+    const double rp = rs * (t3 - t4) / (t3 + t4);
+    return 0.5 * (rs + rp);
+  }
+};
+
+// Normal incidence, ((n − n0)² + k²)/((n + n0)² + k²): the quantity FreeSnell's R(th=0) column tabulates.
+inline double fresnel_normal(double n, double k, double n0 = 1) {
+  return ((n - n0) * (n - n0) + k * k) / ((n + n0) * (n + n0) + k * k);
+}
+
+}  // namespace nk

@@ -1,0 +1,59 @@
+#include "lut.h"
+
+#include <cmath>
+#include <thread>
+
+namespace nk {
+
+std::string to_string(AngleParam p) { return p == AngleParam::cos_theta ? "uniform-cos-theta" : "uniform-theta"; }
+
+double lut_cos_theta(AngleParam p, int i, int n) {
+  const double u = static_cast<double>(i) / (n - 1);
+  if (p == AngleParam::cos_theta) return 1 - u;
+  return i == n - 1 ? 0.0 : std::cos(u * M_PI / 2);
+}
+
+Colorimetry make_colorimetry(Observer obs, Illuminant ill, const ColorSpace& space) {
+  Colorimetry c{std::move(obs), std::move(ill), space, {}, {}, {}};
+  c.weights = tristimulus_weights(c.observer, c.illuminant);
+  c.white_xyz = c.weights.white();
+  // Adapt rather than normalise: the white integrated from the tables (for D65, x,y = 0.31272, 0.32903)
+  // is carried onto the space's nominal white, so a perfect reflector is RGB (1, 1, 1) under any illuminant.
+  c.xyz_to_rgb = mul(inverse(rgb_to_xyz(space)), bradford(c.white_xyz, xyz_from_chromaticity(space.white)));
+  return c;
+}
+
+std::vector<FresnelMedium> media_on_grid(const Resampled& nk, double ambient_ior) {
+  std::vector<FresnelMedium> m;
+  m.reserve(nk.n.size());
+  for (size_t i = 0; i < nk.n.size(); ++i) m.emplace_back(nk.n[i], nk.k[i], ambient_ior);
+  return m;
+}
+
+Vec3 spectral_rgb(const std::vector<FresnelMedium>& media, const Colorimetry& c, double cos_theta) {
+  const double* wx = c.weights.x.data();
+  const double* wy = c.weights.y.data();
+  const double* wz = c.weights.z.data();
+  double x = 0, y = 0, z = 0;
+  for (size_t i = 0; i < media.size(); ++i) {
+    const double r = media[i].reflectance(cos_theta);
+    x += r * wx[i], y += r * wy[i], z += r * wz[i];
+  }
+  return mul(c.xyz_to_rgb, Vec3{x, y, z});
+}
+
+std::vector<Vec3> compile_lut(const std::vector<FresnelMedium>& media, const Colorimetry& c, AngleParam p, int n, int threads) {
+  std::vector<Vec3> lut(n);
+  auto work = [&](int first, int stride) {
+    for (int i = first; i < n; i += stride) lut[i] = spectral_rgb(media, c, lut_cos_theta(p, i, n));
+  };
+  // Each entry is one sequential sum, so the split over threads cannot change a bit of the result.
+  threads = std::max(1, threads);
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work, t, threads);
+  work(0, threads);
+  for (auto& th : pool) th.join();
+  return lut;
+}
+
+}  // namespace nk

@@ -1,0 +1,110 @@
+// nkc: compiles measured n + ik tables into RGB reflectance-versus-angle LUTs (C++ headers, CSV,
+// OpenEXR, JSON manifest). See README.md, section "nkc".
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+
+#include "compile_catalog.h"
+#include "data_path.h"
+#include "dataset.h"
+#include "input_error.h"
+
+namespace {
+
+// A default path relative to the working directory, else relative to the source tree nkc was built from.
+std::string locate_default(const std::string& p) {
+  if (std::filesystem::exists(p)) return p;
+  const std::string in_source = std::string(NKC_SOURCE_DIR) + "/" + p;
+  return std::filesystem::exists(in_source) ? in_source : p;
+}
+
+int run_compile(nk::CompileSettings s) {
+  s.catalog = locate_default(s.catalog);
+  s.cie_catalog = locate_default(s.cie_catalog);
+  const auto start = std::chrono::steady_clock::now();
+  const nk::CompileResult r = nk::compile_catalog(s, [](const std::string& name) { std::fprintf(stderr, "nkc: compiled %s\n", name.c_str()); });
+  for (const auto& w : r.warnings) std::fprintf(stderr, "nkc: warning: %s\n", w.c_str());
+  if (!r.failures.empty()) {
+    for (const auto& f : r.failures) std::fprintf(stderr, "nkc: error: %s\n", f.c_str());
+    std::fprintf(stderr, "nkc: %zu of %zu materials failed; nothing was written, the previous outputs in %s are intact\n",
+                 r.failures.size(), r.failures.size() + r.materials.size(), s.out_dir.c_str());
+    return 1;
+  }
+  nk::write_outputs(r, s);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  std::printf("%-12s %-36s %-26s %-26s %s\n", "material", "dataset", "F0 (linear RGB)", "F82", "max|dR0|");
+  for (const auto& m : r.materials)
+    std::printf("%-12s %-36s %.3f %.3f %.3f        %.3f %.3f %.3f        %s\n", m.entry.name.c_str(), m.table.source.c_str(), m.f0[0], m.f0[1],
+                m.f0[2], m.f82[0], m.f82[1], m.f82[2], m.r0.rows_checked ? std::to_string(m.r0.max_abs_dr).substr(0, 6).c_str() : "-");
+  std::printf("nkc: %zu materials, %d angles, %s, %s, linear %s -> %s/ in %.0f ms\n", r.materials.size(), s.angles, to_string(s.param).c_str(),
+              s.illuminant.c_str(), s.space.c_str(), s.out_dir.c_str(), ms);
+  return 0;
+}
+
+int run_info(const std::string& file, const std::string& data_dir) {
+  std::string path = file;
+  if (!std::filesystem::exists(path)) path = nk::resolve_data_file(file, nk::data_search_path(data_dir));
+  const nk::NkTable t = nk::load_dataset(path);
+  std::printf("file:        %s\nformat:      %s\nunit:        %s\nrows:        %zu\nrange:       %.2f - %.2f nm\n", path.c_str(), t.format.c_str(),
+              t.unit.c_str(), t.rows.size(), t.min_nm(), t.max_nm());
+  std::printf("covers 360-830 nm: %s\ncitation:    %s\ndescription: %s\n", t.min_nm() <= 360 && t.max_nm() >= 830 ? "yes" : "no",
+              t.citation.c_str(), t.description.c_str());
+  std::printf("\n%12s %10s %10s %10s  line\n", "lambda_nm", "n", "k", "R(th=0)");
+  for (size_t i = 0; i < t.rows.size(); i += std::max<size_t>(1, t.rows.size() / 8)) {
+    const auto& r = t.rows[i];
+    std::printf("%12.3f %10.4f %10.4f %10s  %d\n", r.wavelength_nm, r.n, r.k, r.r0 ? std::to_string(*r.r0).substr(0, 6).c_str() : "-", r.line);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"nkc: compile measured complex refractive indices (n + ik) into RGB Fresnel reflectance LUTs"};
+  app.footer(
+      "Examples:\n"
+      "  nkc compile                                  # the catalog nk_data/catalog.json -> generated/\n"
+      "  nkc compile --out /tmp/lut --angles 256 --param theta\n"
+      "  nkc compile --illuminant A --space acescg --ambient-ior 1.33   # tungsten light, metals under water\n"
+      "  nkc info nk/freesnell/au.nk                  # what a dataset holds\n"
+      "Datasets are found through --data-dir, then $NKC_DATA_DIR, then ../shared/data beside the repository.");
+  app.require_subcommand(1);
+
+  nk::CompileSettings s;
+  std::string param = "cos", interp = "wavelength", extrap = "none";
+  auto* compile = app.add_subcommand("compile", "compile every material of the catalog into LUTs");
+  compile->add_option("--catalog", s.catalog, "material catalog (JSON)")->capture_default_str();
+  compile->add_option("--cie", s.cie_catalog, "colorimetry catalog (JSON): observer and illuminants")->capture_default_str();
+  compile->add_option("--data-dir", s.data_dir, "root of the datasets (first in the search path)");
+  compile->add_option("--out", s.out_dir, "output folder")->capture_default_str();
+  compile->add_option("--angles", s.angles, "LUT entries from normal to grazing")->capture_default_str()->check(CLI::Range(2, 1 << 20));
+  compile->add_option("--param", param, "LUT spacing: uniform in cos theta, or in theta")->capture_default_str()->check(CLI::IsMember({"cos", "theta"}));
+  compile->add_option("--illuminant", s.illuminant, "illuminant from the colorimetry catalog (D65, E, A)")->capture_default_str();
+  compile->add_option("--space", s.space, "linear RGB output space")->capture_default_str()->check(CLI::IsMember({"srgb", "rec2020", "acescg"}));
+  compile->add_option("--ambient-ior", s.ambient_ior, "real index of the medium light arrives from (1.33: water)")->capture_default_str()->check(CLI::PositiveNumber);
+  compile->add_option("--step", s.grid.step_nm, "wavelength step of the integral in nm (must divide 470)")->capture_default_str()->check(CLI::PositiveNumber);
+  compile->add_option("--interpolate", interp, "resample n, k linearly in wavelength or in photon energy")->capture_default_str()->check(CLI::IsMember({"wavelength", "energy"}));
+  compile->add_option("--extrapolate", extrap, "outside a dataset's range: none (error) or clamp (hold end values)")->capture_default_str()->check(CLI::IsMember({"none", "clamp"}));
+  compile->add_option("--threads", s.threads, "worker threads (0: all cores); outputs do not depend on it")->capture_default_str();
+
+  std::string info_file, info_data_dir;
+  auto* info = app.add_subcommand("info", "describe a dataset: unit, range, rows, citation, a few rows");
+  info->add_option("file", info_file, "dataset (.nk or .yml), a path or relative to the data root")->required();
+  info->add_option("--data-dir", info_data_dir, "root of the datasets");
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (*info) return run_info(info_file, info_data_dir);
+    s.param = param == "cos" ? nk::AngleParam::cos_theta : nk::AngleParam::theta;
+    s.interpolation = interp == "wavelength" ? nk::Interpolation::wavelength : nk::Interpolation::energy;
+    s.extrapolation = extrap == "none" ? nk::Extrapolation::error : nk::Extrapolation::clamp;
+    const double steps = (s.grid.end_nm - s.grid.start_nm) / s.grid.step_nm;
+    if (std::abs(steps - std::round(steps)) > 1e-9) throw std::invalid_argument("--step must divide 470 nm (the 360-830 nm range)");
+    return run_compile(s);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "nkc: error: %s\n", e.what());
+    return 1;
+  }
+}
