@@ -14,6 +14,7 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(OpenSSL REQUIRED)
 find_package(Threads REQUIRED)
+find_package(PNG REQUIRED)
 
 # The lookup header nkc writes into generated/, embedded from its one source file.
 file(READ ${CMAKE_SOURCE_DIR}/lib/templates/nk_lut.h NK_LUT_TEXT)
@@ -25,11 +26,11 @@ add_library(nkcore STATIC
   lib/text_fields.cpp lib/freesnell.cpp lib/refractiveindex_yaml.cpp lib/dataset.cpp
   lib/spectral_grid.cpp lib/cie.cpp lib/color_space.cpp lib/lut.cpp lib/r0_validation.cpp
   lib/sha256.cpp lib/atomic_file.cpp lib/data_path.cpp lib/catalog.cpp
-  lib/compile_catalog.cpp lib/lut_writers.cpp lib/exr_atlas.cpp
+  lib/compile_catalog.cpp lib/lut_writers.cpp lib/exr_atlas.cpp lib/image_io.cpp
   ${CMAKE_BINARY_DIR}/lookup_header_text.cpp)
 target_include_directories(nkcore PUBLIC lib)
 target_compile_definitions(nkcore PUBLIC NKC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-target_link_libraries(nkcore PUBLIC OpenEXR::OpenEXR nlohmann_json::nlohmann_json yaml-cpp OpenSSL::Crypto Threads::Threads)
+target_link_libraries(nkcore PUBLIC OpenEXR::OpenEXR nlohmann_json::nlohmann_json yaml-cpp OpenSSL::Crypto Threads::Threads PNG::PNG)
 
 add_executable(nkc tools/nkc.cpp)
 target_link_libraries(nkc PRIVATE nkcore CLI11::CLI11)
@@ -68,6 +69,17 @@ else()
   add_custom_target(luts)
   message(STATUS "nkc: datasets not found at ${NKC_DATA_DIR}; building against the committed generated/")
 endif()
+
+# The renderer's library builds against generated/ (the compiled-in LUTs).
+add_library(nkrender_lib STATIC
+  lib/render/shapes.cpp lib/render/bvh.cpp lib/render/obj_mesh.cpp lib/render/scene.cpp lib/render/scene_file.cpp
+  lib/render/metal_library.cpp lib/render/bsdf.cpp lib/render/integrator.cpp lib/render/renderer.cpp lib/render/sampler.cpp)
+target_include_directories(nkrender_lib PUBLIC lib/render ${CMAKE_SOURCE_DIR}/generated)
+target_link_libraries(nkrender_lib PUBLIC nkcore)
+add_dependencies(nkrender_lib luts)
+
+add_executable(nkrender tools/nkrender.cpp)
+target_link_libraries(nkrender PRIVATE nkrender_lib CLI11::CLI11)
 
 add_executable(example_lookup ${CMAKE_SOURCE_DIR}/generated/example_lookup.cpp)
 target_include_directories(example_lookup PRIVATE generated)

@@ -1,17 +1,14 @@
 // generated/metals.exr: every LUT as one row of an RGB float32 OpenEXR image (width N), the row names and
 // the compile settings as header attributes, and the colour space's chromaticities so viewers show it right.
-#include <ImfChannelList.h>
 #include <ImfDoubleAttribute.h>
-#include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
 #include <ImfIntAttribute.h>
-#include <ImfOutputFile.h>
 #include <ImfStandardAttributes.h>
 #include <ImfStringAttribute.h>
 #include <ImfStringVectorAttribute.h>
 
-#include "atomic_file.h"
 #include "compile_catalog.h"
+#include "image_io.h"
 
 namespace nk {
 
@@ -27,7 +24,6 @@ void write_exr_atlas(const std::string& path, const CompileResult& r, const Comp
   }
   Imf::Header header(w, h);
   header.compression() = Imf::ZIP_COMPRESSION;
-  for (const char* ch : {"R", "G", "B"}) header.channels().insert(ch, Imf::Channel(Imf::FLOAT));
   const ColorSpace& cs = r.colorimetry.space;
   Imf::addChromaticities(header, Imf::Chromaticities(Imath::V2f(cs.red.x, cs.red.y), Imath::V2f(cs.green.x, cs.green.y),
                                                      Imath::V2f(cs.blue.x, cs.blue.y), Imath::V2f(cs.white.x, cs.white.y)));
@@ -42,20 +38,7 @@ void write_exr_atlas(const std::string& path, const CompileResult& r, const Comp
   header.insert("nkc_extrapolation", Imf::StringAttribute(to_string(s.extrapolation)));
   header.insert("nkc_wavelength_grid_nm",
                 Imf::StringAttribute(std::to_string(s.grid.start_nm) + " " + std::to_string(s.grid.end_nm) + " " + std::to_string(s.grid.step_nm)));
-  write_atomically(path, [&](const std::string& tmp) {
-    try {
-      Imf::OutputFile file(tmp.c_str(), header);
-      Imf::FrameBuffer fb;
-      const size_t px = 3 * sizeof(float);
-      for (int c = 0; c < 3; ++c)
-        fb.insert(c == 0 ? "R" : c == 1 ? "G" : "B",
-                  Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(pixels.data() + c), px, px * w));
-      file.setFrameBuffer(fb);
-      file.writePixels(h);
-    } catch (const std::exception& e) {
-      throw std::runtime_error(path + ": cannot write OpenEXR: " + e.what());
-    }
-  });
+  write_exr_rgb(path, header, pixels);
 }
 
 }  // namespace nk

@@ -1,0 +1,71 @@
+#include "image_io.h"
+
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfOutputFile.h>
+#include <png.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+
+#include "atomic_file.h"
+
+namespace nk {
+
+void write_exr_rgb(const std::string& path, Imf::Header header, const std::vector<float>& rgb) {
+  const auto box = header.dataWindow();
+  const int w = box.max.x - box.min.x + 1, h = box.max.y - box.min.y + 1;
+  if (rgb.size() != static_cast<size_t>(w) * h * 3) throw std::logic_error(path + ": pixel count does not match the header");
+  for (const char* ch : {"R", "G", "B"}) header.channels().insert(ch, Imf::Channel(Imf::FLOAT));
+  write_atomically(path, [&](const std::string& tmp) {
+    try {
+      Imf::OutputFile file(tmp.c_str(), header);
+      Imf::FrameBuffer fb;
+      const size_t px = 3 * sizeof(float);
+      char* base = const_cast<char*>(reinterpret_cast<const char*>(rgb.data()));
+      for (int c = 0; c < 3; ++c) fb.insert(c == 0 ? "R" : c == 1 ? "G" : "B", Imf::Slice(Imf::FLOAT, base + c * sizeof(float), px, px * w));
+      file.setFrameBuffer(fb);
+      file.writePixels(h);
+    } catch (const std::exception& e) {
+      throw std::runtime_error(path + ": cannot write OpenEXR: " + e.what());
+    }
+  });
+}
+
+float srgb_encode(float v) {
+  v = std::min(1.0f, std::max(0.0f, v));  // NaN-safe: max(0, NaN) is 0
+  return v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1 / 2.4f) - 0.055f;
+}
+
+void write_png_srgb(const std::string& path, int width, int height, const std::vector<float>& rgb) {
+  std::vector<unsigned char> bytes(rgb.size());
+  for (size_t i = 0; i < rgb.size(); ++i) bytes[i] = static_cast<unsigned char>(std::lround(srgb_encode(rgb[i]) * 255));
+  write_atomically(path, [&](const std::string& tmp) {
+    FILE* f = std::fopen(tmp.c_str(), "wb");
+    if (!f) throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+    png_infop info = png ? png_create_info_struct(png) : nullptr;
+    if (!png || !info || setjmp(png_jmpbuf(png))) {
+      png_destroy_write_struct(&png, &info);
+      std::fclose(f);
+      throw std::runtime_error(path + ": PNG encoding failed");
+    }
+    png_init_io(png, f);
+    png_set_IHDR(png, info, width, height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
+    png_write_info(png, info);
+    for (int y = 0; y < height; ++y) png_write_row(png, &bytes[static_cast<size_t>(y) * width * 3]);
+    png_write_end(png, nullptr);
+    png_destroy_write_struct(&png, &info);
+    if (std::fflush(f) != 0 || std::ferror(f)) {
+      std::fclose(f);
+      throw std::runtime_error(path + ": write failed: " + std::strerror(errno));
+    }
+    if (std::fclose(f) != 0) throw std::runtime_error(path + ": write failed: " + std::strerror(errno));
+  });
+}
+
+}  // namespace nk

@@ -1,0 +1,19 @@
+// Writing images: OpenEXR (linear float RGB) and PNG (sRGB transfer function, clamped to [0, 1], 8 bit),
+// both atomically (temporary file, then rename).
+#pragma once
+#include <ImfHeader.h>
+
+#include <string>
+#include <vector>
+
+namespace nk {
+
+// Writes width × height RGB float pixels (row-major) with the given header's attributes.
+void write_exr_rgb(const std::string& path, Imf::Header header, const std::vector<float>& rgb);
+
+// sRGB encoding of a linear value (IEC 61966-2-1).
+float srgb_encode(float linear);
+
+void write_png_srgb(const std::string& path, int width, int height, const std::vector<float>& rgb);
+
+}  // namespace nk

@@ -1,0 +1,35 @@
+// Scattering at a hit: Lambertian diffuse, conductors (mirror or GGX, Fresnel from the metal's LUT at
+// the microfacet's cos θ), and smooth dielectrics. Directions are local to the shading frame, z up,
+// wo on the z > 0 side.
+#pragma once
+#include "material.h"
+#include "metal_library.h"
+#include "sampler.h"
+#include "vecmath.h"
+
+namespace nkr {
+
+struct BsdfSample {
+  V3 wi;
+  V3 weight;   // f cos θi / pdf
+  float pdf;   // solid-angle density; meaningless when specular
+  bool specular;
+};
+
+// A conductor rougher than this is sampled with next-event estimation; smoother is a mirror.
+constexpr float kMirrorRoughness = 1e-3f;
+
+inline bool is_smooth(const Material& m) {
+  return m.type == MaterialType::dielectric || (m.type == MaterialType::conductor && m.roughness < kMirrorRoughness);
+}
+
+// `entering`: wo is on the outside of a dielectric (only dielectrics care).
+bool sample_bsdf(const Material& m, const MetalLibrary& metals, V3 wo, bool entering, P2 u, float u1, BsdfSample& out);
+
+// f cos θi for a non-smooth material, and the density sample_bsdf has for wi.
+V3 eval_bsdf(const Material& m, const MetalLibrary& metals, V3 wo, V3 wi, float& pdf);
+
+// Unpolarised reflectance of a smooth dielectric, eta = n_transmitted / n_incident (Born & Wolf §1.5).
+float fresnel_dielectric(float cos_i, float eta);
+
+}  // namespace nkr

@@ -1,0 +1,77 @@
+#include "integrator.h"
+
+#include "bsdf.h"
+#include "scratches.h"
+
+namespace nkr {
+namespace {
+float power_heuristic(float a, float b) { return a * a / (a * a + b * b); }
+}  // namespace
+
+V3 radiance(const Scene& s, Ray ray, Sampler& sampler, const IntegratorSettings& settings) {
+  V3 l{0, 0, 0}, beta{1, 1, 1};
+  bool specular = true;  // the camera ray counts as specular: emitters it sees are added fully
+  float bsdf_pdf = 0;
+  V3 prev_p{};
+  for (int depth = 0;; ++depth) {
+    Hit h;
+    if (!s.intersect(ray, 1e30f, h)) {
+      l += beta * s.environment;
+      break;
+    }
+    const Material& m = s.materials[h.material];
+    if (m.emits() && (h.light < 0 || h.front)) {  // quads and spheres emit on their front side
+      float w = 1;
+      if (!specular && h.light >= 0) w = power_heuristic(bsdf_pdf, light_pdf(s, h.light, prev_p, ray.d, h.t));
+      l += beta * m.emission * w;
+    }
+    if (depth >= settings.max_depth) break;
+
+    V3 n = h.n;
+    if (m.type == MaterialType::conductor && m.scratches > 0) {
+      n = scratched_normal(h.n, h.dpdu, h.p, m.scratches);
+      if (dot(n, -ray.d) <= 0) n = h.n;  // a bump may not face away from the viewer
+    }
+    const Frame frame(n);
+    const V3 wo = frame.to_local(-ray.d);
+    const V3 p = h.p + h.n * kRayEpsilon;  // offset along the geometric normal, towards the viewer
+
+    if (!is_smooth(m) && !s.lights.empty()) {  // next-event estimation
+      const float u_pick = sampler.next1();
+      const P2 u_light = sampler.next2();
+      LightSample ls;
+      if (sample_light(s, p, u_pick, u_light, ls)) {
+        float pdf;
+        const V3 f = eval_bsdf(m, s.metals, wo, frame.to_local(ls.wi), pdf);
+        if ((f.x > 0 || f.y > 0 || f.z > 0) && dot(ls.wi, h.n) > 0 && !s.occluded({p, ls.wi}, ls.dist * (1 - 1e-4f)))
+          l += beta * f * ls.le * (power_heuristic(ls.pdf, pdf) / ls.pdf);
+      }
+    } else {
+      sampler.next1(), sampler.next2();  // keep the dimension count per bounce fixed
+    }
+
+    const P2 u = sampler.next2();
+    const float u1 = sampler.next1();
+    BsdfSample bs;
+    if (!sample_bsdf(m, s.metals, wo, h.front, u, u1, bs)) break;
+    const V3 wi = frame.to_world(bs.wi);
+    beta *= bs.weight;
+    specular = bs.specular;
+    bsdf_pdf = bs.pdf;
+    prev_p = p;
+    const bool transmit = dot(wi, h.n) < 0;
+    if (!transmit && m.type != MaterialType::dielectric && dot(wi, h.n) <= 0) break;
+    ray = {transmit ? h.p - h.n * kRayEpsilon : p, wi};
+
+    if (depth + 1 >= settings.rr_depth) {
+      const float q = std::min(0.95f, max_component(beta));
+      if (sampler.next1() >= q) break;
+      beta = beta / q;
+    } else {
+      sampler.next1();
+    }
+  }
+  return finite(l) ? l : V3{0, 0, 0};
+}
+
+}  // namespace nkr

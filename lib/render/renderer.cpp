@@ -1,0 +1,54 @@
+#include "renderer.h"
+
+#include <chrono>
+#include <thread>
+
+namespace nkr {
+
+Image render(const Scene& scene, const RenderSettings& rs, RenderStats& stats, const std::function<void(int, int)>& progress,
+             const std::atomic<bool>* cancel) {
+  Image img{rs.width, rs.height, std::vector<float>(static_cast<size_t>(rs.width) * rs.height * 3, 0.0f)};
+  constexpr int kTile = 16;
+  const int tiles_x = (rs.width + kTile - 1) / kTile, tiles_y = (rs.height + kTile - 1) / kTile, tiles = tiles_x * tiles_y;
+  std::atomic<int> next{0}, done{0};
+  const float aspect = static_cast<float>(rs.width) / rs.height;
+  const auto start = std::chrono::steady_clock::now();
+
+  auto worker = [&] {
+    auto sampler = make_sampler(rs.sampler, rs.seed);
+    for (int t; (t = next.fetch_add(1)) < tiles;) {
+      if (cancel && cancel->load()) break;
+      const int x0 = (t % tiles_x) * kTile, y0 = (t / tiles_x) * kTile;
+      for (int y = y0; y < std::min(y0 + kTile, rs.height); ++y)
+        for (int x = x0; x < std::min(x0 + kTile, rs.width); ++x) {
+          V3 sum{0, 0, 0};
+          for (int i = 0; i < rs.spp; ++i) {
+            sampler->start(x, y, i, rs.spp);
+            const P2 pixel = sampler->next2(), lens = sampler->next2();
+            const Ray ray = scene.camera.ray((x + pixel.x) / rs.width, (y + pixel.y) / rs.height, aspect, lens);
+            sum += radiance(scene, ray, *sampler, rs.integrator);
+          }
+          float* p = &img.rgb[(static_cast<size_t>(y) * rs.width + x) * 3];
+          p[0] = sum.x / rs.spp, p[1] = sum.y / rs.spp, p[2] = sum.z / rs.spp;
+        }
+      done.fetch_add(1);
+    }
+  };
+  const int threads = rs.threads > 0 ? rs.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<std::thread> pool;
+  for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
+  if (progress)
+    while (done.load() < tiles && !(cancel && cancel->load())) {
+      progress(done.load(), tiles);
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    }
+  for (auto& th : pool) th.join();
+  if (progress) progress(done.load(), tiles);
+  stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  stats.interrupted = done.load() < tiles;
+  stats.paths = static_cast<long long>(done.load()) * kTile * kTile * rs.spp;  // approximate at the image border
+  if (!stats.interrupted) stats.paths = static_cast<long long>(rs.width) * rs.height * rs.spp;
+  return img;
+}
+
+}  // namespace nkr

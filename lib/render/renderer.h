@@ -1,0 +1,42 @@
+// Rendering an image: tiles shared out to worker threads; each pixel's samples are summed in a fixed
+// order from its own random streams, so the image does not depend on the thread count.
+#pragma once
+#include <atomic>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "integrator.h"
+#include "scene.h"
+
+namespace nkr {
+
+struct Image {
+  int width = 0, height = 0;
+  std::vector<float> rgb;  // row-major, y down, linear
+  V3 at(int x, int y) const {
+    const float* p = &rgb[(static_cast<size_t>(y) * width + x) * 3];
+    return {p[0], p[1], p[2]};
+  }
+};
+
+struct RenderSettings {
+  int width = 512, height = 512, spp = 64;
+  uint64_t seed = 1;
+  int threads = 0;  // 0: all cores
+  std::string sampler = "random";
+  IntegratorSettings integrator;
+};
+
+struct RenderStats {
+  double seconds = 0;
+  long long paths = 0;
+  bool interrupted = false;
+};
+
+// `progress(done, total)` is called from the calling thread a few times a second; `cancel` stops the
+// render between tiles (the image then holds the finished tiles only).
+Image render(const Scene& scene, const RenderSettings& settings, RenderStats& stats,
+             const std::function<void(int, int)>& progress = {}, const std::atomic<bool>* cancel = nullptr);
+
+}  // namespace nkr

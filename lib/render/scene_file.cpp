@@ -1,0 +1,167 @@
+#include "scene_file.h"
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "input_error.h"
+#include "obj_mesh.h"
+
+namespace nkr {
+namespace {
+
+using nlohmann::json;
+
+struct Reader {
+  std::string file;
+  [[noreturn]] void fail(const std::string& where, const std::string& what) const { throw nk::InputError(file, 0, where + ": " + what); }
+
+  void only(const json& j, const std::string& where, std::set<std::string> keys) const {
+    if (!j.is_object()) fail(where, "expected an object");
+    for (auto it = j.begin(); it != j.end(); ++it)
+      if (!keys.count(it.key())) {
+        std::string known;
+        for (const auto& k : keys) known += (known.empty() ? "" : ", ") + k;
+        fail(where + "." + it.key(), "unknown field (expected one of " + known + ")");
+      }
+  }
+  float number(const json& j, const std::string& where, const char* key, std::optional<float> fallback = {}) const {
+    if (!j.contains(key)) {
+      if (fallback) return *fallback;
+      fail(where + "." + key, "missing, expected a number");
+    }
+    if (!j[key].is_number()) fail(where + "." + key, "expected a number");
+    const float v = j[key].get<float>();
+    if (!std::isfinite(v)) fail(where + "." + key, "expected a finite number");
+    return v;
+  }
+  V3 vec(const json& j, const std::string& where, const char* key, std::optional<V3> fallback = {}) const {
+    if (!j.contains(key)) {
+      if (fallback) return *fallback;
+      fail(where + "." + key, "missing, expected [x, y, z]");
+    }
+    const json& a = j[key];
+    if (!a.is_array() || a.size() != 3 || !a[0].is_number() || !a[1].is_number() || !a[2].is_number())
+      fail(where + "." + key, "expected an array of three numbers [x, y, z]");
+    return {a[0].get<float>(), a[1].get<float>(), a[2].get<float>()};
+  }
+  std::string string(const json& j, const std::string& where, const char* key) const {
+    if (!j.contains(key)) fail(where + "." + key, "missing, expected a string");
+    if (!j[key].is_string()) fail(where + "." + key, "expected a string");
+    return j[key].get<std::string>();
+  }
+};
+
+Material parse_material(const Reader& r, const json& j, const std::string& where, const MetalLibrary& metals) {
+  if (!j.is_object()) r.fail(where, "expected a material object or the name of one in 'materials'");
+  Material m;
+  const std::string type = j.contains("type") ? r.string(j, where, "type") : j.contains("metal") ? "conductor" : "";
+  if (type == "diffuse") {
+    r.only(j, where, {"type", "albedo", "emission"});
+    m.albedo = r.vec(j, where, "albedo", V3{0.8f, 0.8f, 0.8f});
+  } else if (type == "conductor") {
+    r.only(j, where, {"type", "metal", "roughness", "scratches", "emission"});
+    m.type = MaterialType::conductor;
+    const std::string name = r.string(j, where, "metal");
+    m.metal = metals.find(name);
+    if (m.metal < 0) r.fail(where + ".metal", "unknown metal '" + name + "'; known metals: " + metals.known_names());
+    m.roughness = r.number(j, where, "roughness", 0.0f);
+    m.scratches = r.number(j, where, "scratches", 0.0f);
+    if (m.roughness < 0 || m.roughness > 1) r.fail(where + ".roughness", "expected a GGX alpha in [0, 1]");
+    if (m.scratches < 0) r.fail(where + ".scratches", "expected a non-negative density");
+  } else if (type == "dielectric") {
+    r.only(j, where, {"type", "ior", "emission"});
+    m.type = MaterialType::dielectric;
+    m.ior = r.number(j, where, "ior", 1.5f);
+    if (!(m.ior > 0)) r.fail(where + ".ior", "expected a positive index of refraction");
+  } else {
+    r.fail(where + ".type", "expected \"diffuse\", \"conductor\" or \"dielectric\"" + (type.empty() ? std::string() : ", got \"" + type + "\""));
+  }
+  m.emission = r.vec(j, where, "emission", V3{0, 0, 0});
+  if (m.emission.x < 0 || m.emission.y < 0 || m.emission.z < 0) r.fail(where + ".emission", "expected non-negative radiance");
+  return m;
+}
+
+}  // namespace
+
+Scene load_scene_file(const std::string& path, MetalLibrary metals) {
+  std::ifstream in(path);
+  if (!in) throw nk::InputError(path, 0, "cannot open the scene file");
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::parse_error& e) {
+    std::ifstream again(path);
+    int line = 1;
+    for (size_t i = 0; i + 1 < e.byte && again; ++i)
+      if (again.get() == '\n') ++line;
+    throw nk::InputError(path, line, std::string("JSON syntax error: ") + e.what());
+  }
+  const Reader r{path};
+  r.only(j, "(top level)", {"camera", "environment", "materials", "objects", "comment"});
+  Scene s;
+  s.metals = std::move(metals);
+  if (j.contains("camera")) {
+    const json& c = j["camera"];
+    r.only(c, "camera", {"position", "look_at", "up", "fov", "aperture", "focus_distance"});
+    s.camera.position = r.vec(c, "camera", "position", s.camera.position);
+    s.camera.look_at = r.vec(c, "camera", "look_at", s.camera.look_at);
+    s.camera.up = r.vec(c, "camera", "up", s.camera.up);
+    s.camera.vfov_deg = r.number(c, "camera", "fov", s.camera.vfov_deg);
+    s.camera.aperture = r.number(c, "camera", "aperture", 0.0f);
+    s.camera.focus_distance = r.number(c, "camera", "focus_distance", 0.0f);
+    if (!(s.camera.vfov_deg > 0 && s.camera.vfov_deg < 180)) r.fail("camera.fov", "expected a vertical field of view in (0, 180) degrees");
+    if (s.camera.aperture < 0) r.fail("camera.aperture", "expected a non-negative lens radius");
+    if (length(s.camera.position - s.camera.look_at) == 0) r.fail("camera.look_at", "must differ from camera.position");
+    if (length(cross(s.camera.up, s.camera.position - s.camera.look_at)) == 0) r.fail("camera.up", "must not be parallel to the view direction");
+  }
+  s.environment = r.vec(j, "(top level)", "environment", V3{0, 0, 0});
+
+  std::map<std::string, int> named;
+  if (j.contains("materials")) {
+    if (!j["materials"].is_object()) r.fail("materials", "expected an object of named materials");
+    for (auto it = j["materials"].begin(); it != j["materials"].end(); ++it) {
+      s.materials.push_back(parse_material(r, it.value(), "materials." + it.key(), s.metals));
+      named[it.key()] = static_cast<int>(s.materials.size()) - 1;
+    }
+  }
+  if (!j.contains("objects") || !j["objects"].is_array()) r.fail("objects", "missing, expected an array of objects");
+  const auto dir = std::filesystem::path(path).parent_path();
+  for (size_t i = 0; i < j["objects"].size(); ++i) {
+    const json& o = j["objects"][i];
+    const std::string where = "objects[" + std::to_string(i) + "]";
+    if (!o.is_object()) r.fail(where, "expected an object");
+    if (!o.contains("material")) r.fail(where + ".material", "missing, expected a material name or object");
+    int material;
+    if (o["material"].is_string()) {
+      auto it = named.find(o["material"].get<std::string>());
+      if (it == named.end()) r.fail(where + ".material", "no material named '" + o["material"].get<std::string>() + "' in 'materials'");
+      material = it->second;
+    } else {
+      s.materials.push_back(parse_material(r, o["material"], where + ".material", s.metals));
+      material = static_cast<int>(s.materials.size()) - 1;
+    }
+    const std::string type = r.string(o, where, "type");
+    if (type == "sphere") {
+      r.only(o, where, {"type", "center", "radius", "material"});
+      const float radius = r.number(o, where, "radius");
+      if (!(radius > 0)) r.fail(where + ".radius", "expected a positive radius");
+      s.spheres.push_back({r.vec(o, where, "center"), radius, material});
+    } else if (type == "quad") {
+      r.only(o, where, {"type", "corner", "u", "v", "material"});
+      s.quads.emplace_back(r.vec(o, where, "corner"), r.vec(o, where, "u"), r.vec(o, where, "v"), material);
+    } else if (type == "mesh") {
+      r.only(o, where, {"type", "file", "scale", "translate", "material"});
+      const std::string file = (dir / r.string(o, where, "file")).string();
+      s.meshes.emplace_back(load_obj(file, material, r.number(o, where, "scale", 1.0f), r.vec(o, where, "translate", V3{0, 0, 0})));
+    } else {
+      r.fail(where + ".type", "expected \"sphere\", \"quad\" or \"mesh\", got \"" + type + "\"");
+    }
+  }
+  s.collect_lights();
+  return s;
+}
+
+}  // namespace nkr

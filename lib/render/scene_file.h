@@ -1,0 +1,13 @@
+// Scene files (JSON): camera, materials, objects (spheres, quads, OBJ meshes), emitters and environment.
+// The format is described in README.md, section "Scene files". Errors name the JSON path.
+#pragma once
+#include <string>
+
+#include "scene.h"
+
+namespace nkr {
+
+// Throws nk::InputError "file: objects[3].material: what was expected".
+Scene load_scene_file(const std::string& path, MetalLibrary metals);
+
+}  // namespace nkr

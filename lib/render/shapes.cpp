@@ -1,0 +1,80 @@
+#include "shapes.h"
+
+namespace nkr {
+
+bool Sphere::intersect(const Ray& ray, float tmax, Hit& h) const {
+  // Numerically robust quadratic (Haines et al., Ray Tracing Gems ch. 7): b' = oc·d, Δ from the chord.
+  const V3 oc = ray.o - c;
+  const float b = dot(oc, ray.d);
+  const V3 chord = oc - b * ray.d;
+  const float disc = r * r - dot(chord, chord);
+  if (disc < 0) return false;
+  const float s = std::sqrt(disc), q = b > 0 ? -b - s : -b + s;
+  float t0 = q, t1 = dot(oc, oc) - r * r;
+  t1 = q != 0 ? t1 / q : t0;
+  if (t0 > t1) std::swap(t0, t1);
+  const float t = t0 > kRayEpsilon ? t0 : t1;
+  if (t <= kRayEpsilon || t >= tmax) return false;
+  h.t = t;
+  h.p = ray.o + t * ray.d;
+  const V3 outward = (h.p - c) / r;
+  h.front = dot(outward, ray.d) < 0;
+  h.n = h.front ? outward : -outward;
+  h.material = material;
+  h.light = light;
+  h.dpdu = normalize(cross(V3{0, 1, 0}, outward) + V3{1e-6f, 0, 0});
+  return true;
+}
+
+Quad::Quad(V3 p_, V3 u_, V3 v_, int m) : p(p_), u(u_), v(v_), material(m) {
+  const V3 nn = cross(u, v);
+  area = length(nn);
+  n = area > 0 ? nn / area : V3{0, 0, 1};
+  w = area > 0 ? nn / dot(nn, nn) : V3{0, 0, 0};
+}
+
+bool Quad::intersect(const Ray& ray, float tmax, Hit& h) const {
+  if (area <= 0) return false;  // a degenerate quad is not there
+  const float denom = dot(n, ray.d);
+  if (std::abs(denom) < 1e-9f) return false;
+  const float t = dot(n, p - ray.o) / denom;
+  if (t <= kRayEpsilon || t >= tmax) return false;
+  const V3 x = ray.o + t * ray.d, d = x - p;
+  const float a = dot(w, cross(d, v)), b = dot(w, cross(u, d));
+  if (a < 0 || a > 1 || b < 0 || b > 1) return false;
+  h.t = t;
+  h.p = x;
+  h.front = denom < 0;
+  h.n = h.front ? n : -n;
+  h.material = material;
+  h.light = light;
+  h.dpdu = normalize(u);
+  return true;
+}
+
+bool Triangle::intersect(const Ray& ray, float tmax, Hit& h) const {
+  // Möller & Trumbore 1997.
+  const V3 e1 = b - a, e2 = c - a, pv = cross(ray.d, e2);
+  const float det = dot(e1, pv);
+  if (std::abs(det) < 1e-12f) return false;
+  const float inv = 1 / det;
+  const V3 tv = ray.o - a;
+  const float u = dot(tv, pv) * inv;
+  if (u < 0 || u > 1) return false;
+  const V3 qv = cross(tv, e1);
+  const float v = dot(ray.d, qv) * inv;
+  if (v < 0 || u + v > 1) return false;
+  const float t = dot(e2, qv) * inv;
+  if (t <= kRayEpsilon || t >= tmax) return false;
+  const V3 n = normalize(cross(e1, e2));
+  h.t = t;
+  h.p = ray.o + t * ray.d;
+  h.front = dot(n, ray.d) < 0;
+  h.n = h.front ? n : -n;
+  h.material = material;
+  h.light = -1;
+  h.dpdu = normalize(e1);
+  return true;
+}
+
+}  // namespace nkr

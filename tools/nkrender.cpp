@@ -1,0 +1,98 @@
+// nkrender: a small path tracer that renders measured metals through nkc's LUTs. See README.md, "nkrender".
+#include <ImfHeader.h>
+#include <ImfStandardAttributes.h>
+#include <ImfStringAttribute.h>
+#include <ImfIntAttribute.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+
+#include "image_io.h"
+#include "render/renderer.h"
+#include "render/scene_file.h"
+
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+extern "C" void on_sigint(int) { g_interrupted.store(true); }
+
+void progress_bar(int done, int total, double elapsed) {
+  const int width = 30, filled = total ? done * width / total : 0;
+  const double eta = done > 0 ? elapsed * (total - done) / done : 0;
+  std::fprintf(stderr, "\r[%.*s%.*s] %3d%%  %.1fs elapsed, ETA %.1fs ", filled, "==============================", width - filled,
+               "                              ", total ? 100 * done / total : 100, elapsed, eta);
+}
+
+void write_image(const std::string& base, const nkr::Image& img, const nkr::RenderSettings& rs, const std::string& fresnel) {
+  const auto parent = std::filesystem::path(base).parent_path();
+  if (!parent.empty()) std::filesystem::create_directories(parent);
+  Imf::Header h(img.width, img.height);
+  h.compression() = Imf::ZIP_COMPRESSION;
+  Imf::addChromaticities(h, Imf::Chromaticities());  // Rec.709 / sRGB primaries, D65: the LUTs' default space
+  h.insert("nkrender_spp", Imf::IntAttribute(rs.spp));
+  h.insert("nkrender_sampler", Imf::StringAttribute(rs.sampler));
+  h.insert("nkrender_fresnel", Imf::StringAttribute(fresnel));
+  h.insert("nkrender_seed", Imf::StringAttribute(std::to_string(rs.seed)));
+  nk::write_exr_rgb(base + ".exr", h, img.rgb);
+  nk::write_png_srgb(base + ".png", img.width, img.height, img.rgb);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"nkrender: path-trace a scene whose metals come from measured n + ik data, through nkc's LUTs"};
+  app.footer(
+      "Examples:\n"
+      "  nkrender                                    # the built-in Cornell box -> out/render.exr, out/render.png\n"
+      "  nkrender scenes/furnace.json --spp 256 -o out/furnace\n"
+      "  nkrender --fresnel spectral -o out/spectral # the full spectral integral at every hit (ground truth)\n"
+      "  nkrender --materials /tmp/lut/manifest.json # metals compiled by 'nkc compile --out /tmp/lut', no rebuild");
+  std::string scene_file, out = "out/render", fresnel = "lut", manifest, data_dir;
+  nkr::RenderSettings rs;
+  bool quiet = false;
+  app.add_option("scene", scene_file, "scene file (JSON); omitted: the built-in Cornell box");
+  app.add_option("-o,--output", out, "output path without extension: writes .exr (linear) and .png (sRGB)")->capture_default_str();
+  app.add_option("--spp", rs.spp, "samples per pixel")->capture_default_str()->check(CLI::Range(1, 1 << 20));
+  app.add_option("--width", rs.width, "image width")->capture_default_str()->check(CLI::Range(1, 1 << 14));
+  app.add_option("--height", rs.height, "image height")->capture_default_str()->check(CLI::Range(1, 1 << 14));
+  app.add_option("--seed", rs.seed, "random seed; the image is a function of the seed only")->capture_default_str();
+  app.add_option("--threads", rs.threads, "worker threads (0: all cores)")->capture_default_str()->check(CLI::NonNegativeNumber);
+  app.add_option("--max-depth", rs.integrator.max_depth, "maximum bounces")->capture_default_str()->check(CLI::Range(0, 1000));
+  app.add_option("--sampler", rs.sampler, "sampling strategy")->capture_default_str()->check(CLI::IsMember({"random"}));
+  app.add_option("--fresnel", fresnel, "conductor Fresnel: the compiled LUT, or the full spectral integral per hit")
+      ->capture_default_str()->check(CLI::IsMember({"lut", "spectral"}));
+  app.add_option("--materials", manifest, "load metals from an nkc manifest.json (and its EXR) instead of the compiled-in LUTs");
+  app.add_option("--data-dir", data_dir, "dataset root for --fresnel spectral");
+  app.add_flag("-q,--quiet", quiet, "no progress bar");
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    nkr::MetalLibrary metals = manifest.empty() ? nkr::compiled_metals() : nkr::load_manifest_metals(manifest);
+    if (fresnel == "spectral") nkr::enable_spectral_fresnel(metals, data_dir);
+    const nkr::Scene scene = scene_file.empty() ? nkr::default_scene(std::move(metals)) : nkr::load_scene_file(scene_file, std::move(metals));
+    std::signal(SIGINT, on_sigint);
+    nkr::RenderStats stats;
+    const auto t0 = std::chrono::steady_clock::now();
+    auto progress = [&](int done, int total) {
+      if (!quiet) progress_bar(done, total, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    };
+    const nkr::Image img = nkr::render(scene, rs, stats, progress, &g_interrupted);
+    if (!quiet) std::fprintf(stderr, "\n");
+    if (stats.interrupted) {
+      // Never over a previous complete image: the partial render gets its own name.
+      write_image(out + ".partial", img, rs, fresnel);
+      std::fprintf(stderr, "nkrender: interrupted; the tiles finished so far are in %s.partial.exr and %s.partial.png\n", out.c_str(), out.c_str());
+      return 130;
+    }
+    write_image(out, img, rs, fresnel);
+    std::printf("nkrender: %dx%d, %d spp, %s sampler, %s Fresnel, %.2f s, %.2f M paths/s -> %s.exr, %s.png\n", rs.width, rs.height, rs.spp,
+                rs.sampler.c_str(), fresnel.c_str(), stats.seconds, stats.paths / stats.seconds / 1e6, out.c_str(), out.c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "\nnkrender: error: %s\n", e.what());
+    return 1;
+  }
+}
