@@ -155,7 +155,13 @@ Scene load_scene_file(const std::string& path, MetalLibrary metals) {
     } else if (type == "mesh") {
       r.only(o, where, {"type", "file", "scale", "translate", "material"});
       const std::string file = (dir / r.string(o, where, "file")).string();
-      s.meshes.emplace_back(load_obj(file, material, r.number(o, where, "scale", 1.0f), r.vec(o, where, "translate", V3{0, 0, 0})));
+      const float scale = r.number(o, where, "scale", 1.0f);
+      const V3 translate = r.vec(o, where, "translate", V3{0, 0, 0});
+      try {
+        s.meshes.emplace_back(load_obj(file, material, scale, translate));
+      } catch (const nk::InputError& e) {
+        r.fail(where + ".file", e.what());
+      }
     } else {
       r.fail(where + ".type", "expected \"sphere\", \"quad\" or \"mesh\", got \"" + type + "\"");
     }

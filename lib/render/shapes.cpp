@@ -3,21 +3,23 @@
 namespace nkr {
 
 bool Sphere::intersect(const Ray& ray, float tmax, Hit& h) const {
-  // Numerically robust quadratic (Haines et al., Ray Tracing Gems ch. 7): b' = oc·d, Δ from the chord.
-  const V3 oc = ray.o - c;
-  const float b = dot(oc, ray.d);
-  const V3 chord = oc - b * ray.d;
-  const float disc = r * r - dot(chord, chord);
+  // In double, with the robust quadratic of Haines et al. (Ray Tracing Gems ch. 7): the discriminant from
+  // the chord, not b² − c, so that huge spheres (smallpt's walls, r = 1e5) stay accurate.
+  const double ox = double(ray.o.x) - c.x, oy = double(ray.o.y) - c.y, oz = double(ray.o.z) - c.z, dx = ray.d.x, dy = ray.d.y, dz = ray.d.z;
+  const double b = ox * dx + oy * dy + oz * dz;
+  const double qx = ox - b * dx, qy = oy - b * dy, qz = oz - b * dz;
+  const double rr = static_cast<double>(r) * r, disc = rr - (qx * qx + qy * qy + qz * qz);
   if (disc < 0) return false;
-  const float s = std::sqrt(disc), q = b > 0 ? -b - s : -b + s;
-  float t0 = q, t1 = dot(oc, oc) - r * r;
-  t1 = q != 0 ? t1 / q : t0;
+  const double s = std::sqrt(disc), q = b > 0 ? -b - s : -b + s;
+  const double cc = ox * ox + oy * oy + oz * oz - rr;
+  double t0 = q, t1 = q != 0 ? cc / q : q;
   if (t0 > t1) std::swap(t0, t1);
-  const float t = t0 > kRayEpsilon ? t0 : t1;
+  const double t = t0 > kRayEpsilon ? t0 : t1;
   if (t <= kRayEpsilon || t >= tmax) return false;
-  h.t = t;
-  h.p = ray.o + t * ray.d;
-  const V3 outward = (h.p - c) / r;
+  h.t = static_cast<float>(t);
+  h.p = ray.o + h.t * ray.d;  // near the origin, where float is precise; relative to c it would not be
+  const double nx = ox + t * dx, ny = oy + t * dy, nz = oz + t * dz, inv = 1 / std::sqrt(nx * nx + ny * ny + nz * nz);
+  const V3 outward{static_cast<float>(nx * inv), static_cast<float>(ny * inv), static_cast<float>(nz * inv)};
   h.front = dot(outward, ray.d) < 0;
   h.n = h.front ? outward : -outward;
   h.material = material;
