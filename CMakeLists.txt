@@ -26,7 +26,7 @@ add_library(nkcore STATIC
   lib/text_fields.cpp lib/freesnell.cpp lib/refractiveindex_yaml.cpp lib/dataset.cpp
   lib/spectral_grid.cpp lib/cie.cpp lib/color_space.cpp lib/lut.cpp lib/r0_validation.cpp
   lib/sha256.cpp lib/atomic_file.cpp lib/data_path.cpp lib/catalog.cpp
-  lib/compile_catalog.cpp lib/lut_writers.cpp lib/exr_atlas.cpp lib/image_io.cpp
+  lib/compile_catalog.cpp lib/lut_writers.cpp lib/exr_atlas.cpp lib/image_io.cpp lib/json_file.cpp
   ${CMAKE_BINARY_DIR}/lookup_header_text.cpp)
 target_include_directories(nkcore PUBLIC lib)
 target_compile_definitions(nkcore PUBLIC NKC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
@@ -87,3 +87,11 @@ add_dependencies(example_lookup luts)
 
 enable_testing()
 add_subdirectory(tests)
+
+# Benchmarks: `cmake --build build --target bench` builds them; scripts/bench.sh runs them.
+find_package(benchmark REQUIRED)
+add_executable(nk_bench EXCLUDE_FROM_ALL bench/nk_bench.cpp)
+target_link_libraries(nk_bench PRIVATE nkrender_lib benchmark::benchmark)
+target_compile_definitions(nk_bench PRIVATE NKC_EXE="$<TARGET_FILE:nkc>" NKRENDER_EXE="$<TARGET_FILE:nkrender>")
+add_dependencies(nk_bench nkc nkrender)
+add_custom_target(bench DEPENDS nk_bench)

@@ -1,31 +1,16 @@
 #include "catalog.h"
 
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "data_path.h"
 #include "input_error.h"
+#include "json_file.h"
 
 namespace nk {
 namespace {
 
 using nlohmann::json;
-
-json read_json(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "cannot open file for reading");
-  try {
-    return json::parse(in);
-  } catch (const json::parse_error& e) {
-    // nlohmann reports a byte offset; turn it into a line for the message.
-    std::ifstream again(path);
-    int line = 1;
-    for (size_t i = 0; i + 1 < e.byte && again; ++i)
-      if (again.get() == '\n') ++line;
-    throw InputError(path, line, std::string("JSON syntax error: ") + e.what());
-  }
-}
 
 std::string string_at(const std::string& path, const json& obj, const std::string& where, const char* key, bool required = true) {
   if (!obj.contains(key)) {
@@ -46,7 +31,7 @@ bool valid_identifier(const std::string& s) {
 }  // namespace
 
 Catalog load_catalog(const std::string& path) {
-  const json j = read_json(path);
+  const json j = read_json_file(path);
   if (!j.is_object() || !j.contains("materials") || !j["materials"].is_array())
     throw InputError(path, 0, "expected an object with a 'materials' array");
   Catalog c{path, {}};
@@ -74,7 +59,7 @@ std::string resolve_catalog_file(const std::string& catalog_path, const std::str
 
 Colorimetry load_colorimetry(const std::string& path, const std::vector<std::string>& roots, const WavelengthGrid& grid,
                              const std::string& name, const ColorSpace& space) {
-  const json j = read_json(path);
+  const json j = read_json_file(path);
   if (!j.contains("observer") || !j["observer"].is_object()) throw InputError(path, 0, "observer: missing, expected an object");
   const json& o = j["observer"];
   Observer obs;

@@ -31,8 +31,9 @@ MaterialLut compile_material(const CatalogEntry& e, const std::string& path, con
   m.rgb = compile_lut(media, c, s.param, s.angles, threads);
   m.f0 = spectral_rgb(media, c, 1.0);
   m.f82 = spectral_rgb(media, c, std::cos(82 * M_PI / 180));
+  // 1e-6 of slack keeps the rounding of white at grazing incidence (1 ± 1e-16) from counting as out of gamut.
   for (const Vec3& v : m.rgb)
-    for (double x : v) m.negative += x < 0, m.above_one += x > 1;
+    for (double x : v) m.negative += x < -1e-6, m.above_one += x > 1 + 1e-6;
   m.r0 = validate_r0(m.table, s.grid);
   return m;
 }

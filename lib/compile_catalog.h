@@ -35,7 +35,7 @@ struct MaterialLut {
   Resampled nk;
   std::vector<Vec3> rgb;  // the LUT
   Vec3 f0, f82;           // exact integrals at 0° and 82°
-  int negative = 0, above_one = 0;  // out-of-gamut components in the LUT
+  int negative = 0, above_one = 0;  // LUT components below 0 or above 1 (beyond 1e-6): out of the space's gamut
   R0Validation r0;
 };
 

@@ -19,11 +19,18 @@ namespace {
 std::atomic<bool> g_interrupted{false};
 extern "C" void on_sigint(int) { g_interrupted.store(true); }
 
+// On a terminal a bar redrawn in place; in a log (CI, a pipe) one line per tenth, so logs stay short.
 void progress_bar(int done, int total, double elapsed) {
-  const int width = 30, filled = total ? done * width / total : 0;
+  static const bool tty = ::isatty(STDERR_FILENO);
+  static int last_tenth = -1;
+  const int percent = total ? 100 * done / total : 100, width = 30, filled = total ? done * width / total : 0;
   const double eta = done > 0 ? elapsed * (total - done) / done : 0;
-  std::fprintf(stderr, "\r[%.*s%.*s] %3d%%  %.1fs elapsed, ETA %.1fs ", filled, "==============================", width - filled,
-               "                              ", total ? 100 * done / total : 100, elapsed, eta);
+  if (!tty) {
+    if (percent / 10 == last_tenth) return;
+    last_tenth = percent / 10;
+  }
+  std::fprintf(stderr, "%s[%.*s%.*s] %3d%%  %.1fs elapsed, ETA %.1fs%s", tty ? "\r" : "", filled, "==============================", width - filled,
+               "                              ", percent, elapsed, eta, tty ? " " : "\n");
 }
 
 void write_image(const std::string& base, const nkr::Image& img, const nkr::RenderSettings& rs, const std::string& fresnel) {
@@ -80,7 +87,7 @@ int main(int argc, char** argv) {
       if (!quiet) progress_bar(done, total, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     };
     const nkr::Image img = nkr::render(scene, rs, stats, progress, &g_interrupted);
-    if (!quiet) std::fprintf(stderr, "\n");
+    if (!quiet && ::isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");
     if (stats.interrupted) {
       // Never over a previous complete image: the partial render gets its own name.
       write_image(out + ".partial", img, rs, fresnel);

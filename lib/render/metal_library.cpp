@@ -6,13 +6,13 @@
 #include <ImfStringVectorAttribute.h>
 
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "catalog.h"
 #include "data_path.h"
 #include "dataset.h"
 #include "input_error.h"
+#include "json_file.h"
 #include "metals.h"
 
 namespace nkr {
@@ -37,14 +37,7 @@ MetalLibrary compiled_metals() {
 
 MetalLibrary load_manifest_metals(const std::string& path) {
   using nlohmann::json;
-  std::ifstream in(path);
-  if (!in) throw nk::InputError(path, 0, "cannot open the manifest");
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::exception& e) {
-    throw nk::InputError(path, 0, std::string("not a JSON manifest: ") + e.what());
-  }
+  const json j = nk::read_json_file(path);
   MetalLibrary lib;
   try {
     const json& s = j.at("settings");

@@ -1,12 +1,12 @@
 #include "scene_file.h"
 
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 
 #include "input_error.h"
+#include "json_file.h"
 #include "obj_mesh.h"
 
 namespace nkr {
@@ -87,18 +87,7 @@ Material parse_material(const Reader& r, const json& j, const std::string& where
 }  // namespace
 
 Scene load_scene_file(const std::string& path, MetalLibrary metals) {
-  std::ifstream in(path);
-  if (!in) throw nk::InputError(path, 0, "cannot open the scene file");
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::parse_error& e) {
-    std::ifstream again(path);
-    int line = 1;
-    for (size_t i = 0; i + 1 < e.byte && again; ++i)
-      if (again.get() == '\n') ++line;
-    throw nk::InputError(path, line, std::string("JSON syntax error: ") + e.what());
-  }
+  const json j = nk::read_json_file(path);
   const Reader r{path};
   r.only(j, "(top level)", {"camera", "environment", "materials", "objects", "comment"});
   Scene s;

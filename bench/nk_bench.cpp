@@ -1,0 +1,160 @@
+// Benchmarks (Google Benchmark): the LUT compiler's hot loop and stages, the cost of a LUT lookup
+// against the spectral integral it replaces, and the renderer's throughput. Not part of the tests:
+// run `scripts/bench.sh`, which writes bench/results.json.
+#include <benchmark/benchmark.h>
+
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <thread>
+
+#include "compile_catalog.h"
+#include "data_path.h"
+#include "dataset.h"
+#include "metals.h"
+#include "render/renderer.h"
+
+namespace {
+
+nk::CompileSettings settings() {
+  nk::CompileSettings s;
+  s.catalog = std::string(NKC_SOURCE_DIR) + "/nk_data/catalog.json";
+  s.cie_catalog = std::string(NKC_SOURCE_DIR) + "/cie/catalog.json";
+  return s;
+}
+
+const nk::Colorimetry& colorimetry() {
+  static const nk::Colorimetry c = nk::load_colorimetry(settings().cie_catalog, nk::data_search_path(""), nk::WavelengthGrid{}, "D65",
+                                                        nk::color_space("srgb"));
+  return c;
+}
+
+std::string gold_path() { return nk::resolve_data_file("nk/freesnell/au.nk", nk::data_search_path("")); }
+
+const std::vector<nk::FresnelMedium>& gold_media() {
+  static const auto m = nk::media_on_grid(nk::resample(nk::load_dataset(gold_path()), nk::WavelengthGrid{}, nk::Interpolation::wavelength,
+                                                       nk::Extrapolation::error), 1.0);
+  return m;
+}
+
+// The whole catalog at N = 1024, computation only (parse, resample, integrate, validate), all cores.
+void BM_CompileCatalog(benchmark::State& state) {
+  nk::CompileSettings s = settings();
+  s.threads = static_cast<int>(state.range(0));
+  size_t evaluations = 0;
+  for (auto _ : state) {
+    const nk::CompileResult r = nk::compile_catalog(s);
+    evaluations += r.materials.size() * static_cast<size_t>(s.angles) * static_cast<size_t>(s.grid.size());
+    benchmark::DoNotOptimize(r.materials.data());
+  }
+  state.counters["fresnel_evals_per_s"] = benchmark::Counter(static_cast<double>(evaluations), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_CompileCatalog)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The stages of one material.
+void BM_StageParse(benchmark::State& state) {
+  const std::string p = gold_path();
+  for (auto _ : state) benchmark::DoNotOptimize(nk::load_dataset(p).rows.data());
+}
+BENCHMARK(BM_StageParse)->Unit(benchmark::kMicrosecond);
+
+void BM_StageResample(benchmark::State& state) {
+  const nk::NkTable t = nk::load_dataset(gold_path());
+  for (auto _ : state)
+    benchmark::DoNotOptimize(nk::resample(t, nk::WavelengthGrid{}, nk::Interpolation::wavelength, nk::Extrapolation::error).n.data());
+}
+BENCHMARK(BM_StageResample)->Unit(benchmark::kMicrosecond);
+
+void BM_StageIntegrate(benchmark::State& state) {
+  const auto& media = gold_media();
+  for (auto _ : state) benchmark::DoNotOptimize(nk::compile_lut(media, colorimetry(), nk::AngleParam::cos_theta, 1024, 1).data());
+  state.counters["fresnel_evals_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * 1024 * media.size(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_StageIntegrate)->Unit(benchmark::kMillisecond);
+
+void BM_StageWrite(benchmark::State& state) {
+  nk::CompileSettings s = settings();
+  const nk::CompileResult r = nk::compile_catalog(s);
+  s.out_dir = "/tmp/nk_bench_out";
+  for (auto _ : state) nk::write_outputs(r, s);
+}
+BENCHMARK(BM_StageWrite)->Unit(benchmark::kMillisecond);
+
+// At a shading point: one LUT fetch against the full spectral integral (471 Fresnel evaluations).
+void BM_LutLookup(benchmark::State& state) {
+  float c = 0.3f;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(nklut::lookup(nklut::gold, c));
+    c = c > 0.99f ? 0.01f : c + 0.0137f;
+  }
+}
+BENCHMARK(BM_LutLookup);
+
+void BM_SpectralFresnelPerHit(benchmark::State& state) {
+  const auto& media = gold_media();
+  double c = 0.3;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(nk::spectral_rgb(media, colorimetry(), c));
+    c = c > 0.99 ? 0.01 : c + 0.0137;
+  }
+}
+BENCHMARK(BM_SpectralFresnelPerHit);
+
+// The default scene at 256 × 256, 64 spp, next-event estimation on; 1 and 2 threads.
+void BM_RenderDefaultScene(benchmark::State& state) {
+  const nkr::Scene scene = nkr::default_scene(nkr::compiled_metals());
+  nkr::RenderSettings rs;
+  rs.width = 256, rs.height = 256, rs.spp = 64, rs.threads = static_cast<int>(state.range(0));
+  long long paths = 0;
+  for (auto _ : state) {
+    nkr::RenderStats stats;
+    benchmark::DoNotOptimize(nkr::render(scene, rs, stats).rgb.data());
+    paths += stats.paths;
+  }
+  state.counters["paths_per_s"] = benchmark::Counter(static_cast<double>(paths), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_RenderDefaultScene)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+
+void BM_SamplerNext2(benchmark::State& state, const char* name) {
+  auto s = nkr::make_sampler(name, 1);
+  int i = 0;
+  for (auto _ : state) {
+    if ((i & 63) == 0) s->start(i >> 6, 0, i & 63, 64);
+    benchmark::DoNotOptimize(s->next2());
+    ++i;
+  }
+}
+BENCHMARK_CAPTURE(BM_SamplerNext2, random, "random");
+
+// Peak resident memory of a whole tool run, from the kernel's accounting of the child (wait4).
+void BM_PeakMemory(benchmark::State& state, std::vector<std::string> argv) {
+  double peak_mib = 0;
+  for (auto _ : state) {
+    const pid_t pid = fork();
+    if (pid == 0) {
+      std::vector<char*> args;
+      for (auto& a : argv) args.push_back(a.data());
+      args.push_back(nullptr);
+      if (!freopen("/dev/null", "w", stdout) || !freopen("/dev/null", "w", stderr)) _exit(126);
+      execv(args[0], args.data());
+      _exit(127);
+    }
+    int status = 0;
+    rusage ru{};
+    wait4(pid, &status, 0, &ru);
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) state.SkipWithError("the tool failed");
+    peak_mib = static_cast<double>(ru.ru_maxrss) / 1024;
+  }
+  state.counters["peak_rss_MiB"] = peak_mib;
+}
+BENCHMARK_CAPTURE(BM_PeakMemory, nkc_catalog, {NKC_EXE, "compile", "--catalog", NKC_SOURCE_DIR "/nk_data/catalog.json", "--cie",
+                                               NKC_SOURCE_DIR "/cie/catalog.json", "--out", "/tmp/nk_bench_mem"})
+    ->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PeakMemory, nkrender_default_256, {NKRENDER_EXE, "--width", "256", "--height", "256", "--spp", "64", "-q", "-o", "/tmp/nk_bench_mem/render"})
+    ->Iterations(1)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
