@@ -127,6 +127,10 @@ void BM_SamplerNext2(benchmark::State& state, const char* name) {
   }
 }
 BENCHMARK_CAPTURE(BM_SamplerNext2, random, "random");
+BENCHMARK_CAPTURE(BM_SamplerNext2, stratified, "stratified");
+BENCHMARK_CAPTURE(BM_SamplerNext2, sobol, "sobol");
+BENCHMARK_CAPTURE(BM_SamplerNext2, halton, "halton");
+BENCHMARK_CAPTURE(BM_SamplerNext2, capitulum, "capitulum");
 
 // Peak resident memory of a whole tool run, from the kernel's accounting of the child (wait4).
 void BM_PeakMemory(benchmark::State& state, std::vector<std::string> argv) {

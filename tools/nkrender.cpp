@@ -68,13 +68,20 @@ int main(int argc, char** argv) {
   app.add_option("--seed", rs.seed, "random seed; the image is a function of the seed only")->capture_default_str();
   app.add_option("--threads", rs.threads, "worker threads (0: all cores)")->capture_default_str()->check(CLI::NonNegativeNumber);
   app.add_option("--max-depth", rs.integrator.max_depth, "maximum bounces")->capture_default_str()->check(CLI::Range(0, 1000));
-  app.add_option("--sampler", rs.sampler, "sampling strategy")->capture_default_str()->check(CLI::IsMember({"random"}));
+  app.add_option("--sampler", rs.sampler, "sampling strategy")->capture_default_str()->check(CLI::IsMember(nkr::sampler_names()));
+  std::string randomise = "rotate-jitter";
+  app.add_option("--capitulum-random", randomise, "capitulum randomisation per pixel: rotate-jitter, rotate, offset, none")
+      ->capture_default_str()->check(CLI::IsMember({"rotate-jitter", "rotate", "offset", "none"}));
   app.add_option("--fresnel", fresnel, "conductor Fresnel: the compiled LUT, or the full spectral integral per hit")
       ->capture_default_str()->check(CLI::IsMember({"lut", "spectral"}));
   app.add_option("--materials", manifest, "load metals from an nkc manifest.json (and its EXR) instead of the compiled-in LUTs");
   app.add_option("--data-dir", data_dir, "dataset root for --fresnel spectral");
   app.add_flag("-q,--quiet", quiet, "no progress bar");
   CLI11_PARSE(app, argc, argv);
+  rs.sampler_options.capitulum = randomise == "rotate" ? nkr::CapitulumRandomisation::rotate
+                                 : randomise == "offset" ? nkr::CapitulumRandomisation::offset
+                                 : randomise == "none"   ? nkr::CapitulumRandomisation::none
+                                                         : nkr::CapitulumRandomisation::rotate_jitter;
 
   try {
     nkr::MetalLibrary metals = manifest.empty() ? nkr::compiled_metals() : nkr::load_manifest_metals(manifest);

@@ -3,6 +3,7 @@
 #pragma once
 #include "sampler.h"
 #include "vecmath.h"
+#include "warp.h"
 
 namespace nkr {
 
@@ -28,9 +29,9 @@ struct Ggx {
     const float len2 = vh.x * vh.x + vh.y * vh.y;
     const V3 t1 = len2 > 0 ? V3{-vh.y, vh.x, 0} / std::sqrt(len2) : V3{1, 0, 0};
     const V3 t2 = cross(vh, t1);
-    const float r = std::sqrt(u.x), phi = 2 * kPi * u.y;
-    const float p1 = r * std::cos(phi), s = 0.5f * (1 + vh.z);
-    const float p2 = (1 - s) * std::sqrt(std::max(0.0f, 1 - p1 * p1)) + s * r * std::sin(phi);
+    const P2 disk = square_to_disk(u);  // through the disk, so that disk-based samplers keep their structure
+    const float p1 = disk.x, s = 0.5f * (1 + vh.z);
+    const float p2 = (1 - s) * std::sqrt(std::max(0.0f, 1 - p1 * p1)) + s * disk.y;
     const V3 nh = p1 * t1 + p2 * t2 + std::sqrt(std::max(0.0f, 1 - p1 * p1 - p2 * p2)) * vh;
     return normalize(V3{alpha * nh.x, alpha * nh.y, std::max(1e-6f, nh.z)});
   }

@@ -15,7 +15,7 @@ Image render(const Scene& scene, const RenderSettings& rs, RenderStats& stats, c
   const auto start = std::chrono::steady_clock::now();
 
   auto worker = [&] {
-    auto sampler = make_sampler(rs.sampler, rs.seed);
+    auto sampler = make_sampler(rs.sampler, rs.seed, rs.sampler_options);
     for (int t; (t = next.fetch_add(1)) < tiles;) {
       if (cancel && cancel->load()) break;
       const int x0 = (t % tiles_x) * kTile, y0 = (t / tiles_x) * kTile;

@@ -25,6 +25,7 @@ struct RenderSettings {
   uint64_t seed = 1;
   int threads = 0;  // 0: all cores
   std::string sampler = "random";
+  SamplerOptions sampler_options;
   IntegratorSettings integrator;
 };
 

@@ -1,10 +1,19 @@
 // The sampler interface every sampling decision of the renderer goes through: hemisphere directions,
-// light-sample positions and the lens. A sampler is told which pixel sample it serves, then hands out
-// points of the unit square; the warps onto disk and hemisphere live in warp.h.
+// light-sample positions and the lens. A sampler is told which pixel sample it serves (sample i of N),
+// then hands out points of the unit square (next2) and of [0, 1) (next1); the warps onto disk, hemisphere
+// and cone live in warp.h and all pass through the concentric disk, so a sampler that is designed on the
+// disk (capitulum) returns the square point whose concentric image is its disk point.
+//
+// Dimensions: every call to next2 or next1 opens a new dimension (pixel position, lens, then per bounce:
+// light choice, light position, BSDF direction, BSDF choice, Russian roulette). Each 2D dimension gets its
+// own N-point set, randomised per pixel and per dimension, and the index i is randomly permuted per
+// dimension ("padding", Kollig & Keller 2002) so that dimensions are not correlated with each other. This
+// holds for any N and any depth. 1D dimensions are jittered-stratified and padded the same way.
 #pragma once
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "pcg.h"
 
@@ -23,7 +32,7 @@ class Sampler {
   virtual P2 next2() = 0;
 };
 
-// Independent uniform random numbers from PCG32, one stream per pixel sample.
+// Independent uniform random numbers from PCG32, one stream per pixel sample: the baseline.
 class RandomSampler final : public Sampler {
  public:
   explicit RandomSampler(uint64_t seed) : seed_(seed) {}
@@ -38,7 +47,38 @@ class RandomSampler final : public Sampler {
   Pcg32 rng_{0, 0};
 };
 
-// The samplers by name ("random"); throws std::invalid_argument listing the known names.
-std::unique_ptr<Sampler> make_sampler(const std::string& name, uint64_t seed);
+// How the capitulum is randomised per pixel and dimension.
+enum class CapitulumRandomisation {
+  rotate_jitter,  // random rotation about the axis + each point's radius jittered within its own ring (default)
+  rotate,         // random rotation only: points at radius sqrt((i + ½)/N)
+  offset,         // a shared random index offset (i + o) mod N, plus rotation: a wrap-around shift of the spiral
+  none,           // the bare spiral: the same points in every pixel (shows the aliasing randomisation prevents)
+};
+
+// The order a capitulum set is visited in: natural (i = 0 ... N−1, inside out) or bit-reversed, whose
+// prefixes spread over the whole disk.
+enum class VisitOrder { natural, bit_reversed };
+
+struct SamplerOptions {
+  CapitulumRandomisation capitulum = CapitulumRandomisation::rotate_jitter;
+  VisitOrder order = VisitOrder::natural;
+  bool pad = true;  // permute the index per dimension (off only for studying one dimension's set)
+};
+
+// The samplers by name: random, stratified, sobol, halton, capitulum. Throws std::invalid_argument
+// listing the known names.
+std::unique_ptr<Sampler> make_sampler(const std::string& name, uint64_t seed, const SamplerOptions& options = {});
+const std::vector<std::string>& sampler_names();
+
+// Building blocks, exposed for tests and benchmarks.
+float capitulum_radius2(uint32_t i, uint32_t n, float jitter);  // (i + jitter) / n
+constexpr float kGoldenAngle = 2.39996322972865332f;           // π (3 − √5) rad, ≈ 137.5°
+constexpr double kGoldenTurns = 0.38196601125010515;            // the golden angle in turns, (3 − √5)/2
+P2 disk_to_square(P2 d);                                        // inverse of the concentric map (Shirley & Chiu 1997)
+P2 disk_to_square_polar(float r, float turns);                  // the same from polar coordinates, angle in turns
+uint32_t permute_index(uint32_t i, uint32_t n, uint32_t seed);  // a random permutation of [0, n) (Kensler 2013)
+uint32_t owen_scramble(uint32_t x, uint32_t seed);              // nested uniform scramble (Burley 2020)
+uint32_t sobol_dim1(uint32_t i);                                // the second Sobol dimension (the first is the bit reversal)
+float radical_inverse(uint32_t base, uint32_t i);
 
 }  // namespace nkr

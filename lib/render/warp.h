@@ -22,10 +22,16 @@ inline V3 square_to_cosine_hemisphere(P2 u) {
 }
 inline float cosine_hemisphere_pdf(float cos_theta) { return cos_theta / kPi; }
 
-// Uniform in the cone of half-angle acos(cos_max) around z: pdf 1 / (2π (1 − cos_max)).
+// Uniform in the cone of half-angle acos(cos_max) around z, pdf 1 / (2π (1 − cos_max)): the concentric
+// disk point lifted by the equal-area map z = 1 − r² (1 − cos_max) (Archimedes: area ∝ height on a sphere).
 inline V3 square_to_cone(P2 u, float cos_max) {
-  const float z = 1 - u.x * (1 - cos_max), r = std::sqrt(std::max(0.0f, 1 - z * z)), phi = 2 * kPi * u.y;
-  return {r * std::cos(phi), r * std::sin(phi), z};
+  const P2 d = square_to_disk(u);
+  const float r2 = d.x * d.x + d.y * d.y, z = 1 - r2 * (1 - cos_max);
+  const float s = r2 > 0 ? std::sqrt(std::max(0.0f, 1 - z * z) / r2) : 0;
+  return {d.x * s, d.y * s, z};
 }
+
+// Uniform over the hemisphere by area, pdf 1 / (2π): the same lift with cos_max = 0.
+inline V3 square_to_uniform_hemisphere(P2 u) { return square_to_cone(u, 0); }
 
 }  // namespace nkr
