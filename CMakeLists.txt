@@ -73,13 +73,16 @@ endif()
 # The renderer's library builds against generated/ (the compiled-in LUTs).
 add_library(nkrender_lib STATIC
   lib/render/shapes.cpp lib/render/bvh.cpp lib/render/obj_mesh.cpp lib/render/scene.cpp lib/render/scene_file.cpp
-  lib/render/metal_library.cpp lib/render/bsdf.cpp lib/render/integrator.cpp lib/render/renderer.cpp lib/render/sampler.cpp)
+  lib/render/metal_library.cpp lib/render/bsdf.cpp lib/render/integrator.cpp lib/render/renderer.cpp lib/render/sampler.cpp lib/render/image_compare.cpp lib/render/gnuplot.cpp lib/render/progress.cpp)
 target_include_directories(nkrender_lib PUBLIC lib/render ${CMAKE_SOURCE_DIR}/generated)
 target_link_libraries(nkrender_lib PUBLIC nkcore)
 add_dependencies(nkrender_lib luts)
 
-add_executable(nkrender tools/nkrender.cpp)
+add_executable(nkrender tools/nkrender.cpp tools/sampler_comparison.cpp)
 target_link_libraries(nkrender PRIVATE nkrender_lib CLI11::CLI11)
+
+add_executable(nksampling tools/nksampling.cpp)
+target_link_libraries(nksampling PRIVATE nkrender_lib CLI11::CLI11)
 
 add_executable(example_lookup ${CMAKE_SOURCE_DIR}/generated/example_lookup.cpp)
 target_include_directories(example_lookup PRIVATE generated)

@@ -2,6 +2,7 @@
 
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
+#include <ImfInputFile.h>
 #include <ImfOutputFile.h>
 #include <png.h>
 
@@ -33,6 +34,24 @@ void write_exr_rgb(const std::string& path, Imf::Header header, const std::vecto
       throw std::runtime_error(path + ": cannot write OpenEXR: " + e.what());
     }
   });
+}
+
+std::vector<float> read_exr_rgb(const std::string& path, int& width, int& height) {
+  try {
+    Imf::InputFile file(path.c_str());
+    const auto box = file.header().dataWindow();
+    width = box.max.x - box.min.x + 1, height = box.max.y - box.min.y + 1;
+    std::vector<float> rgb(static_cast<size_t>(width) * height * 3);
+    Imf::FrameBuffer fb;
+    const size_t px = 3 * sizeof(float), offset = static_cast<size_t>(box.min.x) + static_cast<size_t>(box.min.y) * width;
+    char* base = reinterpret_cast<char*>(rgb.data()) - offset * px;
+    for (int c = 0; c < 3; ++c) fb.insert(c == 0 ? "R" : c == 1 ? "G" : "B", Imf::Slice(Imf::FLOAT, base + c * sizeof(float), px, px * width));
+    file.setFrameBuffer(fb);
+    file.readPixels(box.min.y, box.max.y);
+    return rgb;
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": cannot read OpenEXR: " + e.what());
+  }
 }
 
 float srgb_encode(float v) {

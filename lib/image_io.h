@@ -11,6 +11,9 @@ namespace nk {
 // Writes width × height RGB float pixels (row-major) with the given header's attributes.
 void write_exr_rgb(const std::string& path, Imf::Header header, const std::vector<float>& rgb);
 
+// Reads an RGB OpenEXR image (any pixel type) into linear float RGB; throws naming the file.
+std::vector<float> read_exr_rgb(const std::string& path, int& width, int& height);
+
 // sRGB encoding of a linear value (IEC 61966-2-1).
 float srgb_encode(float linear);
 

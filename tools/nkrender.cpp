@@ -11,27 +11,15 @@
 #include <filesystem>
 
 #include "image_io.h"
+#include "render/progress.h"
 #include "render/renderer.h"
 #include "render/scene_file.h"
+#include "sampler_comparison.h"
 
 namespace {
 
 std::atomic<bool> g_interrupted{false};
 extern "C" void on_sigint(int) { g_interrupted.store(true); }
-
-// On a terminal a bar redrawn in place; in a log (CI, a pipe) one line per tenth, so logs stay short.
-void progress_bar(int done, int total, double elapsed) {
-  static const bool tty = ::isatty(STDERR_FILENO);
-  static int last_tenth = -1;
-  const int percent = total ? 100 * done / total : 100, width = 30, filled = total ? done * width / total : 0;
-  const double eta = done > 0 ? elapsed * (total - done) / done : 0;
-  if (!tty) {
-    if (percent / 10 == last_tenth) return;
-    last_tenth = percent / 10;
-  }
-  std::fprintf(stderr, "%s[%.*s%.*s] %3d%%  %.1fs elapsed, ETA %.1fs%s", tty ? "\r" : "", filled, "==============================", width - filled,
-               "                              ", percent, elapsed, eta, tty ? " " : "\n");
-}
 
 void write_image(const std::string& base, const nkr::Image& img, const nkr::RenderSettings& rs, const std::string& fresnel) {
   const auto parent = std::filesystem::path(base).parent_path();
@@ -77,7 +65,34 @@ int main(int argc, char** argv) {
   app.add_option("--materials", manifest, "load metals from an nkc manifest.json (and its EXR) instead of the compiled-in LUTs");
   app.add_option("--data-dir", data_dir, "dataset root for --fresnel spectral");
   app.add_flag("-q,--quiet", quiet, "no progress bar");
+
+  CompareOptions co;
+  std::vector<int> crop;
+  auto* compare = app.add_subcommand("compare", "render one scene with every sampler at the same spp against a cached reference; writes out/compare/");
+  compare->add_option("scene", co.scene_file, "scene file; omitted: the built-in Cornell box");
+  compare->add_option("--spp", co.spp, "sample counts to compare (the error-versus-spp slope is fitted over them)")->capture_default_str()->delimiter(',');
+  compare->add_option("--grid-spp", co.grid_spp, "the spp shown in the grid image")->capture_default_str();
+  compare->add_option("--reference-spp", co.reference_spp, "spp of the reference (random sampler, another seed; cached)")->capture_default_str();
+  compare->add_option("--width", co.width, "image width")->capture_default_str();
+  compare->add_option("--height", co.height, "image height")->capture_default_str();
+  compare->add_option("--crop", crop, "x,y,w,h of the zoomed crop in the grid")->delimiter(',')->expected(4);
+  compare->add_option("--zoom", co.zoom, "magnification of the crop")->capture_default_str();
+  compare->add_option("--seed", co.seed, "seed of the compared renders")->capture_default_str();
+  compare->add_option("--threads", co.threads, "worker threads (0: all cores)")->capture_default_str();
+  compare->add_option("--out", co.out, "output folder")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  if (*compare) {
+    try {
+      if (crop.size() == 4) co.crop = {crop[0], crop[1], crop[2], crop[3]};
+      if (std::find(co.spp.begin(), co.spp.end(), co.grid_spp) == co.spp.end()) co.spp.push_back(co.grid_spp);
+      nkr::MetalLibrary metals = nkr::compiled_metals();
+      const nkr::Scene scene = co.scene_file.empty() ? nkr::default_scene(std::move(metals)) : nkr::load_scene_file(co.scene_file, std::move(metals));
+      return run_compare(co, scene);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "nkrender compare: error: %s\n", e.what());
+      return 1;
+    }
+  }
   rs.sampler_options.capitulum = randomise == "rotate" ? nkr::CapitulumRandomisation::rotate
                                  : randomise == "offset" ? nkr::CapitulumRandomisation::offset
                                  : randomise == "none"   ? nkr::CapitulumRandomisation::none
@@ -89,12 +104,11 @@ int main(int argc, char** argv) {
     const nkr::Scene scene = scene_file.empty() ? nkr::default_scene(std::move(metals)) : nkr::load_scene_file(scene_file, std::move(metals));
     std::signal(SIGINT, on_sigint);
     nkr::RenderStats stats;
-    const auto t0 = std::chrono::steady_clock::now();
-    auto progress = [&](int done, int total) {
-      if (!quiet) progress_bar(done, total, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    };
+    nkr::Progress bar("");
+    std::function<void(int, int)> progress;
+    if (!quiet) progress = std::ref(bar);
     const nkr::Image img = nkr::render(scene, rs, stats, progress, &g_interrupted);
-    if (!quiet && ::isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");
+    if (!quiet) bar.finish();
     if (stats.interrupted) {
       // Never over a previous complete image: the partial render gets its own name.
       write_image(out + ".partial", img, rs, fresnel);

@@ -37,11 +37,10 @@ Image render(const Scene& scene, const RenderSettings& rs, RenderStats& stats, c
   const int threads = rs.threads > 0 ? rs.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::vector<std::thread> pool;
   for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
-  if (progress)
-    while (done.load() < tiles && !(cancel && cancel->load())) {
-      progress(done.load(), tiles);
-      std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    }
+  for (int tick = 0; done.load() < tiles && !(cancel && cancel->load()); ++tick) {
+    if (progress && tick % 10 == 0) progress(done.load(), tiles);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
   for (auto& th : pool) th.join();
   if (progress) progress(done.load(), tiles);
   stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -164,17 +164,20 @@ class CapitulumSampler final : public PaddedSampler {
   P2 point(uint32_t i, uint32_t n, uint64_t s) const override {
     if (opt_.order == VisitOrder::bit_reversed) i = bit_reversed_order(i, n);
     float jitter = 0.5f, rotation = 0;  // rotation in turns
+    uint32_t k = i;                     // the spiral index that sets the angle
     switch (opt_.capitulum) {
       case CapitulumRandomisation::rotate_jitter: jitter = uniform(s, i), rotation = uniform(s, ~0ull); break;
       case CapitulumRandomisation::rotate: rotation = uniform(s, ~0ull); break;
       case CapitulumRandomisation::offset:
-        i = (i + static_cast<uint32_t>(uniform(s, ~1ull) * static_cast<float>(n))) % n;
-        rotation = uniform(s, ~0ull);
+        // The spiral shifted along itself by o points and wrapped: the radius wraps back to the centre, the
+        // angle keeps turning, so the wrapped points sit N golden angles off their neighbours (a seam).
+        k = i + static_cast<uint32_t>(uniform(s, ~1ull) * static_cast<float>(n));
+        i = k % n;
         break;
       case CapitulumRandomisation::none: break;
     }
-    // The angle in turns, i (3 − √5)/2 + rotation, reduced in double: float would lose the fraction for large i.
-    double turns = static_cast<double>(i) * kGoldenTurns + rotation;
+    // The angle in turns, k (3 − √5)/2 + rotation, reduced in double: float would lose the fraction for large k.
+    double turns = static_cast<double>(k) * kGoldenTurns + rotation;
     turns -= std::floor(turns);
     return disk_to_square_polar(std::sqrt(capitulum_radius2(i, n, jitter)), static_cast<float>(turns));
   }

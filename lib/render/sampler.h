@@ -51,7 +51,7 @@ class RandomSampler final : public Sampler {
 enum class CapitulumRandomisation {
   rotate_jitter,  // random rotation about the axis + each point's radius jittered within its own ring (default)
   rotate,         // random rotation only: points at radius sqrt((i + ½)/N)
-  offset,         // a shared random index offset (i + o) mod N, plus rotation: a wrap-around shift of the spiral
+  offset,         // a shared random index offset: the spiral shifted by o points, its radius wrapped mod N (a seam)
   none,           // the bare spiral: the same points in every pixel (shows the aliasing randomisation prevents)
 };
 

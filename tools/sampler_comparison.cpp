@@ -1,0 +1,136 @@
+#include "sampler_comparison.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "gnuplot.h"
+#include "image_io.h"
+#include "progress.h"
+#include "sha256.h"
+
+namespace {
+
+void write_pair(const std::string& base, const nkr::Image& img) {
+  nk::write_exr_rgb(base + ".exr", Imf::Header(img.width, img.height), img.rgb);
+  nk::write_png_srgb(base + ".png", img.width, img.height, img.rgb);
+}
+
+// The reference is cached under a name derived from everything that shapes it.
+nkr::Image reference(const CompareOptions& o, const nkr::Scene& scene) {
+  std::string key = o.scene_file.empty() ? "default-scene" : o.scene_file + ":" + nk::sha256_file(o.scene_file);
+  key += ":" + std::to_string(o.width) + "x" + std::to_string(o.height) + ":" + std::to_string(o.reference_spp);
+  for (const auto& l : scene.metals.luts) key += std::string(":") + l.meta.sha256;
+  const std::string path = o.out + "/reference_" + std::to_string(std::hash<std::string>{}(key) % 1000000007) + ".exr";
+  if (std::filesystem::exists(path)) {
+    nkr::Image img;
+    img.rgb = nk::read_exr_rgb(path, img.width, img.height);
+    if (img.width == o.width && img.height == o.height) {
+      std::fprintf(stderr, "compare: reference from cache %s\n", path.c_str());
+      return img;
+    }
+  }
+  std::fprintf(stderr, "compare: rendering the reference, %d spp (cached afterwards as %s)\n", o.reference_spp, path.c_str());
+  nkr::RenderSettings rs;
+  rs.width = o.width, rs.height = o.height, rs.spp = o.reference_spp, rs.threads = o.threads, rs.seed = o.seed + 7919;
+  nkr::RenderStats stats;
+  nkr::Progress bar("reference ");
+  nkr::Image img = nkr::render(scene, rs, stats, std::ref(bar));
+  bar.finish();
+  nk::write_exr_rgb(path, Imf::Header(img.width, img.height), img.rgb);
+  return img;
+}
+
+}  // namespace
+
+int run_compare(const CompareOptions& o, const nkr::Scene& scene) {
+  std::filesystem::create_directories(o.out);
+  const nkr::Image ref = reference(o, scene);
+  nlohmann::json results = nlohmann::json::object();
+  std::map<std::string, std::vector<double>> rmse_by_spp;
+  std::vector<nkr::Image> grid_images;
+  std::vector<std::string> labels;
+  std::printf("%-11s %5s %12s %12s %9s %10s\n", "sampler", "spp", "RMSE", "relMSE", "time s", "RMSE/rand");
+  for (int spp : o.spp) {
+    double random_rmse = 0;
+    for (const auto& name : nkr::sampler_names()) {
+      nkr::RenderSettings rs;
+      rs.width = o.width, rs.height = o.height, rs.spp = spp, rs.threads = o.threads, rs.seed = o.seed, rs.sampler = name;
+      nkr::RenderStats stats;
+      const nkr::Image img = nkr::render(scene, rs, stats);
+      const double e = nkr::rmse(img, ref), rel = nkr::relative_mse(img, ref);
+      if (name == "random") random_rmse = e;
+      rmse_by_spp[name].push_back(e);
+      results[std::to_string(spp)][name] = {{"rmse", e}, {"relmse", rel}, {"seconds", stats.seconds}, {"rmse_ratio_to_random", e / random_rmse}};
+      std::printf("%-11s %5d %12.6f %12.6f %9.2f %10.3f\n", name.c_str(), spp, e, rel, stats.seconds, e / random_rmse);
+      write_pair(o.out + "/" + name + "_" + std::to_string(spp) + "spp", img);
+      if (spp == o.grid_spp) {
+        grid_images.push_back(img);
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "%s\nRMSE %.4f (%.2fx random)", name.c_str(), e, e / random_rmse);
+        labels.push_back(buf);
+      }
+    }
+  }
+  // The reference has noise of its own, which floors every error. It is independent of the compared
+  // renders, so E[(x − ref)²] = MSE(x) + MSE(ref); and random sampling's MSE falls as 1/spp, so the
+  // reference's is random's at the lowest spp scaled by spp / reference_spp. Subtracting it gives the
+  // corrected RMSE, from which the slopes are fitted.
+  const int s0 = *std::min_element(o.spp.begin(), o.spp.end());
+  const double mse_ref = std::pow(results[std::to_string(s0)]["random"]["rmse"].get<double>(), 2) * s0 / o.reference_spp;
+  nlohmann::json slopes;
+  std::vector<double> spps;
+  std::map<std::string, std::vector<double>> corrected;
+  for (int spp : o.spp) {
+    spps.push_back(spp);
+    const double random_c = std::sqrt(std::max(1e-30, std::pow(results[std::to_string(spp)]["random"]["rmse"].get<double>(), 2) - mse_ref));
+    for (const auto& name : nkr::sampler_names()) {
+      auto& r = results[std::to_string(spp)][name];
+      const double c = std::sqrt(std::max(1e-30, r["rmse"].get<double>() * r["rmse"].get<double>() - mse_ref));
+      r["rmse_corrected"] = c;
+      r["rmse_corrected_ratio_to_random"] = c / random_c;
+      corrected[name].push_back(c);
+    }
+  }
+  if (spps.size() >= 2)
+    for (const auto& [name, errors] : corrected) slopes[name] = nkr::loglog_slope(spps, errors);
+  std::printf("reference noise (estimated RMSE): %.6f; corrected RMSE (RMSE² − reference MSE):\n", std::sqrt(mse_ref));
+  for (int spp : o.spp) {
+    std::printf("  %4d spp:", spp);
+    for (const auto& name : nkr::sampler_names())
+      std::printf(" %s %.5f (%.3f)", name.c_str(), results[std::to_string(spp)][name]["rmse_corrected"].get<double>(),
+                  results[std::to_string(spp)][name]["rmse_corrected_ratio_to_random"].get<double>());
+    std::printf("\n");
+  }
+
+  if (!grid_images.empty()) {
+    std::vector<const nkr::Image*> row;
+    for (const auto& img : grid_images) row.push_back(&img);
+    row.push_back(&ref);
+    labels.push_back("reference\n" + std::to_string(o.reference_spp) + " spp");
+    const nkr::Image grid = nkr::crop_grid(row, o.crop, o.zoom, 4);
+    const std::string raw = o.out + "/grid_" + std::to_string(o.grid_spp) + "spp_unlabelled.png";
+    nk::write_png_srgb(raw, grid.width, grid.height, grid.rgb);
+    try {
+      nkr::label_image(raw, o.out + "/grid_" + std::to_string(o.grid_spp) + "spp.png", grid.width, grid.height, 44, static_cast<int>(row.size()), labels);
+      std::filesystem::remove(raw);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "compare: grid left unlabelled (%s): %s\n", raw.c_str(), e.what());
+    }
+  }
+  const nlohmann::json doc = {{"scene", o.scene_file.empty() ? "built-in Cornell box" : o.scene_file},
+                              {"width", o.width}, {"height", o.height}, {"reference_spp", o.reference_spp}, {"seed", o.seed},
+                              {"crop", {o.crop.x, o.crop.y, o.crop.w, o.crop.h}}, {"results", results},
+                              {"reference_rmse_estimate", std::sqrt(mse_ref)},
+                              {"rmse_slope_vs_spp", slopes}};
+  std::ofstream(o.out + "/results.json") << doc.dump(2) << "\n";
+  std::printf("RMSE slope against spp (log-log; -0.5 is plain Monte Carlo):");
+  for (const auto& [name, s] : slopes.items()) std::printf(" %s %.3f", name.c_str(), s.get<double>());
+  std::printf("\ncompare: wrote %s/results.json, %s/grid_%dspp.png and the full images\n", o.out.c_str(), o.out.c_str(), o.grid_spp);
+  return 0;
+}
