@@ -35,6 +35,7 @@ MaterialLut compile_material(const CatalogEntry& e, const std::string& path, con
   for (const Vec3& v : m.rgb)
     for (double x : v) m.negative += x < -1e-6, m.above_one += x > 1 + 1e-6;
   m.r0 = validate_r0(m.table, s.grid);
+  m.models = evaluate_cheap_models(media, m.nk, c, s.grid, s.ambient_ior);
   return m;
 }
 

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "catalog.h"
+#include "cheap_models.h"
 #include "lut.h"
 #include "nk_table.h"
 #include "r0_validation.h"
@@ -37,6 +38,7 @@ struct MaterialLut {
   Vec3 f0, f82;           // exact integrals at 0° and 82°
   int negative = 0, above_one = 0;  // LUT components below 0 or above 1 (beyond 1e-6): out of the space's gamut
   R0Validation r0;
+  CheapModels models;  // Schlick, F82-tint and RGB-reduced n, k, and their ΔE00 against the exact values
 };
 
 struct CompileResult {

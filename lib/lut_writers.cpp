@@ -28,6 +28,22 @@ std::string literal(const std::string& s) {
 
 nlohmann::json rgb_json(const Vec3& v) { return {static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2])}; }
 
+nlohmann::json error_json(const ModelError& e) {
+  return {{"max_de00", static_cast<float>(e.max_de)}, {"mean_de00", static_cast<float>(e.mean_de)},
+          {"angle_of_max_deg", e.angle_of_max_deg}, {"max_de00_0_to_60_deg", static_cast<float>(e.max_de_below_60)}};
+}
+
+nlohmann::json models_json(const CheapModels& m) {
+  return {{"about", "CIEDE2000 against the exact integral at theta = 0, 0.5, ..., 90 deg, through CIELAB with the space's white"},
+          {"schlick", {{"f0", rgb_json(m.f82.f0)}, {"error", error_json(m.schlick_error)}}},
+          {"f82_tint", {{"f0", rgb_json(m.f82.f0)}, {"f82_at_mu_1_7", rgb_json(m.f82.f82)}, {"tint", rgb_json(m.f82.tint)},
+                        {"a", rgb_json(m.f82.a)}, {"formula", "F = F0 + (1-F0)(1-mu)^5 - a mu (1-mu)^6, a = (Schlick(1/7) - F82)/(1/7 (6/7)^6)"},
+                        {"error", error_json(m.f82_error)}}},
+          {"rgb_projected_ior", {{"n", rgb_json(m.projected.n)}, {"k", rgb_json(m.projected.k)}, {"error", error_json(m.projected_error)}}},
+          {"rgb_sampled_ior", {{"wavelengths_nm", {kRgbWavelengthsNm[0], kRgbWavelengthsNm[1], kRgbWavelengthsNm[2]}},
+                               {"n", rgb_json(m.sampled.n)}, {"k", rgb_json(m.sampled.k)}, {"error", error_json(m.sampled_error)}}}};
+}
+
 }  // namespace
 
 std::string cpp_header(const MaterialLut& m, const CompileSettings& s) {
@@ -126,6 +142,7 @@ std::string manifest_json(const CompileResult& r, const CompileSettings& s) {
                          {"f82", rgb_json(m.f82)},
                          {"out_of_gamut", {{"negative", m.negative}, {"above_one", m.above_one}}},
                          {"validation", v},
+                         {"models", models_json(m.models)},
                          {"csv", m.entry.name + ".csv"},
                          {"header", m.entry.name + ".h"},
                          {"exr_row", &m - r.materials.data()}});

@@ -1,0 +1,93 @@
+#include "cheap_models.h"
+
+#include <cmath>
+#include <functional>
+
+#include "ciede2000.h"
+
+namespace nk {
+
+Vec3 schlick(const Vec3& f0, double mu) {
+  const double w = std::pow(1 - mu, 5);
+  return {f0[0] + (1 - f0[0]) * w, f0[1] + (1 - f0[1]) * w, f0[2] + (1 - f0[2]) * w};
+}
+
+F82Tint fit_f82_tint(const Vec3& f0, const Vec3& f82) {
+  F82Tint m{f0, f82, {}, {}};
+  const Vec3 s = schlick(f0, kF82Mu);
+  const double basis = kF82Mu * std::pow(1 - kF82Mu, 6);
+  for (int c = 0; c < 3; ++c) m.tint[c] = f82[c] / s[c], m.a[c] = (s[c] - f82[c]) / basis;
+  return m;
+}
+
+Vec3 f82_tint(const F82Tint& m, double mu) {
+  const Vec3 s = schlick(m.f0, mu);
+  const double basis = mu * std::pow(1 - mu, 6);
+  return {s[0] - m.a[0] * basis, s[1] - m.a[1] * basis, s[2] - m.a[2] * basis};
+}
+
+RgbIor project_ior(const Resampled& nk, const Colorimetry& c) {
+  Vec3 xn{0, 0, 0}, xk{0, 0, 0};
+  for (size_t i = 0; i < nk.n.size(); ++i) {
+    const double w[3] = {c.weights.x[i], c.weights.y[i], c.weights.z[i]};
+    for (int j = 0; j < 3; ++j) xn[j] += nk.n[i] * w[j], xk[j] += nk.k[i] * w[j];
+  }
+  return {mul(c.xyz_to_rgb, xn), mul(c.xyz_to_rgb, xk)};
+}
+
+RgbIor sample_ior(const Resampled& nk, const WavelengthGrid& grid) {
+  RgbIor r{};
+  for (int c = 0; c < 3; ++c) {
+    const double t = (kRgbWavelengthsNm[c] - grid.start_nm) / grid.step_nm;
+    const int i = std::min(grid.size() - 2, static_cast<int>(t));
+    const double u = t - i;
+    r.n[c] = nk.n[i] + u * (nk.n[i + 1] - nk.n[i]);
+    r.k[c] = nk.k[i] + u * (nk.k[i + 1] - nk.k[i]);
+  }
+  return r;
+}
+
+Vec3 rgb_ior_fresnel(const RgbIor& ior, double n0, double mu) {
+  Vec3 f{};
+  // A projected n can fall below zero in a channel (a spectrum is not a colour); clamp to a physical index.
+  for (int c = 0; c < 3; ++c) f[c] = FresnelMedium(std::max(ior.n[c], 1e-3), std::max(ior.k[c], 0.0), n0).reflectance(mu);
+  return f;
+}
+
+namespace {
+ModelError error_over_angle(const std::function<Vec3(double)>& model, const std::function<Vec3(double)>& exact, const ColorSpace& s) {
+  ModelError e;
+  int count = 0;
+  for (int i = 0; i <= 180; ++i) {
+    const double deg = 0.5 * i, mu = i == 180 ? 0.0 : std::cos(deg * M_PI / 180);
+    const double de = delta_e_rgb(model(mu), exact(mu), s);
+    e.mean_de += de, ++count;
+    if (de > e.max_de) e.max_de = de, e.angle_of_max_deg = deg;
+    if (deg <= 60) e.max_de_below_60 = std::max(e.max_de_below_60, de);
+  }
+  e.mean_de /= count;
+  return e;
+}
+}  // namespace
+
+CheapModels evaluate_cheap_models(const std::vector<FresnelMedium>& media, const Resampled& nk, const Colorimetry& c,
+                                  const WavelengthGrid& grid, double n0) {
+  CheapModels m;
+  std::vector<Vec3> exact_at(181);
+  for (int i = 0; i <= 180; ++i) exact_at[i] = spectral_rgb(media, c, i == 180 ? 0.0 : std::cos(0.5 * i * M_PI / 180));
+  auto exact = [&](double mu) {  // exact values at the 181 evaluation angles, looked up by angle
+    const int i = static_cast<int>(std::lround(std::acos(std::min(1.0, mu)) * 180 / M_PI * 2));
+    return exact_at[std::min(180, i)];
+  };
+  const Vec3 f0 = exact_at[0];
+  m.f82 = fit_f82_tint(f0, spectral_rgb(media, c, kF82Mu));
+  m.projected = project_ior(nk, c);
+  m.sampled = sample_ior(nk, grid);
+  m.schlick_error = error_over_angle([&](double mu) { return schlick(f0, mu); }, exact, c.space);
+  m.f82_error = error_over_angle([&](double mu) { return f82_tint(m.f82, mu); }, exact, c.space);
+  m.projected_error = error_over_angle([&](double mu) { return rgb_ior_fresnel(m.projected, n0, mu); }, exact, c.space);
+  m.sampled_error = error_over_angle([&](double mu) { return rgb_ior_fresnel(m.sampled, n0, mu); }, exact, c.space);
+  return m;
+}
+
+}  // namespace nk

@@ -1,0 +1,21 @@
+// CIELAB and the CIEDE2000 colour difference (CIE 142-2001; as implemented and tested by Sharma, Wu &
+// Dalal, "The CIEDE2000 color-difference formula", Color Res. Appl. 30(1), 2005).
+#pragma once
+#include "color_space.h"
+
+namespace nk {
+
+struct Lab {
+  double l, a, b;
+};
+
+// CIE 1976 L*a*b* of XYZ relative to a white of Y = 1 (CIE 15:2004 §8.2.1).
+Lab xyz_to_lab(const Vec3& xyz, const Vec3& white);
+
+// ΔE00 with kL = kC = kH = 1.
+double ciede2000(const Lab& a, const Lab& b);
+
+// ΔE00 between two linear RGB colours of a space, through XYZ and CIELAB with the space's white.
+double delta_e_rgb(const Vec3& rgb1, const Vec3& rgb2, const ColorSpace& space);
+
+}  // namespace nk
