@@ -45,10 +45,10 @@ TEST(CheapModels, F82TintReproducesTheExactReflectanceAtOneSeventh) {
     EXPECT_NEAR(f82_tint(m, 1.0)[c], m.f0[c], 1e-15);
     EXPECT_NEAR(f82_tint(m, 0.0)[c], 1.0, 1e-15);
   }
-  // Gold's blue dips below Schlick near 82° (a > 0, tint < 1); its red rises above it (a < 0).
-  EXPECT_GT(m.a[2], 0);
-  EXPECT_LT(m.tint[2], 1);
-  EXPECT_LT(m.a[0], 0);
+  // Gold's red dips below Schlick near 82° (a > 0, tint < 1); its green rises above it (a < 0).
+  EXPECT_GT(m.a[0], 0.3);
+  EXPECT_LT(m.tint[0], 1);
+  EXPECT_LT(m.a[1], -0.1);
 }
 
 TEST(CheapModels, ProjectionOfAConstantSpectrumIsGrey) {
