@@ -32,7 +32,7 @@ target_include_directories(nkcore PUBLIC lib)
 target_compile_definitions(nkcore PUBLIC NKC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(nkcore PUBLIC OpenEXR::OpenEXR nlohmann_json::nlohmann_json yaml-cpp OpenSSL::Crypto Threads::Threads PNG::PNG)
 
-add_executable(nkc tools/nkc.cpp)
+add_executable(nkc tools/nkc.cpp tools/material_report.cpp)
 target_link_libraries(nkc PRIVATE nkcore CLI11::CLI11)
 
 # Compile the catalog at build time when the datasets are present; otherwise build against the
@@ -70,12 +70,20 @@ else()
   message(STATUS "nkc: datasets not found at ${NKC_DATA_DIR}; building against the committed generated/")
 endif()
 
-# The renderer's library builds against generated/ (the compiled-in LUTs).
-add_library(nkrender_lib STATIC
+# The renderer: its core needs only nk_lut.h (the template); nkrender_lib adds the LUTs compiled in
+# from generated/. nkc links the core for its report's swatches.
+add_library(nkrender_core STATIC
   lib/render/shapes.cpp lib/render/bvh.cpp lib/render/obj_mesh.cpp lib/render/scene.cpp lib/render/scene_file.cpp
-  lib/render/metal_library.cpp lib/render/bsdf.cpp lib/render/integrator.cpp lib/render/renderer.cpp lib/render/sampler.cpp lib/render/image_compare.cpp lib/render/gnuplot.cpp lib/render/progress.cpp)
-target_include_directories(nkrender_lib PUBLIC lib/render ${CMAKE_SOURCE_DIR}/generated)
-target_link_libraries(nkrender_lib PUBLIC nkcore)
+  lib/render/metal_library.cpp lib/render/bsdf.cpp lib/render/integrator.cpp lib/render/renderer.cpp lib/render/sampler.cpp
+  lib/render/image_compare.cpp lib/render/gnuplot.cpp lib/render/progress.cpp)
+target_include_directories(nkrender_core PUBLIC lib/render lib/templates)
+target_link_libraries(nkrender_core PUBLIC nkcore)
+
+target_link_libraries(nkc PRIVATE nkrender_core)
+
+add_library(nkrender_lib STATIC lib/render/compiled_metals.cpp)
+target_include_directories(nkrender_lib PUBLIC ${CMAKE_SOURCE_DIR}/generated)
+target_link_libraries(nkrender_lib PUBLIC nkrender_core)
 add_dependencies(nkrender_lib luts)
 
 add_executable(nkrender tools/nkrender.cpp tools/sampler_comparison.cpp)

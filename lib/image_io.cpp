@@ -59,6 +59,17 @@ float srgb_encode(float v) {
   return v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1 / 2.4f) - 0.055f;
 }
 
+std::vector<unsigned char> read_png_rgb(const std::string& path, int& width, int& height) {
+  png_image img{};
+  img.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_file(&img, path.c_str())) throw std::runtime_error(path + ": cannot read PNG: " + img.message);
+  img.format = PNG_FORMAT_RGB;
+  std::vector<unsigned char> rgb(PNG_IMAGE_SIZE(img));
+  if (!png_image_finish_read(&img, nullptr, rgb.data(), 0, nullptr)) throw std::runtime_error(path + ": cannot decode PNG: " + img.message);
+  width = static_cast<int>(img.width), height = static_cast<int>(img.height);
+  return rgb;
+}
+
 void write_png_srgb(const std::string& path, int width, int height, const std::vector<float>& rgb) {
   std::vector<unsigned char> bytes(rgb.size());
   for (size_t i = 0; i < rgb.size(); ++i) bytes[i] = static_cast<unsigned char>(std::lround(srgb_encode(rgb[i]) * 255));

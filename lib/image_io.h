@@ -17,6 +17,9 @@ std::vector<float> read_exr_rgb(const std::string& path, int& width, int& height
 // sRGB encoding of a linear value (IEC 61966-2-1).
 float srgb_encode(float linear);
 
+// Reads an 8-bit PNG as RGB bytes (any colour type is converted); throws naming the file.
+std::vector<unsigned char> read_png_rgb(const std::string& path, int& width, int& height);
+
 void write_png_srgb(const std::string& path, int width, int height, const std::vector<float>& rgb);
 
 }  // namespace nk

@@ -10,6 +10,7 @@
 #include "data_path.h"
 #include "dataset.h"
 #include "input_error.h"
+#include "material_report.h"
 
 namespace {
 
@@ -69,6 +70,7 @@ int main(int argc, char** argv) {
       "  nkc compile --out /tmp/lut --angles 256 --param theta\n"
       "  nkc compile --illuminant A --space acescg --ambient-ior 1.33   # tungsten light, metals under water\n"
       "  nkc info nk/freesnell/au.nk                  # what a dataset holds\n"
+      "  nkc report                                   # plots, swatches and model errors -> out/report/index.html\n"
       "Datasets are found through --data-dir, then $NKC_DATA_DIR, then ../shared/data beside the repository.");
   app.require_subcommand(1);
 
@@ -94,9 +96,21 @@ int main(int argc, char** argv) {
   info->add_option("file", info_file, "dataset (.nk or .yml), a path or relative to the data root")->required();
   info->add_option("--data-dir", info_data_dir, "root of the datasets");
 
+  ReportOptions ro;
+  auto* report = app.add_subcommand("report", "plots, swatches and model errors of every compiled material -> out/report/index.html");
+  report->add_option("--manifest", ro.manifest, "manifest.json written by nkc compile")->capture_default_str();
+  report->add_option("--data-dir", ro.data_dir, "root of the datasets (for n, k and the spectral swatches)");
+  report->add_option("--out", ro.out, "output folder")->capture_default_str();
+  report->add_option("--swatch-size", ro.swatch_size, "swatch size in pixels")->capture_default_str()->check(CLI::Range(16, 2048));
+  report->add_option("--swatch-spp", ro.swatch_spp, "samples per pixel of the swatches")->capture_default_str()->check(CLI::Range(1, 1 << 16));
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*info) return run_info(info_file, info_data_dir);
+    if (*report) {
+      ro.manifest = locate_default(ro.manifest);
+      return run_report(ro);
+    }
     s.param = param == "cos" ? nk::AngleParam::cos_theta : nk::AngleParam::theta;
     s.interpolation = interp == "wavelength" ? nk::Interpolation::wavelength : nk::Interpolation::energy;
     s.extrapolation = extrap == "none" ? nk::Extrapolation::error : nk::Extrapolation::clamp;

@@ -13,7 +13,6 @@
 #include "dataset.h"
 #include "input_error.h"
 #include "json_file.h"
-#include "metals.h"
 
 namespace nkr {
 
@@ -27,12 +26,6 @@ std::string MetalLibrary::known_names() const {
   std::string s;
   for (const auto& l : luts) s += (s.empty() ? "" : ", ") + std::string(l.meta.name);
   return s;
-}
-
-MetalLibrary compiled_metals() {
-  MetalLibrary lib;
-  for (const nklut::Lut* l : nklut::catalog) lib.luts.push_back(*l);
-  return lib;
 }
 
 MetalLibrary load_manifest_metals(const std::string& path) {

@@ -1,6 +1,8 @@
 // nk_lut.h: look up a metal's RGB reflectance compiled by nkc. Header-only, no dependencies.
 // Written by nkc beside the LUT headers it generates; include the material headers, not this one.
-#pragma once
+// A macro guard, not #pragma once: a copy of this file in another folder must count as the same header.
+#ifndef NKLUT_NK_LUT_H
+#define NKLUT_NK_LUT_H
 #include <cmath>
 
 namespace nklut {
@@ -44,3 +46,5 @@ inline Rgb lookup(const Lut& lut, float cos_theta) {
 }
 
 }  // namespace nklut
+
+#endif  // NKLUT_NK_LUT_H
