@@ -8,6 +8,18 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 add_compile_options(-Wall -Wextra)
 
+# -DNK_SANITIZE=ON: AddressSanitizer + UndefinedBehaviorSanitizer for everything (scripts/test.sh runs the
+# suite this way too). The build-time LUT compile then runs sanitized as well.
+option(NK_SANITIZE "build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(NK_FUZZ "build the libFuzzer targets in tests/fuzz (needs clang)" OFF)
+if(NK_SANITIZE OR NK_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -O1)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(NK_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 find_package(OpenEXR CONFIG REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
@@ -98,6 +110,9 @@ add_dependencies(example_lookup luts)
 
 enable_testing()
 add_subdirectory(tests)
+if(NK_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 
 # Benchmarks: `cmake --build build --target bench` builds them; scripts/bench.sh runs them.
 find_package(benchmark REQUIRED)

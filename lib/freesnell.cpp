@@ -110,8 +110,10 @@ NkTable parse_sopra(NkTable t, const std::vector<std::string>& lines, size_t fir
 
 }  // namespace
 
-NkTable parse_freesnell(const std::string& path) {
-  const std::vector<std::string> lines = read_text_lines(path);
+NkTable parse_freesnell(const std::string& path) { return parse_freesnell_text(path, read_file_text(path)); }
+
+NkTable parse_freesnell_text(const std::string& path, const std::string& text) {
+  const std::vector<std::string> lines = split_text_lines(path, text);
   NkTable t;
   t.source = path;
   t.format = "freesnell";

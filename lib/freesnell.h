@@ -8,5 +8,7 @@
 namespace nk {
 
 NkTable parse_freesnell(const std::string& path);
+// The same from the file's text; `name` is used in messages.
+NkTable parse_freesnell_text(const std::string& name, const std::string& text);
 
 }  // namespace nk

@@ -1,23 +1,24 @@
 #include "json_file.h"
 
-#include <fstream>
+#include <algorithm>
 
 #include "input_error.h"
+#include "text_fields.h"
 
 namespace nk {
 
-nlohmann::json read_json_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "cannot open file for reading");
+nlohmann::json read_json_file(const std::string& path) { return parse_json_text(path, read_file_text(path)); }
+
+nlohmann::json parse_json_text(const std::string& name, const std::string& text) {
   try {
-    return nlohmann::json::parse(in);
+    return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     // nlohmann reports a byte offset; count the newlines before it for the line.
-    std::ifstream again(path);
-    int line = 1;
-    for (size_t i = 0; i + 1 < e.byte && again; ++i)
-      if (again.get() == '\n') ++line;
-    throw InputError(path, line, std::string("JSON syntax error: ") + e.what());
+    const size_t end = std::min(text.size(), e.byte > 0 ? e.byte - 1 : 0);
+    const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(end), '\n'));
+    throw InputError(name, line, std::string("JSON syntax error: ") + e.what());
+  } catch (const nlohmann::json::exception& e) {  // e.g. out_of_range: a number too large for a double
+    throw InputError(name, 0, std::string("JSON error: ") + e.what());
   }
 }
 

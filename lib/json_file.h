@@ -7,5 +7,7 @@ namespace nk {
 
 // Throws InputError "file:line: JSON syntax error: ..." or "file: cannot open file for reading".
 nlohmann::json read_json_file(const std::string& path);
+// The same from text; `name` is used in messages.
+nlohmann::json parse_json_text(const std::string& name, const std::string& text);
 
 }  // namespace nk

@@ -132,11 +132,13 @@ double dispersion_formula(int formula, const std::vector<double>& c, double l) {
   return NAN;
 }
 
-NkTable parse_refractiveindex_yaml(const std::string& path) {
-  read_text_lines(path);  // rejects unreadable or binary files with a clear message before yaml-cpp sees them
+NkTable parse_refractiveindex_yaml(const std::string& path) { return parse_refractiveindex_yaml_text(path, read_file_text(path)); }
+
+NkTable parse_refractiveindex_yaml_text(const std::string& path, const std::string& text) {
+  split_text_lines(path, text);  // rejects binary files with a clear message before yaml-cpp sees them
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw InputError(path, e.mark.line + 1, "YAML syntax error: " + e.msg);
   }

@@ -9,6 +9,8 @@
 namespace nk {
 
 NkTable parse_refractiveindex_yaml(const std::string& path);
+// The same from the file's text; `name` is used in messages.
+NkTable parse_refractiveindex_yaml_text(const std::string& name, const std::string& text);
 
 // n(λ) of a refractiveindex.info dispersion formula (1-9), λ in µm.
 double dispersion_formula(int formula, const std::vector<double>& c, double lambda_um);

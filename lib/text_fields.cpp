@@ -33,12 +33,16 @@ std::optional<double> parse_number(const std::string& field) {
   return v;
 }
 
-std::vector<std::string> read_text_lines(const std::string& path) {
+std::string read_file_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, 0, "cannot open file for reading");
   std::ostringstream buf;
   buf << in.rdbuf();
-  const std::string text = buf.str();
+  if (in.bad()) throw InputError(path, 0, "read error");
+  return buf.str();
+}
+
+std::vector<std::string> split_text_lines(const std::string& name, const std::string& text) {
   std::vector<std::string> lines;
   std::string line;
   int number = 1;
@@ -49,11 +53,13 @@ std::vector<std::string> read_text_lines(const std::string& path) {
       continue;
     }
     if (u < 0x20 && c != '\t' && c != '\r')
-      throw InputError(path, number, "binary data (control byte " + std::to_string(u) + "), expected a text table");
+      throw InputError(name, number, "binary data (control byte " + std::to_string(u) + "), expected a text table");
     line += c;
   }
   if (!line.empty()) lines.push_back(std::move(line));
   return lines;
 }
+
+std::vector<std::string> read_text_lines(const std::string& path) { return split_text_lines(path, read_file_text(path)); }
 
 }  // namespace nk

@@ -8,6 +8,7 @@
 #include "input_error.h"
 #include "json_file.h"
 #include "obj_mesh.h"
+#include "text_fields.h"
 
 namespace nkr {
 namespace {
@@ -86,8 +87,10 @@ Material parse_material(const Reader& r, const json& j, const std::string& where
 
 }  // namespace
 
-Scene load_scene_file(const std::string& path, MetalLibrary metals) {
-  const json j = nk::read_json_file(path);
+Scene load_scene_file(const std::string& path, MetalLibrary metals) { return load_scene_text(path, nk::read_file_text(path), std::move(metals)); }
+
+Scene load_scene_text(const std::string& path, const std::string& text, MetalLibrary metals) {
+  const json j = nk::parse_json_text(path, text);
   const Reader r{path};
   r.only(j, "(top level)", {"camera", "environment", "materials", "objects", "comment"});
   Scene s;
