@@ -73,15 +73,17 @@ void write_outputs(const CompileResult& r, const CompileSettings& s) {
   fs::create_directories(s.out_dir, ec);
   if (!fs::is_directory(s.out_dir)) throw std::runtime_error(s.out_dir + ": cannot create the output folder");
   auto out = [&](const std::string& name) { return (fs::path(s.out_dir) / name).string(); };
-  write_text_atomically(out("nk_lut.h"), kLookupHeader);
+  StagedWrites files;
+  files.write_text(out("nk_lut.h"), kLookupHeader);
   for (const MaterialLut& m : r.materials) {
-    write_text_atomically(out(m.entry.name + ".h"), cpp_header(m, s));
-    write_text_atomically(out(m.entry.name + ".csv"), lut_csv(m, s));
+    files.write_text(out(m.entry.name + ".h"), cpp_header(m, s));
+    files.write_text(out(m.entry.name + ".csv"), lut_csv(m, s));
   }
-  write_text_atomically(out("metals.h"), catalog_header(r));
-  write_text_atomically(out("example_lookup.cpp"), example_program());
-  write_exr_atlas(out("metals.exr"), r, s);
-  write_text_atomically(out("manifest.json"), manifest_json(r, s));  // last: its presence says the set is complete
+  files.write_text(out("metals.h"), catalog_header(r));
+  files.write_text(out("example_lookup.cpp"), example_program());
+  files.write(out("metals.exr"), [&](const std::string& tmp) { write_exr_atlas(tmp, out("metals.exr"), r, s); });
+  files.write_text(out("manifest.json"), manifest_json(r, s));
+  files.commit();
 }
 
 }  // namespace nk

@@ -54,7 +54,7 @@ MaterialLut compile_material(const CatalogEntry& e, const std::string& dataset_p
 // Compiles every material of the catalog; `progress` is told each material's name as it finishes.
 CompileResult compile_catalog(const CompileSettings& s, const std::function<void(const std::string&)>& progress = {});
 
-// Writes the headers, CSVs, manifest and EXR atlas into s.out_dir, each atomically.
+// Writes the headers, CSVs, manifest and EXR atlas into s.out_dir, all or none (a StagedWrites).
 void write_outputs(const CompileResult& r, const CompileSettings& s);
 
 // The individual writers (lut_writers.cpp, exr_atlas.cpp).
@@ -63,7 +63,7 @@ std::string catalog_header(const CompileResult& r);
 std::string example_program();
 std::string lut_csv(const MaterialLut& m, const CompileSettings& s);
 std::string manifest_json(const CompileResult& r, const CompileSettings& s);
-void write_exr_atlas(const std::string& path, const CompileResult& r, const CompileSettings& s);
+void write_exr_atlas(const std::string& file, const std::string& path, const CompileResult& r, const CompileSettings& s);
 
 // The text of nk_lut.h (lib/templates/nk_lut.h, embedded at build time).
 extern const char* const kLookupHeader;

@@ -74,8 +74,8 @@ NkTable parse_sopra(NkTable t, const std::vector<std::string>& lines, size_t fir
   const double start = number(t.source, header_line, head[1], "the SOPRA start");
   const double end = number(t.source, header_line, head[2], "the SOPRA end");
   const double count = number(t.source, header_line, head[3], "the SOPRA count");
-  if (count != std::floor(count) || count < 2 || !(start > 0) || !(end > start))
-    throw InputError(t.source, header_line, "expected 'unit start end count' with 0 < start < end and count >= 2");
+  if (count != std::floor(count) || count < 2 || count > 1e8 || !(start > 0) || !(end > start))
+    throw InputError(t.source, header_line, "expected 'unit start end count' with 0 < start < end and 2 <= count <= 1e8");
   std::vector<std::array<double, 2>> values;
   std::vector<int> line_numbers;
   for (size_t i = first + 1; i < lines.size(); ++i) {

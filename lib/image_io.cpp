@@ -17,23 +17,25 @@
 namespace nk {
 
 void write_exr_rgb(const std::string& path, Imf::Header header, const std::vector<float>& rgb) {
+  write_atomically(path, [&](const std::string& tmp) { write_exr_file(tmp, header, rgb, path); });
+}
+
+void write_exr_file(const std::string& tmp, Imf::Header header, const std::vector<float>& rgb, const std::string& path) {
   const auto box = header.dataWindow();
   const int w = box.max.x - box.min.x + 1, h = box.max.y - box.min.y + 1;
   if (rgb.size() != static_cast<size_t>(w) * h * 3) throw std::logic_error(path + ": pixel count does not match the header");
   for (const char* ch : {"R", "G", "B"}) header.channels().insert(ch, Imf::Channel(Imf::FLOAT));
-  write_atomically(path, [&](const std::string& tmp) {
-    try {
-      Imf::OutputFile file(tmp.c_str(), header);
-      Imf::FrameBuffer fb;
-      const size_t px = 3 * sizeof(float);
-      char* base = const_cast<char*>(reinterpret_cast<const char*>(rgb.data()));
-      for (int c = 0; c < 3; ++c) fb.insert(c == 0 ? "R" : c == 1 ? "G" : "B", Imf::Slice(Imf::FLOAT, base + c * sizeof(float), px, px * w));
-      file.setFrameBuffer(fb);
-      file.writePixels(h);
-    } catch (const std::exception& e) {
-      throw std::runtime_error(path + ": cannot write OpenEXR: " + e.what());
-    }
-  });
+  try {
+    Imf::OutputFile file(tmp.c_str(), header);
+    Imf::FrameBuffer fb;
+    const size_t px = 3 * sizeof(float);
+    char* base = const_cast<char*>(reinterpret_cast<const char*>(rgb.data()));
+    for (int c = 0; c < 3; ++c) fb.insert(c == 0 ? "R" : c == 1 ? "G" : "B", Imf::Slice(Imf::FLOAT, base + c * sizeof(float), px, px * w));
+    file.setFrameBuffer(fb);
+    file.writePixels(h);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": cannot write OpenEXR: " + e.what());
+  }
 }
 
 std::vector<float> read_exr_rgb(const std::string& path, int& width, int& height) {
@@ -71,9 +73,13 @@ std::vector<unsigned char> read_png_rgb(const std::string& path, int& width, int
 }
 
 void write_png_srgb(const std::string& path, int width, int height, const std::vector<float>& rgb) {
+  write_atomically(path, [&](const std::string& tmp) { write_png_file(tmp, width, height, rgb, path); });
+}
+
+void write_png_file(const std::string& tmp, int width, int height, const std::vector<float>& rgb, const std::string& path) {
   std::vector<unsigned char> bytes(rgb.size());
   for (size_t i = 0; i < rgb.size(); ++i) bytes[i] = static_cast<unsigned char>(std::lround(srgb_encode(rgb[i]) * 255));
-  write_atomically(path, [&](const std::string& tmp) {
+  {
     FILE* f = std::fopen(tmp.c_str(), "wb");
     if (!f) throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
     png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
@@ -95,7 +101,7 @@ void write_png_srgb(const std::string& path, int width, int height, const std::v
       throw std::runtime_error(path + ": write failed: " + std::strerror(errno));
     }
     if (std::fclose(f) != 0) throw std::runtime_error(path + ": write failed: " + std::strerror(errno));
-  });
+  }
 }
 
 }  // namespace nk

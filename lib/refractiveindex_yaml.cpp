@@ -192,8 +192,9 @@ NkTable parse_refractiveindex_yaml_text(const std::string& path, const std::stri
         grid.erase(std::unique(grid.begin(), grid.end()), grid.end());
         grid.erase(std::remove_if(grid.begin(), grid.end(), [&](double x) { return x < lo || x > hi; }), grid.end());
       } else {
-        const int steps = static_cast<int>(std::ceil((hi - lo) / 1e-3));
-        for (int i = 0; i <= steps; ++i) grid.push_back(i == steps ? hi : lo + (hi - lo) * i / steps);
+        // Every 1 nm, but never more than a million rows however wide the formula's stated range.
+        const long steps = static_cast<long>(std::ceil(std::min((hi - lo) / 1e-3, 1e6)));
+        for (long i = 0; i <= steps; ++i) grid.push_back(i == steps ? hi : lo + (hi - lo) * static_cast<double>(i) / steps);
       }
       for (double um : grid) {
         const double n = n_tab ? lerp_at(n_tab->um, n_tab->values[0], um) : dispersion_formula(formula, coefficients, um);

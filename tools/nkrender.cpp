@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "atomic_file.h"
 #include "image_io.h"
 #include "render/progress.h"
 #include "render/renderer.h"
@@ -31,8 +32,10 @@ void write_image(const std::string& base, const nkr::Image& img, const nkr::Rend
   h.insert("nkrender_sampler", Imf::StringAttribute(rs.sampler));
   h.insert("nkrender_fresnel", Imf::StringAttribute(fresnel));
   h.insert("nkrender_seed", Imf::StringAttribute(std::to_string(rs.seed)));
-  nk::write_exr_rgb(base + ".exr", h, img.rgb);
-  nk::write_png_srgb(base + ".png", img.width, img.height, img.rgb);
+  nk::StagedWrites files;  // both images or neither
+  files.write(base + ".exr", [&](const std::string& tmp) { nk::write_exr_file(tmp, h, img.rgb, base + ".exr"); });
+  files.write(base + ".png", [&](const std::string& tmp) { nk::write_png_file(tmp, img.width, img.height, img.rgb, base + ".png"); });
+  files.commit();
 }
 
 }  // namespace

@@ -19,8 +19,13 @@ Image render(const Scene& scene, const RenderSettings& rs, RenderStats& stats, c
     for (int t; (t = next.fetch_add(1)) < tiles;) {
       if (cancel && cancel->load()) break;
       const int x0 = (t % tiles_x) * kTile, y0 = (t / tiles_x) * kTile;
-      for (int y = y0; y < std::min(y0 + kTile, rs.height); ++y)
+      bool stopped = false;
+      for (int y = y0; y < std::min(y0 + kTile, rs.height) && !stopped; ++y)
         for (int x = x0; x < std::min(x0 + kTile, rs.width); ++x) {
+          if (cancel && cancel->load()) {  // checked per pixel, so a stop takes effect within one pixel's samples
+            stopped = true;
+            break;
+          }
           V3 sum{0, 0, 0};
           for (int i = 0; i < rs.spp; ++i) {
             sampler->start(x, y, i, rs.spp);
@@ -31,6 +36,7 @@ Image render(const Scene& scene, const RenderSettings& rs, RenderStats& stats, c
           float* p = &img.rgb[(static_cast<size_t>(y) * rs.width + x) * 3];
           p[0] = sum.x / rs.spp, p[1] = sum.y / rs.spp, p[2] = sum.z / rs.spp;
         }
+      if (stopped) break;
       done.fetch_add(1);
     }
   };

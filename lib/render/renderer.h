@@ -36,7 +36,7 @@ struct RenderStats {
 };
 
 // `progress(done, total)` is called from the calling thread a few times a second; `cancel` stops the
-// render between tiles (the image then holds the finished tiles only).
+// render within a pixel (the image then holds the pixels finished so far, the rest black).
 Image render(const Scene& scene, const RenderSettings& settings, RenderStats& stats,
              const std::function<void(int, int)>& progress = {}, const std::atomic<bool>* cancel = nullptr);
 
