@@ -9,6 +9,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "atomic_file.h"
 #include "catalog.h"
 #include "ciede2000.h"
 #include "cheap_models.h"
@@ -237,7 +238,7 @@ int run_report(const ReportOptions& o) {
       " spp, same seed: top row with the LUT, middle with the full spectral Fresnel integral at every hit, bottom the per-pixel "
       "&Delta;E<sub>00</sub> between them (white = 1e-4, black = 0; a visible difference is 1). Largest difference over all swatches: max " + fmt("%.1e", worst_max) + ", 99th percentile " +
       fmt("%.1e", worst_p99) + ".</p><img src='" + data_uri(sheet_png) + "'>\n" + sections + "</body></html>\n";
-  std::ofstream(o.out + "/index.html") << html;
+  nk::write_text_atomically(o.out + "/index.html", html);
   std::printf("nkc report: %d materials -> %s/index.html (plots, swatches.png); LUT vs spectral swatches: max dE00 %.2e, p99 %.2e\n", count,
               o.out.c_str(), worst_max, worst_p99);
   return 0;

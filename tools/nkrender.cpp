@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
   app.footer(
       "Examples:\n"
       "  nkrender                                    # the built-in Cornell box -> out/render.exr, out/render.png\n"
-      "  nkrender scenes/furnace.json --spp 256 -o out/furnace\n"
+      "  nkrender scenes/scratched_metals.json --width 640 --height 320 -o out/metals\n"
       "  nkrender --fresnel spectral -o out/spectral # the full spectral integral at every hit (ground truth)\n"
       "  nkrender --materials /tmp/lut/manifest.json # metals compiled by 'nkc compile --out /tmp/lut', no rebuild");
   std::string scene_file, out = "out/render", fresnel = "lut", manifest, data_dir;

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "gnuplot.h"
+#include "atomic_file.h"
 #include "image_io.h"
 #include "progress.h"
 #include "sha256.h"
@@ -128,7 +129,7 @@ int run_compare(const CompareOptions& o, const nkr::Scene& scene) {
                               {"crop", {o.crop.x, o.crop.y, o.crop.w, o.crop.h}}, {"results", results},
                               {"reference_rmse_estimate", std::sqrt(mse_ref)},
                               {"rmse_slope_vs_spp", slopes}};
-  std::ofstream(o.out + "/results.json") << doc.dump(2) << "\n";
+  nk::write_text_atomically(o.out + "/results.json", doc.dump(2) + "\n");
   std::printf("RMSE slope against spp (log-log; -0.5 is plain Monte Carlo):");
   for (const auto& [name, s] : slopes.items()) std::printf(" %s %.3f", name.c_str(), s.get<double>());
   std::printf("\ncompare: wrote %s/results.json, %s/grid_%dspp.png and the full images\n", o.out.c_str(), o.out.c_str(), o.grid_spp);
