@@ -1,6 +1,8 @@
 #include "compile_catalog.h"
 
+#include <atomic>
 #include <cmath>
+#include <optional>
 #include <cstdio>
 #include <filesystem>
 #include <thread>
@@ -45,24 +47,49 @@ CompileResult compile_catalog(const CompileSettings& s, const std::function<void
   const auto roots = data_search_path(s.data_dir);
   const Catalog catalog = load_catalog(s.catalog);
   CompileResult r{load_colorimetry(s.cie_catalog, roots, s.grid, s.illuminant, color_space(s.space)), {}, {}, {}};
-  for (const CatalogEntry& e : catalog.materials) {
-    try {
-      MaterialLut m = compile_material(e, resolve_catalog_file(s.catalog, e.dataset, roots), r.colorimetry, s);
-      char buf[160];
-      if (!m.r0.warned_lines.empty()) {
-        std::string lines;
-        for (int l : m.r0.warned_lines) lines += (lines.empty() ? "" : ", ") + std::to_string(l);
-        std::snprintf(buf, sizeof buf, "%s: %s: computed R(0) differs from the R(th=0) column by more than %.3f (max %.4f at line %d) on lines ",
-                      e.name.c_str(), e.dataset.c_str(), kR0WarnThreshold, m.r0.max_abs_dr, m.r0.max_line);
-        r.warnings.push_back(buf + lines + (m.r0.inconsistent ? "; most rows disagree: the file is INCONSISTENT (its n, k are not those of its R column)" : ""));
+  // Materials are compiled in parallel, one per worker (each LUT on one thread), then gathered in
+  // catalog order: the outputs are the same whatever the number of workers.
+  const size_t n = catalog.materials.size();
+  std::vector<std::optional<MaterialLut>> done(n);
+  std::vector<std::string> errors(n);
+  std::atomic<size_t> next{0};
+  CompileSettings one = s;
+  one.threads = 1;
+  auto worker = [&] {
+    for (size_t i; (i = next.fetch_add(1)) < n;) {
+      const CatalogEntry& e = catalog.materials[i];
+      try {
+        done[i] = compile_material(e, resolve_catalog_file(s.catalog, e.dataset, roots), r.colorimetry, one);
+      } catch (const std::exception& ex) {
+        errors[i] = e.name + ": " + ex.what();
       }
-      if (m.nk.clamped > 0)
-        r.warnings.push_back(e.name + ": " + std::to_string(m.nk.clamped) + " grid wavelengths outside " + e.dataset + " were filled by clamping");
-      r.materials.push_back(std::move(m));
-    } catch (const std::exception& ex) {
-      r.failures.push_back(e.name + ": " + ex.what());
     }
+  };
+  const int threads = std::min<int>(static_cast<int>(n), s.threads > 0 ? s.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& th : pool) th.join();
+
+  for (size_t i = 0; i < n; ++i) {
+    const CatalogEntry& e = catalog.materials[i];
     if (progress) progress(e.name);
+    if (!done[i]) {
+      r.failures.push_back(errors[i]);
+      continue;
+    }
+    MaterialLut& m = *done[i];
+    char buf[160];
+    if (!m.r0.warned_lines.empty()) {
+      std::string lines;
+      for (int l : m.r0.warned_lines) lines += (lines.empty() ? "" : ", ") + std::to_string(l);
+      std::snprintf(buf, sizeof buf, "%s: %s: computed R(0) differs from the R(th=0) column by more than %.3f (max %.4f at line %d) on lines ",
+                    e.name.c_str(), e.dataset.c_str(), kR0WarnThreshold, m.r0.max_abs_dr, m.r0.max_line);
+      r.warnings.push_back(buf + lines + (m.r0.inconsistent ? "; most rows disagree: the file is INCONSISTENT (its n, k are not those of its R column)" : ""));
+    }
+    if (m.nk.clamped > 0)
+      r.warnings.push_back(e.name + ": " + std::to_string(m.nk.clamped) + " grid wavelengths outside " + e.dataset + " were filled by clamping");
+    r.materials.push_back(std::move(m));
   }
   return r;
 }
