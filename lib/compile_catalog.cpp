@@ -19,15 +19,9 @@ MaterialLut compile_material(const CatalogEntry& e, const std::string& path, con
   MaterialLut m;
   m.entry = e;
   m.table = load_dataset(path);
-  m.table.source = e.dataset;  // record the catalog's relative path, never this machine's absolute one
   m.sha256 = sha256_file(path);
-  try {
-    m.nk = resample(m.table, s.grid, s.interpolation, s.extrapolation);
-  } catch (const InputError&) {
-    NkTable named = m.table;
-    named.source = path;
-    resample(named, s.grid, s.interpolation, s.extrapolation);  // rethrows, naming the file as found
-  }
+  m.nk = resample(m.table, s.grid, s.interpolation, s.extrapolation);  // an error names the file as found
+  m.table.source = e.dataset;  // the outputs record the catalog's relative path, never this machine's absolute one
   const auto media = media_on_grid(m.nk, s.ambient_ior);
   const int threads = s.threads > 0 ? s.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   m.rgb = compile_lut(media, c, s.param, s.angles, threads);

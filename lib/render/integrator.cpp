@@ -59,9 +59,11 @@ V3 radiance(const Scene& s, Ray ray, Sampler& sampler, const IntegratorSettings&
     specular = bs.specular;
     bsdf_pdf = bs.pdf;
     prev_p = p;
-    const bool transmit = dot(wi, h.n) < 0;
-    if (!transmit && m.type != MaterialType::dielectric && dot(wi, h.n) <= 0) break;
-    ray = {transmit ? h.p - h.n * kRayEpsilon : p, wi};
+    // Only glass may send the path below the surface; a reflection that a bumped shading normal tilted
+    // under the geometric one is absorbed rather than leaked through.
+    const bool below = dot(wi, h.n) < 0;
+    if (below && m.type != MaterialType::dielectric) break;
+    ray = {below ? h.p - h.n * kRayEpsilon : p, wi};
 
     if (depth + 1 >= settings.rr_depth) {
       const float q = std::min(0.95f, max_component(beta));
