@@ -65,6 +65,32 @@ TEST(Render, SpectralFresnelMatchesTheLutInTheImage) {
   EXPECT_GT(worst, 0.0f);  // they are different code paths
 }
 
+TEST(Render, InsideAnEmittingSphereEveryBounceAddsUp) {
+  // L = Le + a L  =>  L = Le / (1 − a) = 2: a test of the whole path, Russian roulette included.
+  MetalLibrary none;
+  const Scene s = load_scene_file(kScenes + "inside_emitter.json", none);
+  RenderSettings rs;
+  rs.width = 16, rs.height = 16, rs.spp = 256, rs.integrator.max_depth = 200;
+  RenderStats stats;
+  const Image img = render(s, rs, stats);
+  double mean = 0;
+  for (float v : img.rgb) mean += v;
+  mean /= img.rgb.size();
+  EXPECT_NEAR(mean, 2.0, 0.01);
+}
+
+TEST(Render, SphereLightOverFloorMatchesTheClosedForm) {
+  // Light sampling (uniform in the subtended cone) and BSDF sampling combined by MIS must give the floor
+  // below the light its exact radiance, albedo · Le · (R/d)² = 0.5 · 32 · (0.5/2)² = 1.
+  MetalLibrary none;
+  const Scene s = load_scene_file(kScenes + "sphere_light_over_floor.json", none);
+  RenderSettings rs;
+  rs.width = 9, rs.height = 9, rs.spp = 4096, rs.integrator.max_depth = 1;
+  RenderStats stats;
+  const Image img = render(s, rs, stats);
+  EXPECT_NEAR(img.at(4, 4).x, 1.0f, 0.02f);
+}
+
 TEST(Render, TriangleMeshFromObj) {
   const Image img = render_file("mesh.json", 32, 32, 4);
   EXPECT_NEAR(img.at(16, 16).x, 0.25f, 1e-5f);

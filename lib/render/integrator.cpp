@@ -20,7 +20,10 @@ V3 radiance(const Scene& s, Ray ray, Sampler& sampler, const IntegratorSettings&
       break;
     }
     const Material& m = s.materials[h.material];
-    if (m.emits() && (h.light < 0 || h.front)) {  // quads and spheres emit on their front side
+    // Quads emit on the side their normal faces; spheres and meshes on both (from inside a sphere only
+    // BSDF sampling can find it, and light_pdf is then 0, so the weight below is 1).
+    const bool emitting_side = h.front || h.light < 0 || s.lights[h.light].kind == Light::sphere;
+    if (m.emits() && emitting_side) {
       float w = 1;
       if (!specular && h.light >= 0) w = power_heuristic(bsdf_pdf, light_pdf(s, h.light, prev_p, ray.d, h.t));
       l += beta * m.emission * w;
