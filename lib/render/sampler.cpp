@@ -90,13 +90,16 @@ class PaddedSampler : public Sampler {
   void start(int px, int py, int index, int count) override {
     pixel_ = mix64(seed_ ^ mix64((static_cast<uint64_t>(static_cast<uint32_t>(py)) << 32) | static_cast<uint32_t>(px)));
     index_ = static_cast<uint32_t>(index), n_ = static_cast<uint32_t>(count), dim1_ = 0, dim2_ = 0;
+    tail_ = Pcg32(pixel_, index_);
   }
   float next1() override {
+    if (dim1_ >= opt_.structured_1d) return tail_.uniform();
     const uint64_t s = mix64(pixel_ ^ (0x1000000ull + dim1_++));
     const uint32_t i = opt_.pad ? permute_index(index_, n_, static_cast<uint32_t>(s)) : index_;
     return (static_cast<float>(i) + uniform(s, i)) / static_cast<float>(n_) * 0x1.fffffep-1f;  // jittered strata
   }
   P2 next2() override {
+    if (dim2_ >= opt_.structured_2d) return {tail_.uniform(), tail_.uniform()};
     const uint64_t s = mix64(pixel_ ^ dim2_++);
     const uint32_t i = opt_.pad ? permute_index(index_, n_, static_cast<uint32_t>(s >> 32)) : index_;
     return point(i, n_, s);
@@ -111,6 +114,7 @@ class PaddedSampler : public Sampler {
  private:
   uint64_t seed_, pixel_ = 0;
   uint32_t index_ = 0, n_ = 1, dim1_ = 0, dim2_ = 0;
+  Pcg32 tail_{0, 0};  // the dimensions past the structured ones
 };
 
 // √N × √N jittered strata (the nearest factorisation a × b of N, a ≤ b, for other N).

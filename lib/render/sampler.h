@@ -8,7 +8,9 @@
 // light choice, light position, BSDF direction, BSDF choice, Russian roulette). Each 2D dimension gets its
 // own N-point set, randomised per pixel and per dimension, and the index i is randomly permuted per
 // dimension ("padding", Kollig & Keller 2002) so that dimensions are not correlated with each other. This
-// holds for any N and any depth. 1D dimensions are jittered-stratified and padded the same way.
+// holds for any N and any depth. 1D dimensions are jittered-stratified and padded the same way. Past the
+// first three bounces (SamplerOptions::structured_*), dimensions come from independent PCG32 numbers:
+// structure there buys little and costs ten times as much per number.
 #pragma once
 #include <cstdint>
 #include <memory>
@@ -63,6 +65,10 @@ struct SamplerOptions {
   CapitulumRandomisation capitulum = CapitulumRandomisation::rotate_jitter;
   VisitOrder order = VisitOrder::natural;
   bool pad = true;  // permute the index per dimension (off only for studying one dimension's set)
+  // How many dimensions come from the sampler's own sets; later ones (deep bounces) come from PCG32.
+  // The defaults cover the pixel, the lens and the first three bounces (2D: light position and BSDF
+  // direction; 1D: light choice, BSDF choice, Russian roulette). Unlimited: ~0u.
+  uint32_t structured_2d = 8, structured_1d = 9;
 };
 
 // The samplers by name: random, stratified, sobol, halton, capitulum. Throws std::invalid_argument
