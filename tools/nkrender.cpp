@@ -115,7 +115,7 @@ int main(int argc, char** argv) {
     if (stats.interrupted) {
       // Never over a previous complete image: the partial render gets its own name.
       write_image(out + ".partial", img, rs, fresnel);
-      std::fprintf(stderr, "nkrender: interrupted; the tiles finished so far are in %s.partial.exr and %s.partial.png\n", out.c_str(), out.c_str());
+      std::fprintf(stderr, "nkrender: interrupted; the pixels finished so far are in %s.partial.exr and %s.partial.png\n", out.c_str(), out.c_str());
       return 130;
     }
     write_image(out, img, rs, fresnel);
