@@ -86,7 +86,7 @@ void plot_nk(const std::string& png, const std::string& title, const nk::Resampl
   for (int i = 0; i < g.size(); ++i) rows += fmt("%.1f", g.at(i)) + " " + fmt("%.6f", nk.n[i]) + " " + fmt("%.6f", nk.k[i]) + "\n";
   nkr::run_gnuplot("set terminal pngcairo size 720,320 font ',10'\nset output '" + png + "'\nset title '" + title +
                    ": n and k over the visible range'\nset xlabel 'wavelength (nm)'\nset ylabel 'n'\nset y2label 'k'\nset ytics nomirror\n"
-                   "set y2tics\nset xrange [360:830]\nset grid\nset key top left\n$d << EOD\n" + rows +
+                   "set y2tics\nset xrange [360:830]\nset grid\nset key top center\n$d << EOD\n" + rows +
                    "EOD\nplot $d using 1:2 with lines lw 2 lc rgb '#9467bd' title 'n', $d using 1:3 axes x1y2 with lines lw 2 lc rgb '#ff7f0e' title 'k'\n");
 }
 
