@@ -41,6 +41,7 @@ void write_image(const std::string& base, const nkr::Image& img, const nkr::Rend
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::signal(SIGINT, on_sigint);  // first thing: a Ctrl-C while the scene loads still ends in a clean stop
   CLI::App app{"nkrender: path-trace a scene whose metals come from measured n + ik data, through nkc's LUTs"};
   app.footer(
       "Examples:\n"
@@ -85,6 +86,7 @@ int main(int argc, char** argv) {
   compare->add_option("--out", co.out, "output folder")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   if (*compare) {
+    std::signal(SIGINT, SIG_DFL);  // compare writes each result atomically; Ctrl-C just stops it
     try {
       if (crop.size() == 4) co.crop = {crop[0], crop[1], crop[2], crop[3]};
       if (std::find(co.spp.begin(), co.spp.end(), co.grid_spp) == co.spp.end()) co.spp.push_back(co.grid_spp);
@@ -105,7 +107,6 @@ int main(int argc, char** argv) {
     nkr::MetalLibrary metals = manifest.empty() ? nkr::compiled_metals() : nkr::load_manifest_metals(manifest);
     if (fresnel == "spectral") nkr::enable_spectral_fresnel(metals, data_dir);
     const nkr::Scene scene = scene_file.empty() ? nkr::default_scene(std::move(metals)) : nkr::load_scene_file(scene_file, std::move(metals));
-    std::signal(SIGINT, on_sigint);
     nkr::RenderStats stats;
     nkr::Progress bar("");
     std::function<void(int, int)> progress;
