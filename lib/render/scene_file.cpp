@@ -15,42 +15,45 @@ namespace {
 
 using nlohmann::json;
 
+// The JSON path of a field: "objects[3].radius", or just "environment" at the top level.
+std::string at(const std::string& where, const std::string& key) { return where.empty() ? key : where + "." + key; }
+
 struct Reader {
   std::string file;
   [[noreturn]] void fail(const std::string& where, const std::string& what) const { throw nk::InputError(file, 0, where + ": " + what); }
 
   void only(const json& j, const std::string& where, std::set<std::string> keys) const {
-    if (!j.is_object()) fail(where, "expected an object");
+    if (!j.is_object()) fail(where.empty() ? "(top level)" : where, "expected an object");
     for (auto it = j.begin(); it != j.end(); ++it)
       if (!keys.count(it.key())) {
         std::string known;
         for (const auto& k : keys) known += (known.empty() ? "" : ", ") + k;
-        fail(where + "." + it.key(), "unknown field (expected one of " + known + ")");
+        fail(at(where, it.key()), "unknown field (expected one of " + known + ")");
       }
   }
   float number(const json& j, const std::string& where, const char* key, std::optional<float> fallback = {}) const {
     if (!j.contains(key)) {
       if (fallback) return *fallback;
-      fail(where + "." + key, "missing, expected a number");
+      fail(at(where, key), "missing, expected a number");
     }
-    if (!j[key].is_number()) fail(where + "." + key, "expected a number");
+    if (!j[key].is_number()) fail(at(where, key), "expected a number");
     const float v = j[key].get<float>();
-    if (!std::isfinite(v)) fail(where + "." + key, "expected a finite number");
+    if (!std::isfinite(v)) fail(at(where, key), "expected a finite number");
     return v;
   }
   V3 vec(const json& j, const std::string& where, const char* key, std::optional<V3> fallback = {}) const {
     if (!j.contains(key)) {
       if (fallback) return *fallback;
-      fail(where + "." + key, "missing, expected [x, y, z]");
+      fail(at(where, key), "missing, expected [x, y, z]");
     }
     const json& a = j[key];
     if (!a.is_array() || a.size() != 3 || !a[0].is_number() || !a[1].is_number() || !a[2].is_number())
-      fail(where + "." + key, "expected an array of three numbers [x, y, z]");
+      fail(at(where, key), "expected an array of three numbers [x, y, z]");
     return {a[0].get<float>(), a[1].get<float>(), a[2].get<float>()};
   }
   std::string string(const json& j, const std::string& where, const char* key) const {
-    if (!j.contains(key)) fail(where + "." + key, "missing, expected a string");
-    if (!j[key].is_string()) fail(where + "." + key, "expected a string");
+    if (!j.contains(key)) fail(at(where, key), "missing, expected a string");
+    if (!j[key].is_string()) fail(at(where, key), "expected a string");
     return j[key].get<std::string>();
   }
 };
@@ -92,7 +95,7 @@ Scene load_scene_file(const std::string& path, MetalLibrary metals) { return loa
 Scene load_scene_text(const std::string& path, const std::string& text, MetalLibrary metals) {
   const json j = nk::parse_json_text(path, text);
   const Reader r{path};
-  r.only(j, "(top level)", {"camera", "environment", "materials", "objects", "comment"});
+  r.only(j, "", {"camera", "environment", "materials", "objects", "comment"});
   Scene s;
   s.metals = std::move(metals);
   if (j.contains("camera")) {
@@ -109,7 +112,7 @@ Scene load_scene_text(const std::string& path, const std::string& text, MetalLib
     if (length(s.camera.position - s.camera.look_at) == 0) r.fail("camera.look_at", "must differ from camera.position");
     if (length(cross(s.camera.up, s.camera.position - s.camera.look_at)) == 0) r.fail("camera.up", "must not be parallel to the view direction");
   }
-  s.environment = r.vec(j, "(top level)", "environment", V3{0, 0, 0});
+  s.environment = r.vec(j, "", "environment", V3{0, 0, 0});
 
   std::map<std::string, int> named;
   if (j.contains("materials")) {
