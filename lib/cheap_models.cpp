@@ -55,17 +55,19 @@ Vec3 rgb_ior_fresnel(const RgbIor& ior, double n0, double mu) {
 }
 
 namespace {
-ModelError error_over_angle(const std::function<Vec3(double)>& model, const std::function<Vec3(double)>& exact, const ColorSpace& s) {
+// The angles the errors are taken at: θ = 0°, 0.5°, ..., 90°.
+constexpr int kErrorAngles = 181;
+double error_mu(int i) { return i == kErrorAngles - 1 ? 0.0 : std::cos(0.5 * i * M_PI / 180); }
+
+ModelError error_over_angle(const std::function<Vec3(double)>& model, const std::vector<Vec3>& exact, const ColorSpace& s) {
   ModelError e;
-  int count = 0;
-  for (int i = 0; i <= 180; ++i) {
-    const double deg = 0.5 * i, mu = i == 180 ? 0.0 : std::cos(deg * M_PI / 180);
-    const double de = delta_e_rgb(model(mu), exact(mu), s);
-    e.mean_de += de, ++count;
+  for (int i = 0; i < kErrorAngles; ++i) {
+    const double deg = 0.5 * i, de = delta_e_rgb(model(error_mu(i)), exact[i], s);
+    e.mean_de += de;
     if (de > e.max_de) e.max_de = de, e.angle_of_max_deg = deg;
     if (deg <= 60) e.max_de_below_60 = std::max(e.max_de_below_60, de);
   }
-  e.mean_de /= count;
+  e.mean_de /= kErrorAngles;
   return e;
 }
 }  // namespace
@@ -73,13 +75,9 @@ ModelError error_over_angle(const std::function<Vec3(double)>& model, const std:
 CheapModels evaluate_cheap_models(const std::vector<FresnelMedium>& media, const Resampled& nk, const Colorimetry& c,
                                   const WavelengthGrid& grid, double n0) {
   CheapModels m;
-  std::vector<Vec3> exact_at(181);
-  for (int i = 0; i <= 180; ++i) exact_at[i] = spectral_rgb(media, c, i == 180 ? 0.0 : std::cos(0.5 * i * M_PI / 180));
-  auto exact = [&](double mu) {  // exact values at the 181 evaluation angles, looked up by angle
-    const int i = static_cast<int>(std::lround(std::acos(std::min(1.0, mu)) * 180 / M_PI * 2));
-    return exact_at[std::min(180, i)];
-  };
-  const Vec3 f0 = exact_at[0];
+  std::vector<Vec3> exact(kErrorAngles);
+  for (int i = 0; i < kErrorAngles; ++i) exact[i] = spectral_rgb(media, c, error_mu(i));
+  const Vec3 f0 = exact[0];
   m.f82 = fit_f82_tint(f0, spectral_rgb(media, c, kF82Mu));
   m.projected = project_ior(nk, c);
   m.sampled = sample_ior(nk, grid);

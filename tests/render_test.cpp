@@ -16,15 +16,21 @@ namespace {
 
 const std::string kScenes = std::string(TESTS_DIR) + "/scenes/";
 
-Image render_file(const std::string& name, int w, int h, int spp, int threads = 0, bool spectral = false) {
+RenderSettings sized(int w, int h, int spp) {
+  RenderSettings rs;
+  rs.width = w, rs.height = h, rs.spp = spp;
+  return rs;
+}
+
+Image render_file(const std::string& name, const RenderSettings& rs, bool spectral = false) {
   MetalLibrary metals = compiled_metals();
   if (spectral) enable_spectral_fresnel(metals, "");
   const Scene s = load_scene_file(kScenes + name, std::move(metals));
-  RenderSettings rs;
-  rs.width = w, rs.height = h, rs.spp = spp, rs.threads = threads;
   RenderStats stats;
   return render(s, rs, stats);
 }
+
+Image render_file(const std::string& name, int w, int h, int spp, bool spectral = false) { return render_file(name, sized(w, h, spp), spectral); }
 
 TEST(Render, WhiteFurnaceSphereOfAlbedoOneRendersOne) {
   const Image img = render_file("furnace.json", 32, 32, 4);
@@ -58,7 +64,7 @@ TEST(Render, MirrorGoldSphereShowsTheLutFromNormalToGrazing) {
 TEST(Render, SpectralFresnelMatchesTheLutInTheImage) {
   REQUIRE_DATA();
   const Image lut = render_file("mirror_gold.json", 33, 33, 4);
-  const Image spectral = render_file("mirror_gold.json", 33, 33, 4, 0, true);
+  const Image spectral = render_file("mirror_gold.json", 33, 33, 4, true);
   float worst = 0;
   for (size_t i = 0; i < lut.rgb.size(); ++i) worst = std::max(worst, std::abs(lut.rgb[i] - spectral.rgb[i]));
   EXPECT_LT(worst, 1e-4f);
@@ -67,12 +73,9 @@ TEST(Render, SpectralFresnelMatchesTheLutInTheImage) {
 
 TEST(Render, InsideAnEmittingSphereEveryBounceAddsUp) {
   // L = Le + a L  =>  L = Le / (1 − a) = 2: a test of the whole path, Russian roulette included.
-  MetalLibrary none;
-  const Scene s = load_scene_file(kScenes + "inside_emitter.json", none);
-  RenderSettings rs;
-  rs.width = 16, rs.height = 16, rs.spp = 256, rs.integrator.max_depth = 200;
-  RenderStats stats;
-  const Image img = render(s, rs, stats);
+  RenderSettings rs = sized(16, 16, 256);
+  rs.integrator.max_depth = 200;
+  const Image img = render_file("inside_emitter.json", rs);
   double mean = 0;
   for (float v : img.rgb) mean += v;
   mean /= img.rgb.size();
@@ -82,12 +85,9 @@ TEST(Render, InsideAnEmittingSphereEveryBounceAddsUp) {
 TEST(Render, SphereLightOverFloorMatchesTheClosedForm) {
   // Light sampling (uniform in the subtended cone) and BSDF sampling combined by MIS must give the floor
   // below the light its exact radiance, albedo · Le · (R/d)² = 0.5 · 32 · (0.5/2)² = 1.
-  MetalLibrary none;
-  const Scene s = load_scene_file(kScenes + "sphere_light_over_floor.json", none);
-  RenderSettings rs;
-  rs.width = 9, rs.height = 9, rs.spp = 4096, rs.integrator.max_depth = 1;
-  RenderStats stats;
-  const Image img = render(s, rs, stats);
+  RenderSettings rs = sized(9, 9, 4096);
+  rs.integrator.max_depth = 1;
+  const Image img = render_file("sphere_light_over_floor.json", rs);
   EXPECT_NEAR(img.at(4, 4).x, 1.0f, 0.02f);
 }
 
