@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -114,6 +115,60 @@ TEST(Report, TwoMetalCatalogEndToEnd) {
   const auto& g = manifest["materials"][0]["f0"];
   std::snprintf(f0, sizeof f0, "%.3f, %.3f, %.3f", g[0].get<double>(), g[1].get<double>(), g[2].get<double>());
   EXPECT_NE(page.find(f0), std::string::npos) << f0;
+}
+
+// nkc film-report, small: one coated and one bare metal compiled into the scratch folder, a coarse thickness
+// axis. The ramps' exact band at d = 0 is the bare substrate's F0 as the manifest records it.
+TEST(FilmReport, OneCoatedMetalEndToEnd) {
+  REQUIRE_DATA();
+  const test::ScratchDir dir("film_report");
+  test::catalog_of(dir, {"gold", "heat_tinted_iron"});
+  const std::string compile = std::string(NKC_EXE) + " compile --catalog " + dir / "catalog.json" + " --cie " + NKC_SOURCE_DIR +
+                              "/cie/catalog.json --angles 64 --out " + dir / "lut" + " > " + dir / "compile.txt" + " 2>&1";
+  ASSERT_EQ(std::system(compile.c_str()), 0) << test::read_file(dir / "compile.txt");
+  const std::string out = dir / "film";
+  const std::string cmd = std::string(NKC_EXE) + " film-report --manifest " + dir / "lut/manifest.json" + " --out " + out +
+                          " --d-step 20 --ramp-width 40 > " + dir / "film.txt" + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << test::read_file(dir / "film.txt");
+  EXPECT_NE(test::read_file(dir / "film.txt").find("nkc film-report: 1 coated materials"), std::string::npos) << test::read_file(dir / "film.txt");
+
+  int w, h;
+  read_png_rgb(out + "/film_ramps.png", w, h);
+  EXPECT_EQ(w, 1000);
+  const auto plot = read_png_rgb(out + "/film_shortcuts.png", w, h);
+  EXPECT_EQ(w, 1200);
+  EXPECT_GT(pixels_near(plot, 0xd6, 0x27, 0x28), 300);  // the three-wavelength curves
+  EXPECT_GT(pixels_near(plot, 0x94, 0x67, 0xbd), 100);  // F82-tint, at 60° only
+
+  const std::vector<float> ramps = read_exr_rgb(out + "/film_ramps.exr", w, h);
+  ASSERT_EQ(w, 40);
+  ASSERT_EQ(h, 6);  // LUT, exact, ΔE00 at 0° and at 60°
+  const auto manifest = nlohmann::json::parse(test::read_file(dir / "lut/manifest.json"));
+  const auto& f0 = manifest["materials"][1]["f0"];
+  ASSERT_EQ(manifest["materials"][1]["name"], "heat_tinted_iron");
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(ramps[static_cast<size_t>(w) * 3 + c], f0[c].get<double>(), 1e-6) << c;
+  for (int x = 0; x < w; ++x) EXPECT_LT(ramps[(static_cast<size_t>(2) * w + x) * 3], 0.5) << "the LUT's own target, at d index " << x;
+
+  const std::string csv = test::read_file(out + "/film_shortcuts.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3 + 2 * 51);  // two comment lines, a header, 0-1000 nm every 20 at 0° and 60°
+  const std::string md = test::read_file(out + "/film_report.md");
+  EXPECT_NE(md.find("| heat_tinted_iron | 60° | F82-tint |"), std::string::npos) << md;
+  EXPECT_EQ(md.find("| heat_tinted_iron | 0° | F82-tint |"), std::string::npos) << "exact at normal incidence by construction: not a finding";
+  EXPECT_EQ(md.find("gold"), std::string::npos);
+}
+
+TEST(FilmReport, AManifestWithoutCoatingsIsAnError) {
+  REQUIRE_DATA();
+  const test::ScratchDir dir("film_report_bare");
+  test::catalog_of(dir, {"gold"});
+  const std::string compile = std::string(NKC_EXE) + " compile --catalog " + dir / "catalog.json" + " --cie " + NKC_SOURCE_DIR +
+                              "/cie/catalog.json --angles 64 --out " + dir / "lut" + " > " + dir / "compile.txt" + " 2>&1";
+  ASSERT_EQ(std::system(compile.c_str()), 0) << test::read_file(dir / "compile.txt");
+  const std::string cmd = std::string(NKC_EXE) + " film-report --manifest " + dir / "lut/manifest.json" + " --out " + dir / "film" + " > " +
+                          dir / "film.txt" + " 2>&1";
+  EXPECT_NE(std::system(cmd.c_str()), 0);
+  const std::string said = test::read_file(dir / "film.txt");
+  EXPECT_NE(said.find("manifest.json: materials: no coated material"), std::string::npos) << said;
 }
 
 }  // namespace

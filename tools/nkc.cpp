@@ -73,6 +73,7 @@ int main(int argc, char** argv) {
       "  nkc compile --illuminant A --space acescg --ambient-ior 1.33   # tungsten light, metals under water\n"
       "  nkc info nk/freesnell/au.nk                  # what a dataset holds\n"
       "  nkc report                                   # plots, swatches and model errors -> out/report/index.html\n"
+      "  nkc film-report                              # coated metals: ramps and RGB thin-film shortcuts -> out/film_report/\n"
       "Datasets are found through --data-dir, then $NKC_DATA_DIR, then ../shared/data beside the repository.");
   app.require_subcommand(1);
 
@@ -110,6 +111,16 @@ int main(int argc, char** argv) {
   report->add_option("--swatch-size", ro.swatch_size, "swatch size in pixels")->capture_default_str()->check(CLI::Range(16, 2048));
   report->add_option("--swatch-spp", ro.swatch_spp, "samples per pixel of the swatches")->capture_default_str()->check(CLI::Range(1, 1 << 16));
 
+  FilmReportOptions fo;  // nkc film-report: tools/material_report.h
+  auto* film = app.add_subcommand("film-report", "coated metals: thickness ramps (LUT vs exact) and the cost of RGB thin-film shortcuts");
+  film->add_option("--manifest", fo.manifest, "manifest.json written by nkc compile")->capture_default_str();
+  film->add_option("--data-dir", fo.data_dir, "root of the datasets");
+  film->add_option("--out", fo.out, "output folder")->capture_default_str();
+  film->add_option("--d-max", fo.d_max_nm, "largest film thickness of the shortcut comparison, nm")->capture_default_str()->check(CLI::PositiveNumber);
+  film->add_option("--d-step", fo.d_step_nm, "thickness step of the shortcut comparison, nm")->capture_default_str()->check(CLI::PositiveNumber);
+  film->add_option("--ramp-width", fo.ramp_width, "samples along each thickness ramp")->capture_default_str()->check(CLI::Range(2, 1 << 16));
+  film->add_option("--threads", fo.threads, "worker threads (0: all cores); outputs do not depend on it")->capture_default_str()->check(CLI::NonNegativeNumber);
+
   nk::CompensationReportOptions co;  // nkc compensation: lib/compensation/compensation_report.h
   auto* comp = app.add_subcommand("compensation", "CIEDE2000 of each multiple-scattering shortcut against the spectral random walk");
   comp->add_option("--manifest", co.manifest, "manifest.json written by nkc compile")->capture_default_str();
@@ -125,6 +136,10 @@ int main(int argc, char** argv) {
     if (*comp) {
       co.manifest = locate_default(co.manifest);
       return nk::run_compensation(co);
+    }
+    if (*film) {
+      fo.manifest = locate_default(fo.manifest);
+      return run_film_report(fo);
     }
     if (*report) {
       ro.manifest = locate_default(ro.manifest);

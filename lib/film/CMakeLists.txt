@@ -12,3 +12,11 @@ add_executable(film_lut_tests film_lut_test.cpp)
 target_include_directories(film_lut_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(film_lut_tests PRIVATE nkcore GTest::gtest_main)
 gtest_discover_tests(film_lut_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)
+
+# What RGB renderers use instead (three wavelengths, Belcour & Barla 2017, F82-tint), for nkc film-report:
+# compiler code like film_lut.cpp (it needs the colorimetry and cheap_models), so built into nkcore too.
+target_sources(nkcore PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/film_shortcuts.cpp)
+add_executable(film_shortcuts_tests film_shortcuts_test.cpp)
+target_include_directories(film_shortcuts_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(film_shortcuts_tests PRIVATE nkcore GTest::gtest_main)
+gtest_discover_tests(film_shortcuts_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)
