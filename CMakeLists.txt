@@ -92,6 +92,8 @@ add_library(nkrender_core STATIC
   lib/render/image_compare.cpp lib/render/gnuplot.cpp lib/render/progress.cpp lib/render/environment.cpp lib/render/environment_generators.cpp lib/render/cheap_fresnel.cpp)
 target_include_directories(nkrender_core PUBLIC lib/render lib/templates)
 target_link_libraries(nkrender_core PUBLIC nkcore nk_multiscatter)
+target_sources(nkrender_core PRIVATE lib/render/mesh_generators.cpp)
+target_sources(nkrender_core PRIVATE lib/render/bdpt.cpp)
 
 target_link_libraries(nkc PRIVATE nkrender_core)
 
@@ -102,6 +104,7 @@ add_dependencies(nkrender_lib luts)
 
 add_executable(nkrender tools/nkrender.cpp tools/sampler_comparison.cpp)
 target_link_libraries(nkrender PRIVATE nkrender_lib CLI11::CLI11)
+target_sources(nkrender PRIVATE tools/fresnel_maps.cpp)
 
 add_executable(nksampling tools/nksampling.cpp)
 target_link_libraries(nksampling PRIVATE nkrender_lib CLI11::CLI11)

@@ -134,20 +134,52 @@ void BM_RenderDefaultScene(benchmark::State& state) {
 }
 BENCHMARK(BM_RenderDefaultScene)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
 
+// One 2D sample as the renderer draws it: a pixel's 64 samples, each taking 8 2D dimensions (pixel, lens,
+// light and BSDF for three bounces), all structured, so per-pixel set-up is counted, spread over its
+// samples. ns_per_sample is the time per next2 call, set-up and start() included.
 void BM_SamplerNext2(benchmark::State& state, const char* name) {
-  auto s = nkr::make_sampler(name, 1);
-  int i = 0;
+  constexpr int kSpp = 64, kDims = 8;
+  nkr::SamplerOptions all_structured;
+  all_structured.structured_2d = kDims;
+  auto s = nkr::make_sampler(name, 1, all_structured);
+  int pixel = 0;
   for (auto _ : state) {
-    if ((i & 63) == 0) s->start(i >> 6, 0, i & 63, 64);
-    benchmark::DoNotOptimize(s->next2());
-    ++i;
+    for (int i = 0; i < kSpp; ++i) {
+      s->start(pixel, 0, i, kSpp);
+      for (int d = 0; d < kDims; ++d) benchmark::DoNotOptimize(s->next2());
+    }
+    ++pixel;
   }
+  state.counters["ns_per_sample"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * kSpp * kDims * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK_CAPTURE(BM_SamplerNext2, random, "random");
 BENCHMARK_CAPTURE(BM_SamplerNext2, stratified, "stratified");
 BENCHMARK_CAPTURE(BM_SamplerNext2, sobol, "sobol");
 BENCHMARK_CAPTURE(BM_SamplerNext2, halton, "halton");
 BENCHMARK_CAPTURE(BM_SamplerNext2, capitulum, "capitulum");
+
+// Render time per sampler: the built-in box at 128 × 128, 16 spp, one thread. cpu_s is the render
+// thread's CPU time (the wall time on a shared machine also counts the other processes).
+void BM_RenderSampler(benchmark::State& state, const char* name) {
+  const nkr::Scene scene = nkr::default_scene(nkr::compiled_metals());
+  nkr::RenderSettings rs;
+  rs.width = 128, rs.height = 128, rs.spp = 16, rs.threads = 1, rs.sampler = name;
+  double cpu = 0;
+  long long paths = 0;
+  for (auto _ : state) {
+    nkr::RenderStats stats;
+    benchmark::DoNotOptimize(nkr::render(scene, rs, stats).rgb.data());
+    cpu += stats.cpu_seconds, paths += stats.paths;
+  }
+  state.counters["cpu_s"] = cpu / static_cast<double>(state.iterations());
+  state.counters["paths_per_cpu_s"] = static_cast<double>(paths) / cpu;
+}
+BENCHMARK_CAPTURE(BM_RenderSampler, random, "random")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK_CAPTURE(BM_RenderSampler, stratified, "stratified")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK_CAPTURE(BM_RenderSampler, sobol, "sobol")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK_CAPTURE(BM_RenderSampler, halton, "halton")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK_CAPTURE(BM_RenderSampler, capitulum, "capitulum")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
 // Peak resident memory of a whole tool run, from the kernel's accounting of the child (wait4).
 void BM_PeakMemory(benchmark::State& state, std::vector<std::string> argv) {

@@ -2,7 +2,8 @@
 # Sets up (apt packages, build; the build compiles the LUT catalog into generated/), then renders the
 # demo: the Cornell box with gold, platinum and copper into out/render.exr and out/render.png, and the
 # coated metals (anodised titanium, heat-tinted iron, ...) into out/coated.exr and out/coated.png, and four
-# metals under a generated studio environment into out/studio.exr and out/studio.png.
+# metals under a generated studio environment into out/studio.exr and out/studio.png, and rings and coins
+# (generated meshes) under it into out/rings_and_coins.exr and .png (a quick 32 spp; the README's has more).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh build
@@ -11,3 +12,4 @@ scripts/setup.sh build
 ./build/nkrender scenes/coated_metals.json --width 640 --height 360 --spp 128 -o out/coated
 ./build/nkenv studio -o out/env/studio.exr --png   # a studio HDRI made here: soft boxes over a dim gradient
 ./build/nkrender scenes/metals_studio.json --width 640 --height 320 --spp 128 -o out/studio
+./build/nkrender scenes/rings_and_coins.json --width 640 --height 360 --spp 32 -o out/rings_and_coins

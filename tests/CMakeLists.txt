@@ -15,8 +15,16 @@ add_dependencies(nkc_tests nkc nkrender example_lookup luts)
 gtest_discover_tests(nkc_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
 
 add_executable(nkrender_tests render_test.cpp sampler_test.cpp fuzz_regression_test.cpp rough_render_test.cpp film_render_test.cpp environment_test.cpp cheap_fresnel_test.cpp)
+target_sources(nkrender_tests PRIVATE mesh_test.cpp)
 target_link_libraries(nkrender_tests PRIVATE nkrender_lib nk_microfacet GTest::gtest_main)
 target_compile_definitions(nkrender_tests PRIVATE TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+target_sources(nkrender_tests PRIVATE bdpt_test.cpp)
+# nkrender fresnel-maps: its functions compiled in, and the command itself run end to end.
+target_sources(nkrender_tests PRIVATE fresnel_maps_test.cpp ${PROJECT_SOURCE_DIR}/tools/fresnel_maps.cpp)
+target_include_directories(nkrender_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+target_link_libraries(nkrender_tests PRIVATE CLI11::CLI11)
+target_compile_definitions(nkrender_tests PRIVATE NKRENDER_EXE="$<TARGET_FILE:nkrender>")
+add_dependencies(nkrender_tests nkrender)
 gtest_discover_tests(nkrender_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
 
 # The atlas must open in a standard OpenEXR tool.

@@ -356,7 +356,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{"bad_vector", R"({"camera": {"position": [0, 1]}, "objects": []})", "camera.position: expected an array of three numbers"},
         BadScene{"undefined_material", R"({"objects": [{"type": "sphere", "center": [0,0,0], "radius": 1, "material": "steel"}]})",
                  "objects[0].material: no material named 'steel'"},
-        BadScene{"bad_type", R"({"objects": [{"type": "torus", "material": {"type": "diffuse"}}]})", "objects[0].type: expected \"sphere\", \"quad\" or \"mesh\""},
+        BadScene{"bad_type", R"({"objects": [{"type": "cone", "material": {"type": "diffuse"}}]})", "objects[0].type: expected \"sphere\", \"quad\", \"mesh\", \"torus\" or \"coin\""},
         BadScene{"bad_obj", R"({"objects": [{"type": "mesh", "file": "nothere.obj", "material": {"type": "diffuse"}}]})", "nothere.obj: cannot open"}),
     [](const testing::TestParamInfo<BadScene>& i) { return std::string(i.param.name); });
 

@@ -1,9 +1,15 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
+#include "../tools/sampler_comparison.h"
+#include "image_compare.h"
+#include "metal_library.h"
+#include "renderer.h"
 #include "sampler.h"
+#include "scene.h"
 #include "warp.h"
 
 namespace nkr {
@@ -186,6 +192,157 @@ TEST(Sampler, OneDimensionalSamplesAreStratified) {
     }
     for (int c : strata) EXPECT_EQ(c, 1) << name;
   }
+}
+
+// The per-pixel tables (N up to max_table) and the per-call path (above it; max_table = 0 forces it) are two
+// implementations of one design: both must stratify, be unbiased and pass the χ² test.
+SamplerOptions per_call() {
+  SamplerOptions o;
+  o.max_table = 0;
+  return o;
+}
+
+TEST(Sampler, PerCallPathStratifiesAndPreservesMeasureToo) {
+  for (int n : {7, 50}) EXPECT_LT(chi_square(per_call(), n, 3000), 616) << "per-call N=" << n;
+  for (const auto& name : {"stratified", "capitulum", "sobol"}) {
+    auto s = make_sampler(name, 3, per_call());
+    std::vector<int> strata(64, 0);
+    for (int i = 0; i < 64; ++i) {
+      s->start(1, 1, i, 64);
+      s->next2();
+      strata[static_cast<int>(s->next1() * 64)]++;
+    }
+    for (int c : strata) EXPECT_EQ(c, 1) << name;
+  }
+}
+
+TEST(Sampler, CapitulumTableHitsEveryRingOnce) {
+  // rotate-jitter: point i's radius² is (i + u)/N, so the N equal-area rings each hold exactly one point,
+  // whatever the padding's permutation.
+  for (int n : {1, 7, 50, 256})
+    for (int pixel : {0, 9}) {
+      std::vector<int> rings(n, 0);
+      for (const P2& u : point_set("capitulum", n, pixel)) {
+        const P2 d = square_to_disk(u);
+        rings[std::min(n - 1, static_cast<int>((d.x * d.x + d.y * d.y) * n))]++;
+      }
+      for (int i = 0; i < n; ++i) EXPECT_EQ(rings[i], 1) << "N=" << n << " ring " << i;
+    }
+}
+
+TEST(Sampler, SobolTablePrefixesAreNets) {
+  // Unpadded, the table is the sequence in order: every prefix of 2^k points is a (0, k, 2)-net, one point
+  // in each elementary interval 2^-a × 2^-(k-a).
+  SamplerOptions unpadded;
+  unpadded.pad = false;
+  const auto pts = point_set("sobol", 64, 4, unpadded);
+  for (int k = 0; k <= 6; ++k)
+    for (int a = 0; a <= k; ++a) {
+      std::vector<int> cells(1 << k, 0);
+      for (int i = 0; i < (1 << k); ++i)
+        cells[(static_cast<int>(pts[i].x * (1 << a)) << (k - a)) + static_cast<int>(pts[i].y * (1 << (k - a)))]++;
+      for (int c : cells) ASSERT_EQ(c, 1) << "prefix " << (1 << k) << ", " << (1 << a) << " columns";
+    }
+}
+
+TEST(Sampler, PaddingPermutesEachDimensionIndependently) {
+  // Padded and unpadded tables hold the same N points (a permutation of them), and the permutations of two
+  // dimensions differ, so sample i's points in dimensions 0 and 1 are not paired by index.
+  const int n = 32;
+  SamplerOptions unpadded;
+  unpadded.pad = false;
+  for (const auto& name : {"stratified", "halton", "sobol", "capitulum"}) {
+    auto padded = make_sampler(name, 5), plain = make_sampler(name, 5, unpadded);
+    std::vector<std::pair<float, float>> a0, b0;
+    int same_slot = 0;
+    std::vector<float> p0(n), p1(n);
+    for (int i = 0; i < n; ++i) {
+      padded->start(2, 3, i, n), plain->start(2, 3, i, n);
+      const P2 x0 = padded->next2(), x1 = padded->next2(), y0 = plain->next2();
+      a0.push_back({x0.x, x0.y}), b0.push_back({y0.x, y0.y});
+      p0[i] = x0.x, p1[i] = x1.x;
+    }
+    std::sort(a0.begin(), a0.end()), std::sort(b0.begin(), b0.end());
+    EXPECT_EQ(a0, b0) << name;
+    // Rank of sample i's point within each dimension: unpadded the ranks agree between the two dimensions
+    // far more often than a random pairing's 1 in N.
+    auto rank = [&](const std::vector<float>& v, int i) { return std::count_if(v.begin(), v.end(), [&](float x) { return x < v[i]; }); };
+    for (int i = 0; i < n; ++i) same_slot += rank(p0, i) == rank(p1, i);
+    EXPECT_LE(same_slot, 5) << name;  // a random pairing: about 1 match in expectation
+  }
+}
+
+TEST(Sampler, ShuffleIsAUniformPermutation) {
+  // The rank order of a 4-sample 1D table over 24000 pixels: each of the 24 orders about 1000 times
+  // (χ² with 23 degrees of freedom; the 0.1% critical value is 49.7).
+  std::vector<int> count(24, 0);
+  auto s = make_sampler("capitulum", 11);
+  for (int px = 0; px < 24000; ++px) {
+    float u[4];
+    for (int i = 0; i < 4; ++i) s->start(px, 1, i, 4), s->next2(), s->next2(), u[i] = s->next1();
+    int code = 0;
+    std::vector<int> left{0, 1, 2, 3};
+    for (int k = 0; k < 4; ++k) {  // the permutation's Lehmer code from the ranks
+      int rank = 0;
+      for (int j = 0; j < 4; ++j) rank += u[j] < u[k];
+      const auto at = std::find(left.begin(), left.end(), rank);
+      code = code * (4 - k) + static_cast<int>(at - left.begin());
+      left.erase(at);
+    }
+    count[code]++;
+  }
+  double chi2 = 0;
+  for (int c : count) chi2 += (c - 1000.0) * (c - 1000.0) / 1000.0;
+  EXPECT_LT(chi2, 49.7);
+}
+
+TEST(Sampler, TablesDependOnlyOnPixelDimensionAndSeed) {
+  // A dimension's table is made by whichever sample reaches it first: the values must not depend on that,
+  // nor on the pixels the sampler served before.
+  for (const auto& name : sampler_names()) {
+    auto a = make_sampler(name, 9), b = make_sampler(name, 9);
+    a->start(7, 7, 0, 16), a->next2();  // another pixel first
+    std::vector<float> va, vb;
+    for (int i = 0; i < 16; ++i) {
+      a->start(3, 4, i, 16);
+      const int dims = 1 + i % 4;  // sample i reaches 1 to 4 dimensions of each kind
+      for (int d = 0; d < dims; ++d) va.push_back(a->next2().y), va.push_back(a->next1());
+    }
+    for (int i = 0; i < 16; ++i) {
+      b->start(3, 4, i, 16);
+      std::vector<float> all;
+      for (int d = 0; d < 4; ++d) all.push_back(b->next2().y), all.push_back(b->next1());
+      vb.insert(vb.end(), all.begin(), all.begin() + 2 * (1 + i % 4));
+    }
+    EXPECT_EQ(va, vb) << name;
+  }
+}
+
+TEST(Sampler, StructuredRendersDoNotDependOnThreadCount) {
+  const Scene scene = default_scene(compiled_metals());
+  RenderSettings rs;
+  rs.width = 40, rs.height = 24, rs.spp = 5, rs.seed = 3;
+  for (const auto& name : {"capitulum", "sobol"}) {
+    rs.sampler = name;
+    RenderStats stats;
+    rs.threads = 1;
+    const Image one = render(scene, rs, stats);
+    rs.threads = 3;
+    const Image three = render(scene, rs, stats);
+    EXPECT_EQ(one.rgb, three.rgb) << name;
+  }
+}
+
+TEST(Compare, EfficiencyIsInverseMseTimesTime) {
+  // Hand-made: the reference is 0.5 everywhere; render a is 0.1 off in every value (MSE 0.01), render b
+  // 0.2 off in half the pixels (MSE 0.02). b in a quarter of a's time is (0.01 × 1)/(0.02 × 0.25) = 2× as efficient.
+  Image ref{4, 2, std::vector<float>(24, 0.5f)}, a = ref, b = ref;
+  for (float& v : a.rgb) v += 0.1f;
+  for (int i = 0; i < 12; ++i) b.rgb[i] -= 0.2f;
+  EXPECT_NEAR(relative_efficiency(nkr::rmse(b, ref), 0.25, nkr::rmse(a, ref), 1.0), 2.0, 1e-5);
+  EXPECT_NEAR(relative_efficiency(nkr::rmse(a, ref), 1.0, nkr::rmse(a, ref), 1.0), 1.0, 1e-12);
+  // With reference noise of MSE 0.005 in both: (0.01 − 0.005)/(0.02 − 0.005) × 1/0.25 = 4/3.
+  EXPECT_NEAR(relative_efficiency(nkr::rmse(b, ref), 0.25, nkr::rmse(a, ref), 1.0, 0.005), 4.0 / 3, 1e-5);
 }
 
 }  // namespace

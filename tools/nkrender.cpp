@@ -17,6 +17,7 @@
 #include "render/progress.h"
 #include "render/renderer.h"
 #include "render/scene_file.h"
+#include "fresnel_maps.h"
 #include "sampler_comparison.h"
 
 namespace {
@@ -50,6 +51,7 @@ void write_image(const std::string& base, const nkr::Image& img, const nkr::Rend
   }
   h.insert("nkrender_spp", Imf::IntAttribute(rs.spp));
   h.insert("nkrender_sampler", Imf::StringAttribute(rs.sampler));
+  h.insert("nkrender_integrator", Imf::StringAttribute(rs.integrator.method == nkr::IntegratorSettings::Method::bdpt ? "bdpt" : "path"));
   h.insert("nkrender_fresnel", Imf::StringAttribute(fresnel));
   h.insert("nkrender_multiscatter", Imf::StringAttribute(multiscatter));
   h.insert("nkrender_seed", Imf::StringAttribute(std::to_string(rs.seed)));
@@ -81,6 +83,9 @@ int main(int argc, char** argv) {
   app.add_option("--seed", rs.seed, "random seed; the image is a function of the seed only")->capture_default_str();
   app.add_option("--threads", rs.threads, "worker threads (0: all cores)")->capture_default_str()->check(CLI::NonNegativeNumber);
   app.add_option("--max-depth", rs.integrator.max_depth, "maximum bounces")->capture_default_str()->check(CLI::Range(0, 1000));
+  std::string integrator = "path";
+  app.add_option("--integrator", integrator, "path (path tracing with next-event estimation) or bdpt (bidirectional: converges on caustics; "
+                 "area lights and uniform environments only)")->capture_default_str()->check(CLI::IsMember({"path", "bdpt"}));
   app.add_option("--sampler", rs.sampler, "sampling strategy")->capture_default_str()->check(CLI::IsMember(nkr::sampler_names()));
   std::string randomise = "rotate-jitter";
   app.add_option("--capitulum-random", randomise, "capitulum randomisation per pixel: rotate-jitter, rotate, offset, none")
@@ -108,12 +113,23 @@ int main(int argc, char** argv) {
   compare->add_option("--zoom", co.zoom, "magnification of the crop")->capture_default_str();
   compare->add_option("--seed", co.seed, "seed of the compared renders")->capture_default_str();
   compare->add_option("--threads", co.threads, "worker threads (0: all cores)")->capture_default_str();
+  std::string compare_integrator = "path";
+  compare->add_option("--integrator", compare_integrator, "integrator of the compared renders: path or bdpt (the reference is path traced)")
+      ->capture_default_str()->check(CLI::IsMember({"path", "bdpt"}));
   compare->add_option("--out", co.out, "output folder")->capture_default_str();
+  compare->add_option("--structured-2d", co.sampler_options.structured_2d, "2D dimensions drawn from the sampler's sets (pixel, lens, then light and BSDF per bounce); later ones are PCG32")
+      ->capture_default_str();
+  compare->add_option("--structured-1d", co.sampler_options.structured_1d, "1D dimensions drawn from the sampler's sets (light choice, BSDF choice, roulette per bounce)")
+      ->capture_default_str();
+  FresnelMapsOptions maps_options;
+  auto* maps = add_fresnel_maps_command(app, maps_options);
   CLI11_PARSE(app, argc, argv);
+  if (*maps) return run_fresnel_maps(maps_options, &g_interrupted);  // Ctrl-C as the main render: the unfinished render as .partial
   if (*compare) {
     std::signal(SIGINT, SIG_DFL);  // compare writes each result atomically; Ctrl-C just stops it
     try {
       if (crop.size() == 4) co.crop = {crop[0], crop[1], crop[2], crop[3]};
+      if (compare_integrator == "bdpt") co.integrator = nkr::IntegratorSettings::Method::bdpt;
       if (std::find(co.spp.begin(), co.spp.end(), co.grid_spp) == co.spp.end()) co.spp.push_back(co.grid_spp);
       nkr::MetalLibrary metals = nkr::compiled_metals();
       const nkr::Scene scene = co.scene_file.empty() ? nkr::default_scene(std::move(metals)) : nkr::load_scene_file(co.scene_file, std::move(metals));
@@ -127,6 +143,7 @@ int main(int argc, char** argv) {
                                  : randomise == "offset" ? nkr::CapitulumRandomisation::offset
                                  : randomise == "none"   ? nkr::CapitulumRandomisation::none
                                                          : nkr::CapitulumRandomisation::rotate_jitter;
+  if (integrator == "bdpt") rs.integrator.method = nkr::IntegratorSettings::Method::bdpt;
 
   try {
     nkr::MetalLibrary metals = manifest.empty() ? nkr::compiled_metals() : nkr::load_manifest_metals(manifest);
@@ -141,6 +158,8 @@ int main(int argc, char** argv) {
     std::function<void(int, int)> progress;
     if (!quiet) progress = std::ref(bar);
     const std::string space = scene.metals.color_space();  // before rendering: mixed spaces are an error
+    if (integrator == "bdpt" && scene.environment_map)
+      throw std::runtime_error(scene_file + ": \"environment\" is a map: bdpt: environment maps are not supported yet (use --integrator path)");
     out = image_base(out);
     const nkr::Image img = nkr::render(scene, rs, stats, progress, &g_interrupted);
     if (!quiet) bar.finish();

@@ -61,19 +61,22 @@ int run_compare(const CompareOptions& o, const nkr::Scene& scene) {
   std::map<std::string, std::vector<double>> rmse_by_spp;
   std::vector<nkr::Image> grid_images;
   std::vector<std::string> labels;
-  std::printf("%-11s %5s %12s %12s %9s %10s\n", "sampler", "spp", "RMSE", "relMSE", "time s", "RMSE/rand");
+  std::printf("%-11s %5s %12s %12s %9s %9s %10s\n", "sampler", "spp", "RMSE", "relMSE", "time s", "CPU s", "RMSE/rand");
   for (int spp : o.spp) {
     double random_rmse = 0;
     for (const auto& name : nkr::sampler_names()) {
       nkr::RenderSettings rs;
       rs.width = o.width, rs.height = o.height, rs.spp = spp, rs.threads = o.threads, rs.seed = o.seed, rs.sampler = name;
+      rs.sampler_options = o.sampler_options;
+      rs.integrator.method = o.integrator;
       nkr::RenderStats stats;
       const nkr::Image img = nkr::render(scene, rs, stats);
       const double e = nkr::rmse(img, ref), rel = nkr::relative_mse(img, ref);
       if (name == "random") random_rmse = e;
       rmse_by_spp[name].push_back(e);
-      results[std::to_string(spp)][name] = {{"rmse", e}, {"relmse", rel}, {"seconds", stats.seconds}, {"rmse_ratio_to_random", e / random_rmse}};
-      std::printf("%-11s %5d %12.6f %12.6f %9.2f %10.3f\n", name.c_str(), spp, e, rel, stats.seconds, e / random_rmse);
+      results[std::to_string(spp)][name] = {{"rmse", e}, {"relmse", rel}, {"seconds", stats.seconds}, {"cpu_seconds", stats.cpu_seconds},
+                                            {"rmse_ratio_to_random", e / random_rmse}};
+      std::printf("%-11s %5d %12.6f %12.6f %9.2f %9.2f %10.3f\n", name.c_str(), spp, e, rel, stats.seconds, stats.cpu_seconds, e / random_rmse);
       write_pair(o.out + "/" + name + "_" + std::to_string(spp) + "spp", img);
       if (spp == o.grid_spp) {
         grid_images.push_back(img);
@@ -105,6 +108,37 @@ int run_compare(const CompareOptions& o, const nkr::Scene& scene) {
   }
   if (spps.size() >= 2)
     for (const auto& [name, errors] : corrected) slopes[name] = nkr::loglog_slope(spps, errors);
+  // Equal-time efficiency against random at each spp, timed by the render threads' CPU seconds (the wall
+  // time on a shared machine measures the other processes too).
+  std::string md = "Equal-time efficiency 1 / (MSE × CPU time) relative to random (MSE corrected for the reference's noise)\n\n| spp |";
+  for (const auto& name : nkr::sampler_names()) md += " " + name + " |";
+  md += "\n|---|";
+  for (size_t k = 0; k < nkr::sampler_names().size(); ++k) md += "---|";
+  md += "\n";
+  std::printf("equal-time efficiency, 1 / (MSE x CPU time), relative to random:\n");
+  for (int spp : o.spp) {
+    auto& at = results[std::to_string(spp)];
+    const double r_rmse = at["random"]["rmse"].get<double>(), r_cpu = at["random"]["cpu_seconds"].get<double>();
+    md += "| " + std::to_string(spp) + " |";
+    std::printf("  %4d spp:", spp);
+    for (const auto& name : nkr::sampler_names()) {
+      auto& r = at[name];
+      const double eff = relative_efficiency(r["rmse"].get<double>(), r["cpu_seconds"].get<double>(), r_rmse, r_cpu, mse_ref);
+      r["efficiency_ratio_to_random"] = eff;
+      r["cpu_time_ratio_to_random"] = r["cpu_seconds"].get<double>() / r_cpu;
+      char cell[96];
+      std::snprintf(cell, sizeof cell, " %.2f (MSE %.3f, time %.2f) |", eff, std::pow(r["rmse_corrected_ratio_to_random"].get<double>(), 2),
+                    r["cpu_time_ratio_to_random"].get<double>());
+      md += cell;
+      std::printf(" %s %.2f", name.c_str(), eff);
+    }
+    md += "\n";
+    std::printf("\n");
+  }
+  md += "\nEach cell: efficiency (MSE ratio, CPU-time ratio), both relative to random; " + std::to_string(o.width) + " × " +
+        std::to_string(o.height) + ", reference " + std::to_string(o.reference_spp) + " spp; scene: " +
+        (o.scene_file.empty() ? std::string("built-in Cornell box") : o.scene_file) + ".\n";
+  nk::write_text_atomically(o.out + "/efficiency.md", md);
   std::printf("reference noise (estimated RMSE): %.6f; corrected RMSE (RMSE² − reference MSE):\n", std::sqrt(mse_ref));
   for (int spp : o.spp) {
     std::printf("  %4d spp:", spp);
@@ -133,10 +167,13 @@ int run_compare(const CompareOptions& o, const nkr::Scene& scene) {
                               {"width", o.width}, {"height", o.height}, {"reference_spp", o.reference_spp}, {"seed", o.seed},
                               {"crop", {o.crop.x, o.crop.y, o.crop.w, o.crop.h}}, {"results", results},
                               {"reference_rmse_estimate", std::sqrt(mse_ref)},
-                              {"rmse_slope_vs_spp", slopes}};
+                              {"rmse_slope_vs_spp", slopes},
+                              {"structured_dimensions", {{"2d", o.sampler_options.structured_2d}, {"1d", o.sampler_options.structured_1d}}},
+                              {"efficiency", "efficiency_ratio_to_random = (MSE_random × CPU s_random) / (MSE × CPU s), MSE corrected for the reference's noise"}};
   nk::write_text_atomically(o.out + "/results.json", doc.dump(2) + "\n");
   std::printf("RMSE slope against spp (log-log; -0.5 is plain Monte Carlo):");
   for (const auto& [name, s] : slopes.items()) std::printf(" %s %.3f", name.c_str(), s.get<double>());
-  std::printf("\ncompare: wrote %s/results.json, %s/grid_%dspp.png and the full images\n", o.out.c_str(), o.out.c_str(), o.grid_spp);
+  std::printf("\ncompare: wrote %s/results.json, %s/efficiency.md, %s/grid_%dspp.png and the full images\n", o.out.c_str(), o.out.c_str(),
+              o.out.c_str(), o.grid_spp);
   return 0;
 }

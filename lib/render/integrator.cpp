@@ -43,11 +43,12 @@ V3 radiance(const Scene& s, Ray ray, Sampler& sampler, const IntegratorSettings&
     }
     if (depth >= settings.max_depth) break;
 
-    V3 n = h.n;
-    if (m.type == MaterialType::conductor && m.scratches > 0) {
-      n = scratched_normal(h.n, h.dpdu, h.p, m.scratches);
-      if (dot(n, -ray.d) <= 0) n = h.n;  // a bump may not face away from the viewer
-    }
+    // Shade with the shading normal (smooth meshes' interpolated one), bumped by scratches. Where it faces
+    // away from the viewer (near a smooth mesh's silhouette, or a deep bump) the geometric normal is used
+    // instead: a frame with wo below it has no valid BSDF, and this keeps such pixels lit, never black.
+    V3 n = h.ns;
+    if (m.type == MaterialType::conductor && m.scratches > 0) n = scratched_normal(h.ns, h.dpdu, h.p, m.scratches);
+    if (dot(n, -ray.d) <= 0) n = h.n;
     const Frame frame(n);
     const V3 wo = frame.to_local(-ray.d);
     const V3 p = h.p + h.n * kRayEpsilon;  // offset along the geometric normal, towards the viewer

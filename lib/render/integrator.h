@@ -9,6 +9,7 @@ namespace nkr {
 struct IntegratorSettings {
   int max_depth = 8;      // bounces
   int rr_depth = 3;       // Russian roulette starts after this many bounces
+  enum class Method { path, bdpt } method = Method::path;  // bdpt: bidirectional (bdpt.h)
 };
 
 // Radiance along the camera ray; never NaN or Inf (a non-finite estimate is replaced by zero).

@@ -1,5 +1,6 @@
-// Wavefront OBJ triangle meshes: `v` positions and `f` faces (polygons fanned into triangles; v, v/vt,
-// v//vn, v/vt/vn and negative indices). Everything else in the file is ignored.
+// Wavefront OBJ triangle meshes: `v` positions, `vn` normals and `f` faces (polygons fanned into triangles;
+// v, v/vt, v//vn, v/vt/vn and negative indices). A face with a normal at every corner is shaded with the
+// interpolated normals; others are flat. Everything else in the file is ignored.
 #pragma once
 #include <string>
 #include <vector>

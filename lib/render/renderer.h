@@ -31,6 +31,7 @@ struct RenderSettings {
 
 struct RenderStats {
   double seconds = 0;
+  double cpu_seconds = 0;  // summed over the worker threads
   long long paths = 0;
   bool interrupted = false;
 };

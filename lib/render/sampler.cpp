@@ -1,7 +1,10 @@
 #include "sampler.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 namespace nkr {
 
@@ -11,28 +14,23 @@ float capitulum_radius2(uint32_t i, uint32_t n, float jitter) { return (static_c
 }  // namespace
 
 namespace {
-// The inverse of the concentric map from polar coordinates, angle in turns.
-P2 disk_to_square_polar(float r, float turns) {
-  // The concentric map's inverse needs only the polar coordinates: no trigonometry. Regions of the
-  // square by angle (in turns, from −1/8): right, top, left, bottom.
-  float t = turns < 0.875f ? turns + 0.125f : turns - 0.875f;  // shift so the right region starts at 0
-  float a, b;
+// The inverse of the concentric map from polar coordinates, angle in turns: no trigonometry. The square's
+// four regions by angle (from −1/8 turn: right, top, left, bottom) are the right one, (r, f r) with f the
+// position along its edge in [−1, 1), turned by a quarter per region.
+inline P2 disk_to_square_polar(float r, float turns) {
+  static constexpr float kCos[4] = {1, 0, -1, 0}, kSin[4] = {0, 1, 0, -1};
+  const float t = turns + 0.125f - static_cast<float>(turns >= 0.875f);  // shift so the right region starts at 0
   const int region = std::min(3, static_cast<int>(t * 4));
-  const float f = (t - 0.25f * region) * 8 - 1;  // position inside the region's quarter, in [−1, 1)
-  switch (region) {
-    case 0: a = r, b = f * r; break;    // φ ∈ [−π/4, π/4): a = r, b = (4φ/π) r
-    case 1: b = r, a = -f * r; break;   // φ ∈ [π/4, 3π/4)
-    case 2: a = -r, b = -f * r; break;  // φ ∈ [3π/4, 5π/4)
-    default: b = -r, a = f * r; break;  // φ ∈ [5π/4, 7π/4)
-  }
-  return {std::min(std::max(0.5f * (a + 1), 0.0f), 0x1.fffffep-1f), std::min(std::max(0.5f * (b + 1), 0.0f), 0x1.fffffep-1f)};
+  const float f = (t - 0.25f * static_cast<float>(region)) * 8 - 1;
+  const float c = kCos[region], s = kSin[region], a = c * r - s * f * r, b = s * r + c * f * r;
+  return {std::min(0.5f * (a + 1), 0x1.fffffep-1f), std::min(0.5f * (b + 1), 0x1.fffffep-1f)};  // r ≤ 1: a, b ≥ −1
 }
 }  // namespace
 
 P2 disk_to_square(P2 d) {
   float turns = std::atan2(d.y, d.x) * (0.5f / 3.14159265358979f);
   if (turns < 0) turns += 1;
-  return disk_to_square_polar(std::sqrt(d.x * d.x + d.y * d.y), turns);
+  return disk_to_square_polar(std::min(std::sqrt(d.x * d.x + d.y * d.y), 1.0f), turns);
 }
 
 uint32_t permute_index(uint32_t i, uint32_t l, uint32_t p) {
@@ -61,20 +59,24 @@ uint32_t reverse_bits(uint32_t x) {
 
 float to_unit(uint32_t x) { return static_cast<float>(x >> 8) * 0x1p-24f; }
 
-uint32_t owen_scramble(uint32_t x, uint32_t seed) {
-  // Burley, "Practical Hash-based Owen Scrambling" (JCGT 9(4), 2020): Laine-Karras permutation on reversed bits.
-  x = reverse_bits(x);
+// Burley, "Practical Hash-based Owen Scrambling" (JCGT 9(4), 2020): the Laine-Karras permutation, a
+// nested scramble of bit-reversed values (each bit flipped by a hash of the bits below it).
+uint32_t laine_karras(uint32_t x, uint32_t seed) {
   x += seed;
   x ^= x * 0x6c50b47cu;
   x ^= x * 0xb82f1e52u;
   x ^= x * 0xc7afe638u;
   x ^= x * 0x8d22f6e6u;
-  return reverse_bits(x);
+  return x;
 }
 
-uint32_t sobol_dim1(uint32_t i) {
+uint32_t owen_scramble(uint32_t x, uint32_t seed) { return reverse_bits(laine_karras(reverse_bits(x), seed)); }
+
+// Sobol's second dimension (direction numbers v_k = v_{k−1} ^ v_{k−1} >> 1 from v_0 = 2^31), bit-reversed:
+// the same recurrence mirrored.
+uint32_t sobol_dim1_reversed(uint32_t i) {
   uint32_t r = 0;
-  for (uint32_t v = 1u << 31; i; i >>= 1, v ^= v >> 1)
+  for (uint32_t v = 1; i; i >>= 1, v ^= v << 1)
     if (i & 1) r ^= v;
   return r;
 }
@@ -90,23 +92,46 @@ float radical_inverse(uint32_t base, uint32_t i) {
 namespace {
 
 // The shared machinery: per-pixel, per-dimension seeds and index padding. Subclasses give the N-point set.
+//
+// The renderer asks for a pixel's samples one after another, so a dimension's whole N-point set is made
+// once per pixel, the first time a sample reaches that dimension, already shuffled (the padding), and each
+// later call is one table read. Making the set in order lets it come from a cheap sequential generator
+// (one PCG32 step per jitter, the golden angle added rather than multiplied), and a Fisher-Yates shuffle
+// is a uniformly random permutation for a third of the Kensler hash's cost. Above max_table points the
+// tables would take too much memory: the points are then computed per call, index permuted by the hash.
 class PaddedSampler : public Sampler {
  public:
   PaddedSampler(uint64_t seed, SamplerOptions o) : opt_(o), seed_(seed) {}
   void start(int px, int py, int index, int count) override {
-    pixel_ = mix64(seed_ ^ mix64((static_cast<uint64_t>(static_cast<uint32_t>(py)) << 32) | static_cast<uint32_t>(px)));
-    index_ = static_cast<uint32_t>(index), n_ = static_cast<uint32_t>(count), dim1_ = 0, dim2_ = 0;
+    if (px != px_ || py != py_ || static_cast<uint32_t>(count) != n_) {  // a new pixel: its tables are made on demand
+      px_ = px, py_ = py, n_ = static_cast<uint32_t>(count), built1_ = built2_ = 0;
+      pixel_ = mix64(seed_ ^ mix64((static_cast<uint64_t>(static_cast<uint32_t>(py)) << 32) | static_cast<uint32_t>(px)));
+    }
+    index_ = static_cast<uint32_t>(index), dim1_ = 0, dim2_ = 0, stride_ = n_;
+    point_tables();
     tail_ = Pcg32(pixel_, index_);
   }
-  float next1() override {
+
+ protected:
+  float next1_slow() override {
     if (dim1_ >= opt_.structured_1d) return tail_.uniform();
-    const uint64_t s = mix64(pixel_ ^ (0x1000000ull + dim1_++));
+    if (n_ <= opt_.max_table) {  // the first sample to reach this dimension in this pixel makes its table
+      build1(dim1_);
+      point_tables();
+      return next1();
+    }
+    const uint64_t s = seed1(dim1_++);
     const uint32_t i = opt_.pad ? permute_index(index_, n_, static_cast<uint32_t>(s)) : index_;
     return (static_cast<float>(i) + uniform(s, i)) / static_cast<float>(n_) * 0x1.fffffep-1f;  // jittered strata
   }
-  P2 next2() override {
+  P2 next2_slow() override {
     if (dim2_ >= opt_.structured_2d) return {tail_.uniform(), tail_.uniform()};
-    const uint64_t s = mix64(pixel_ ^ dim2_++);
+    if (n_ <= opt_.max_table) {
+      build2(dim2_);
+      point_tables();
+      return next2();
+    }
+    const uint64_t s = seed2(dim2_++);
     const uint32_t i = opt_.pad ? permute_index(index_, n_, static_cast<uint32_t>(s >> 32)) : index_;
     return point(i, n_, s);
   }
@@ -114,12 +139,54 @@ class PaddedSampler : public Sampler {
  protected:
   // Point i of the N-point set whose randomisation is drawn from seed s.
   virtual P2 point(uint32_t i, uint32_t n, uint64_t s) const = 0;
+  // The whole set in index order; `rng` may replace the per-point hashes (same distribution, cheaper).
+  virtual void fill(P2* out, uint32_t n, uint64_t s, Pcg32&) const {
+    for (uint32_t i = 0; i < n; ++i) out[i] = point(i, n, s);
+  }
   static float uniform(uint64_t s, uint64_t k) { return to_unit(static_cast<uint32_t>(mix64(s ^ mix64(k + 0x9e3779b97f4a7c15ull)))); }
   SamplerOptions opt_;
 
  private:
+  // Point the inline next1/next2 at this sample's entries of the tables made so far (tables may move).
+  void point_tables() {
+    const bool tabled = n_ <= opt_.max_table;
+    ready1_ = tabled ? std::min(built1_, opt_.structured_1d) : 0, ready2_ = tabled ? std::min(built2_, opt_.structured_2d) : 0;
+    table1_ = table1v_.data() + index_, table2_ = table2v_.data() + index_;
+  }
+  uint64_t seed1(uint32_t d) const { return mix64(pixel_ ^ (0x1000000ull + d)); }
+  uint64_t seed2(uint32_t d) const { return mix64(pixel_ ^ d); }
+  // Dimension d's table, [d][sample]: the set in index order, then shuffled.
+  template <class T>
+  T* table_row(std::vector<T>& table, uint32_t d) {
+    if (table.size() < static_cast<size_t>(d + 1) * n_) table.resize(static_cast<size_t>(d + 1) * n_);
+    return &table[static_cast<size_t>(d) * n_];
+  }
+  void build1(uint32_t d) {
+    float* out = table_row(table1v_, d);
+    Pcg32 rng(seed1(d), d);
+    const float scale = 0x1.fffffep-1f / static_cast<float>(n_);
+    for (uint32_t i = 0; i < n_; ++i) out[i] = std::min((static_cast<float>(i) + rng.uniform()) * scale, 0x1.fffffep-1f);  // jittered strata
+    if (opt_.pad) shuffle(out, n_, rng);
+    ++built1_;
+  }
+  void build2(uint32_t d) {
+    P2* out = table_row(table2v_, d);
+    const uint64_t s = seed2(d);
+    Pcg32 rng(s, d);
+    fill(out, n_, s, rng);
+    if (opt_.pad) shuffle(out, n_, rng);
+    ++built2_;
+  }
+  template <class T>
+  static void shuffle(T* a, uint32_t n, Pcg32& rng) {  // Fisher-Yates; the bound by multiply-shift (bias < n / 2³²)
+    for (uint32_t k = n; k > 1; --k) std::swap(a[k - 1], a[(static_cast<uint64_t>(rng.next()) * k) >> 32]);
+  }
+
   uint64_t seed_, pixel_ = 0;
-  uint32_t index_ = 0, n_ = 1, dim1_ = 0, dim2_ = 0;
+  int px_ = -1, py_ = -1;
+  uint32_t index_ = 0, n_ = 0, built1_ = 0, built2_ = 0;
+  std::vector<float> table1v_;  // [dimension][sample]
+  std::vector<P2> table2v_;
   Pcg32 tail_{0, 0};  // the dimensions past the structured ones
 };
 
@@ -146,8 +213,17 @@ class SobolSampler final : public PaddedSampler {
  private:
   P2 point(uint32_t i, uint32_t, uint64_t s) const override {
     const uint32_t j = owen_scramble(i, static_cast<uint32_t>(s));
-    return {to_unit(owen_scramble(reverse_bits(j), static_cast<uint32_t>(s >> 32))),
-            to_unit(owen_scramble(sobol_dim1(j), static_cast<uint32_t>(mix64(s))))};
+    return sobol_point(j, s);
+  }
+  // The tables hold the first N points in order (a prefix of a (0, 2)-sequence; the shuffle pads them).
+  void fill(P2* out, uint32_t n, uint64_t s, Pcg32&) const override {
+    for (uint32_t i = 0; i < n; ++i) out[i] = sobol_point(i, s);
+  }
+  // owen_scramble(x) is reverse(laine_karras(reverse(x))); the two dimensions are built reversed already
+  // (reverse(van der Corput(j)) = j), which saves four of six bit reversals per point.
+  static P2 sobol_point(uint32_t j, uint64_t s) {
+    return {to_unit(reverse_bits(laine_karras(j, static_cast<uint32_t>(s >> 32)))),
+            to_unit(reverse_bits(laine_karras(sobol_dim1_reversed(j), static_cast<uint32_t>(mix64(s)))))};
   }
 };
 
@@ -190,6 +266,21 @@ class CapitulumSampler final : public PaddedSampler {
     double turns = static_cast<double>(k) * kGoldenTurns + rotation;
     turns -= std::floor(turns);
     return disk_to_square_polar(std::sqrt(capitulum_radius2(i, n, jitter)), static_cast<float>(turns));
+  }
+
+  // The default randomisation in natural order, the whole set at once: the angle advances by the golden
+  // angle per point (in double, so it drifts by under 1e-11 turns over 65536 points), the jitter is one
+  // PCG32 step. Point i is the same random variable as point(i, n, s) gives.
+  void fill(P2* out, uint32_t n, uint64_t s, Pcg32& rng) const override {
+    if (opt_.order != VisitOrder::natural || opt_.capitulum == CapitulumRandomisation::offset) return PaddedSampler::fill(out, n, s, rng);
+    const bool jitter = opt_.capitulum == CapitulumRandomisation::rotate_jitter;
+    double turns = opt_.capitulum == CapitulumRandomisation::none ? 0.0 : uniform(s, ~0ull);
+    const float inv_n = 1 / static_cast<float>(n);
+    for (uint32_t i = 0; i < n; ++i, turns += kGoldenTurns) {
+      turns -= static_cast<double>(turns >= 1);  // no branch: the wrap comes 38% of the time, unpredictably
+      const float r2 = std::min((static_cast<float>(i) + (jitter ? rng.uniform() : 0.5f)) * inv_n, 1.0f);  // capitulum_radius2
+      out[i] = disk_to_square_polar(std::sqrt(r2), static_cast<float>(turns));
+    }
   }
 
   // Visit k of N goes to the point whose index is k bit-reversed within the next power of two, skipping

@@ -9,8 +9,9 @@
 // own N-point set, randomised per pixel and per dimension, and the index i is randomly permuted per
 // dimension ("padding", Kollig & Keller 2002) so that dimensions are not correlated with each other. This
 // holds for any N and any depth. 1D dimensions are jittered-stratified and padded the same way. Past the
-// first three bounces (SamplerOptions::structured_*), dimensions come from independent PCG32 numbers:
-// structure there buys little and costs ten times as much per number.
+// first bounce (SamplerOptions::structured_*), dimensions come from independent PCG32 numbers: measured
+// on the built-in box and scratched_metals.json (README), structuring the second and third bounces too
+// lowered the RMSE by 3% at most, for 5-10% more render time.
 #pragma once
 #include <cstdint>
 #include <memory>
@@ -30,8 +31,18 @@ class Sampler {
   virtual ~Sampler() = default;
   // Start sample `index` of `count` for pixel (px, py); every later call depends only on these and the seed.
   virtual void start(int px, int py, int index, int count) = 0;
-  virtual float next1() = 0;
-  virtual P2 next2() = 0;
+  // Inline, not virtual: a structured sampler serves a pixel's numbers from tables it made for the pixel
+  // (this sample's entry of dimension d at table[d · stride]), and a virtual call would cost more than the
+  // load. Past the tables (a dimension not made yet, or not structured) the sampler's own next*_slow.
+  float next1() { return dim1_ < ready1_ ? table1_[dim1_++ * stride_] : next1_slow(); }
+  P2 next2() { return dim2_ < ready2_ ? table2_[dim2_++ * stride_] : next2_slow(); }
+
+ protected:
+  virtual float next1_slow() = 0;
+  virtual P2 next2_slow() = 0;
+  const float* table1_ = nullptr;
+  const P2* table2_ = nullptr;
+  uint32_t dim1_ = 0, dim2_ = 0, ready1_ = 0, ready2_ = 0, stride_ = 0;
 };
 
 // Independent uniform random numbers from PCG32, one stream per pixel sample: the baseline.
@@ -41,8 +52,10 @@ class RandomSampler final : public Sampler {
   void start(int px, int py, int index, int) override {
     rng_ = Pcg32(mix64(seed_ ^ mix64((static_cast<uint64_t>(py) << 32) | static_cast<uint32_t>(px))), static_cast<uint64_t>(index));
   }
-  float next1() override { return rng_.uniform(); }
-  P2 next2() override { return {rng_.uniform(), rng_.uniform()}; }
+
+ protected:
+  float next1_slow() override { return rng_.uniform(); }
+  P2 next2_slow() override { return {rng_.uniform(), rng_.uniform()}; }
 
  private:
   uint64_t seed_;
@@ -65,10 +78,13 @@ struct SamplerOptions {
   CapitulumRandomisation capitulum = CapitulumRandomisation::rotate_jitter;
   VisitOrder order = VisitOrder::natural;
   bool pad = true;  // permute the index per dimension (off only for studying one dimension's set)
-  // How many dimensions come from the sampler's own sets; later ones (deep bounces) come from PCG32.
-  // The defaults cover the pixel, the lens and the first three bounces (2D: light position and BSDF
-  // direction; 1D: light choice, BSDF choice, Russian roulette). Unlimited: ~0u.
-  uint32_t structured_2d = 8, structured_1d = 9;
+  // How many dimensions come from the sampler's own sets; later ones (deeper bounces) come from PCG32.
+  // The defaults cover the pixel, the lens and the first bounce (2D: light position and BSDF direction;
+  // 1D: light choice, BSDF choice, Russian roulette); each bounce adds 2 and 3. Unlimited: ~0u.
+  uint32_t structured_2d = 4, structured_1d = 3;
+  // Up to this N a pixel's sets are made once per pixel and dimension into tables (N × 8 bytes each);
+  // above it each point is computed per call. Same distribution either way; 0 forces the per-call path.
+  uint32_t max_table = 1u << 16;
 };
 
 // The samplers by name: random, stratified, sobol, halton, capitulum. Throws std::invalid_argument

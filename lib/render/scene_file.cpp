@@ -1,5 +1,6 @@
 #include "scene_file.h"
 
+#include <array>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -7,6 +8,7 @@
 
 #include "input_error.h"
 #include "json_file.h"
+#include "mesh_generators.h"
 #include "obj_mesh.h"
 #include "text_fields.h"
 
@@ -14,6 +16,8 @@ namespace nkr {
 namespace {
 
 using nlohmann::json;
+
+constexpr long long kMaxSegments = 512 * 512;  // a torus of 524 288 triangles, a coin of about twice that
 
 // The JSON path of a field: "objects[3].radius", or just "environment" at the top level.
 std::string at(const std::string& where, const std::string& key) { return where.empty() ? key : where + "." + key; }
@@ -50,6 +54,30 @@ struct Reader {
     if (!a.is_array() || a.size() != 3 || !a[0].is_number() || !a[1].is_number() || !a[2].is_number())
       fail(at(where, key), "expected an array of three numbers [x, y, z]");
     return {a[0].get<float>(), a[1].get<float>(), a[2].get<float>()};
+  }
+  // "segments": [a, b], integers of at least 3, a × b bounded so that a typo cannot ask for gigabytes.
+  std::array<int, 2> segments(const json& j, const std::string& where, std::array<int, 2> fallback) const {
+    if (!j.contains("segments")) return fallback;
+    const json& a = j["segments"];
+    const std::string at = where + ".segments";
+    if (!a.is_array() || a.size() != 2) fail(at, "expected two integers [around, across]");
+    std::array<int, 2> out{};
+    for (int k = 0; k < 2; ++k) {
+      if (!a[k].is_number_integer() || a[k].get<long long>() < 3 || a[k].get<long long>() > 100000)
+        fail(at + "[" + std::to_string(k) + "]", "expected an integer from 3 to 100000");
+      out[k] = a[k].get<int>();
+    }
+    if (static_cast<long long>(out[0]) * out[1] > kMaxSegments) fail(at, "expected at most " + std::to_string(kMaxSegments) + " segments in all (around × across)");
+    return out;
+  }
+  // "center", "axis" (non-zero) and "spin_deg" (about the axis) of a generated mesh.
+  Placement placement(const json& j, const std::string& where, V3 default_axis) const {
+    Placement p;
+    p.center = vec(j, where, "center");
+    p.axis = vec(j, where, "axis", default_axis);
+    if (!(length(p.axis) > 0) || !finite(normalize(p.axis))) fail(where + ".axis", "expected a non-zero direction [x, y, z]");
+    p.spin_deg = number(j, where, "spin_deg", 0.0f);
+    return p;
   }
   std::string string(const json& j, const std::string& where, const char* key) const {
     if (!j.contains(key)) fail(at(where, key), "missing, expected a string");
@@ -203,8 +231,39 @@ Scene load_scene_text(const std::string& path, const std::string& text, MetalLib
       } catch (const nk::InputError& e) {
         r.fail(where + ".file", e.what());
       }
+    } else if (type == "torus") {
+      r.only(o, where, {"type", "center", "axis", "spin_deg", "major_radius", "minor_radius", "segments", "material"});
+      TorusShape t;
+      const Placement at = r.placement(o, where, V3{0, 1, 0});
+      t.major_radius = r.number(o, where, "major_radius"), t.minor_radius = r.number(o, where, "minor_radius");
+      if (!(t.major_radius > 0)) r.fail(where + ".major_radius", "expected a positive radius");
+      if (!(t.minor_radius > 0 && t.minor_radius < t.major_radius)) r.fail(where + ".minor_radius", "expected a radius in (0, major_radius)");
+      const auto seg = r.segments(o, where, {t.segments_u, t.segments_v});
+      t.segments_u = seg[0], t.segments_v = seg[1];
+      s.meshes.emplace_back(make_torus(t, at, material));
+    } else if (type == "coin") {
+      r.only(o, where, {"type", "center", "axis", "spin_deg", "radius", "thickness", "bevel", "rim_width", "relief", "motif", "segments", "material"});
+      CoinShape c;
+      const Placement at = r.placement(o, where, V3{0, 1, 0});
+      c.radius = r.number(o, where, "radius");
+      if (!(c.radius > 0)) r.fail(where + ".radius", "expected a positive radius");
+      c.thickness = r.number(o, where, "thickness", 0.12f * c.radius);
+      if (!(c.thickness > 0)) r.fail(where + ".thickness", "expected a positive thickness");
+      c.bevel = r.number(o, where, "bevel", 0.25f * c.thickness);
+      if (!(c.bevel > 0 && c.bevel <= c.thickness / 2 && c.bevel < c.radius))
+        r.fail(where + ".bevel", "expected a radius in (0, thickness / 2] and below the coin's radius");
+      c.rim_width = r.number(o, where, "rim_width", 0.08f * c.radius);
+      if (!(c.rim_width >= 0 && c.rim_width < c.radius - c.bevel)) r.fail(where + ".rim_width", "expected a width in [0, radius - bevel)");
+      c.relief = r.number(o, where, "relief", 0.12f * c.thickness);
+      if (!(c.relief >= 0 && c.relief < c.thickness / 2)) r.fail(where + ".relief", "expected a height in [0, thickness / 2)");
+      const std::string motif = o.contains("motif") ? r.string(o, where, "motif") : "star";
+      if (motif != "star" && motif != "none") r.fail(where + ".motif", "expected \"star\" or \"none\", got \"" + motif + "\"");
+      c.motif = motif == "star" ? CoinMotif::star : CoinMotif::none;
+      const auto seg = r.segments(o, where, {c.segments, c.face_rings});
+      c.segments = seg[0], c.face_rings = seg[1];
+      s.meshes.emplace_back(make_coin(c, at, material));
     } else {
-      r.fail(where + ".type", "expected \"sphere\", \"quad\" or \"mesh\", got \"" + type + "\"");
+      r.fail(where + ".type", "expected \"sphere\", \"quad\", \"mesh\", \"torus\" or \"coin\", got \"" + type + "\"");
     }
   }
   s.collect_lights();

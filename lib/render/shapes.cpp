@@ -25,6 +25,7 @@ bool Sphere::intersect(const Ray& ray, float tmax, Hit& h) const {
   h.material = material;
   h.light = light;
   h.dpdu = normalize(cross(V3{0, 1, 0}, outward) + V3{1e-6f, 0, 0});
+  h.ns = h.n;
   return true;
 }
 
@@ -51,6 +52,7 @@ bool Quad::intersect(const Ray& ray, float tmax, Hit& h) const {
   h.material = material;
   h.light = light;
   h.dpdu = normalize(u);
+  h.ns = h.n;
   return true;
 }
 
@@ -76,6 +78,19 @@ bool Triangle::intersect(const Ray& ray, float tmax, Hit& h) const {
   h.material = material;
   h.light = -1;
   h.dpdu = normalize(e1);
+  h.ns = h.n;
+  if (smooth) {
+    // Phong-interpolated normal (Phong 1975). Vertex normals should face the geometric normal's side; where
+    // the interpolated one does not (a mesh with inverted `vn`), it is flipped so the shading frame stays on
+    // the surface's side (pbrt-v4's Triangle makes the two agree too, turning the geometric one instead).
+    const float w = 1 - u - v;
+    const V3 blend = w * na + u * nb + v * nc;
+    V3 ns = dot(blend, blend) > 1e-12f ? normalize(blend) : n;  // opposed vertex normals can cancel
+    if (dot(ns, n) < 0) ns = -ns;
+    h.ns = h.front ? ns : -ns;
+    const V3 tangent = w * ta + u * tb + v * tc;
+    if (dot(tangent, tangent) > 0) h.dpdu = normalize(tangent);
+  }
   return true;
 }
 

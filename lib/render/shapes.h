@@ -13,6 +13,9 @@ struct Hit {
   int material;
   int light = -1;  // index into Scene::lights if this surface emits
   V3 dpdu;      // a tangent, for scratch orientation
+  // The shading normal, on h.n's side: interpolated vertex normals on smooth meshes, else h.n. Shade with it;
+  // offset rays and test sides with h.n.
+  V3 ns;
 };
 
 constexpr float kRayEpsilon = 1e-4f;
@@ -37,9 +40,16 @@ struct Quad {
   bool intersect(const Ray& ray, float tmax, Hit& h) const;
 };
 
+// A triangle; its geometric normal is (b − a) × (c − a). With `smooth`, it carries unit vertex normals
+// (na, nb, nc), interpolated barycentrically for shading, and vertex tangents for scratches.
 struct Triangle {
   V3 a, b, c;
-  int material;
+  int material = 0;
+  bool smooth = false;
+  V3 na, nb, nc;
+  V3 ta, tb, tc;  // tangents (any length, not along the normal); when not smooth, b − a is used
+  Triangle() = default;
+  Triangle(V3 a_, V3 b_, V3 c_, int m) : a(a_), b(b_), c(c_), material(m) {}
   bool intersect(const Ray& ray, float tmax, Hit& h) const;
 };
 

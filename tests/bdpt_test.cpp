@@ -1,0 +1,277 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <set>
+#include <stdexcept>
+
+#include "bdpt.h"
+#include "camera.h"
+#include "renderer.h"
+#include "sampler.h"
+#include "scene_file.h"
+
+namespace nkr {
+namespace {
+
+const std::string kScenes = std::string(TESTS_DIR) + "/scenes/";
+
+RenderSettings settings(int w, int h, int spp, bool bdpt, uint64_t seed = 1) {
+  RenderSettings rs;
+  rs.width = w, rs.height = h, rs.spp = spp, rs.seed = seed, rs.threads = 2;
+  if (bdpt) rs.integrator.method = IntegratorSettings::Method::bdpt;
+  return rs;
+}
+
+Image render_scene(const Scene& s, const RenderSettings& rs) {
+  RenderStats stats;
+  return render(s, rs, stats);
+}
+
+// Mean of channel-averaged pixels over the rectangle [x0, x1) × [y0, y1).
+double region_mean(const Image& img, int x0, int y0, int x1, int y1) {
+  double sum = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) {
+      const V3 v = img.at(x, y);
+      sum += (v.x + v.y + v.z) / 3;
+    }
+  return sum / ((x1 - x0) * (y1 - y0));
+}
+
+// Per-pixel variance of one render, estimated from two independent renders a, b: E[(a − b)²] / 2.
+double pixel_variance(const Image& a, const Image& b, int x0, int y0, int x1, int y1) {
+  double sum = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x)
+      for (int c = 0; c < 3; ++c) {
+        const double d = a.at(x, y)[c] - b.at(x, y)[c];
+        sum += d * d / 2;
+      }
+  return sum / (3.0 * (x1 - x0) * (y1 - y0));
+}
+
+TEST(Camera, RasterInvertsRayForPinholeAndThinLens) {
+  for (float aperture : {0.0f, 0.2f}) {
+    Camera cam;
+    cam.position = {0.3f, 1.2f, 4}, cam.look_at = {-0.1f, 0.9f, 0}, cam.vfov_deg = 35, cam.aperture = aperture, cam.focus_distance = 3;
+    const float aspect = 1.5f;
+    for (P2 s : {P2{0.5f, 0.5f}, P2{0.1f, 0.8f}, P2{0.93f, 0.07f}}) {
+      const P2 u{0.3f, 0.7f};
+      const Ray r = cam.ray(s.x, s.y, aspect, u);
+      EXPECT_NEAR(length(r.o - cam.lens_point(u)), 0, 1e-5);  // the same lens point
+      P2 back;
+      ASSERT_TRUE(cam.raster(r.o, r.o + 7.0f * r.d, aspect, back));
+      EXPECT_NEAR(back.x, s.x, 1e-4);
+      EXPECT_NEAR(back.y, s.y, 1e-4);
+    }
+  }
+}
+
+TEST(Camera, ImportanceIntegratesToOneOverTheImage) {
+  // ∫ We cos θ dω over the image's directions = 1 for a pinhole (pbrt-v3 §16.1.1's normalisation); the
+  // directions ray() makes for uniform image points have density pdf_dir, so E[We cos θ / pdf_dir] = 1.
+  Camera cam;
+  const float aspect = 2;
+  double sum = 0;
+  const int n = 64;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const Ray r = cam.ray((i + 0.5f) / n, (j + 0.5f) / n, aspect, {0.5f, 0.5f});
+      const float c = -dot(r.d, normalize(cam.position - cam.look_at));
+      sum += cam.importance(r.d, aspect) * c / cam.pdf_dir(r.d, aspect);
+    }
+  EXPECT_NEAR(sum / (n * n), 1.0, 1e-4);
+  // And the density is a density: ∫ pdf_dir dω = 1, by a midpoint sum over the image plane at unit distance,
+  // dω = cos³θ dA / 1 (A = 4 h² aspect).
+  const float h = std::tan(cam.vfov_deg * kPi / 360);
+  double integral = 0;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const float x = (2 * (i + 0.5f) / n - 1) * h * aspect, y = (2 * (j + 0.5f) / n - 1) * h;
+      const float c = 1 / std::sqrt(1 + x * x + y * y);
+      const float da = (2 * h * aspect / n) * (2 * h / n);
+      integral += cam.pdf_dir(normalize(V3{x, y, -1}), aspect) * c * c * c * da;  // the default camera looks down −z
+    }
+  EXPECT_NEAR(integral, 1.0, 1e-4);
+}
+
+TEST(Bdpt, FurnaceOfEmittersRendersLeOverOneMinusAlbedo) {
+  // Every surface emits 1 and reflects 0.5 diffusely: L = 1 / (1 − 0.5) = 2 everywhere (the sum over bounces
+  // up to max_depth is 2 (1 − 0.5^(max_depth + 1))). All strategies contribute: every surface is a light.
+  const Scene s = load_scene_file(kScenes + "bdpt_furnace.json", compiled_metals());
+  RenderSettings rs = settings(24, 24, 48, true);
+  rs.integrator.max_depth = 40;
+  const Image img = render_scene(s, rs);
+  EXPECT_NEAR(region_mean(img, 0, 0, 24, 24), 2.0, 0.02);
+  for (float v : img.rgb) {
+    ASSERT_TRUE(std::isfinite(v));
+    EXPECT_NEAR(v, 2.0f, 0.5f);
+  }
+}
+
+TEST(Bdpt, GreySphereInUniformEnvironmentRendersItsAlbedo) {
+  // No lights: only camera paths reach the uniform environment (s = 0, weight 1). A convex sphere of albedo
+  // 0.5 sees only the environment: 0.5 exactly.
+  const Scene s = load_scene_file(kScenes + "furnace_half.json", compiled_metals());
+  const Image img = render_scene(s, settings(32, 32, 4, true));
+  EXPECT_NEAR(img.at(16, 16).x, 0.5f, 1e-5f);
+  EXPECT_NEAR(img.at(0, 0).x, 1.0f, 1e-5f);
+}
+
+TEST(Bdpt, SphereLightOverFloorGivesItsClosedForm) {
+  // Below a sphere light (R = 0.5, Le = 32, 2 above a floor of albedo 0.5) the floor's radiance is
+  // albedo · Le · (R/d)² = 1 (render_test's closed form). Here the light subpath starts uniformly on the
+  // sphere while next-event estimation samples its cone: MIS must weigh s = 1 by the cone's density.
+  const Scene s = load_scene_file(kScenes + "sphere_light_over_floor.json", compiled_metals());
+  RenderSettings rs = settings(9, 9, 1024, true);
+  rs.integrator.max_depth = 1;
+  const Image img = render_scene(s, rs);
+  EXPECT_NEAR(img.at(4, 4).x, 1.0f, 0.03f);
+}
+
+TEST(Bdpt, GlassSphereInFurnaceRendersOne) {
+  // Camera paths only (no lights): 1/1.5² in, 1.5² out, exactly 1.
+  const Scene s = load_scene_file(kScenes + "furnace_glass.json", compiled_metals());
+  RenderSettings rs = settings(16, 16, 4, true);
+  rs.integrator.max_depth = 200, rs.integrator.rr_depth = 1000;
+  const Image img = render_scene(s, rs);
+  for (size_t i = 0; i < img.rgb.size(); ++i) ASSERT_NEAR(img.rgb[i], 1.0f, 1e-5f) << "pixel " << i / 3;
+}
+
+TEST(Bdpt, ConvergesToThePathTracersImageOnTheBuiltInBox) {
+  // Two renders of each integrator give each one's noise; the 8 × 8-pixel block means of BDPT and of the
+  // path tracer must then agree within that noise (a systematic difference, a bias, would not average out).
+  const Scene s = default_scene(compiled_metals());
+  const int n = 32, b = 8;
+  const Image p1 = render_scene(s, settings(n, n, 128, false, 1)), p2 = render_scene(s, settings(n, n, 128, false, 2));
+  const Image q1 = render_scene(s, settings(n, n, 32, true, 3)), q2 = render_scene(s, settings(n, n, 32, true, 4));
+  double chi2 = 0;
+  int blocks = 0;
+  for (int y = 0; y < n; y += b)
+    for (int x = 0; x < n; x += b) {
+      const double mp = (region_mean(p1, x, y, x + b, y + b) + region_mean(p2, x, y, x + b, y + b)) / 2;
+      const double mq = (region_mean(q1, x, y, x + b, y + b) + region_mean(q2, x, y, x + b, y + b)) / 2;
+      // Variance of a mean of two: (difference of the two)² / 4, per integrator.
+      const double dp = region_mean(p1, x, y, x + b, y + b) - region_mean(p2, x, y, x + b, y + b);
+      const double dq = region_mean(q1, x, y, x + b, y + b) - region_mean(q2, x, y, x + b, y + b);
+      const double var = (dp * dp + dq * dq) / 4 + 1e-8;
+      chi2 += (mp - mq) * (mp - mq) / var;
+      ++blocks;
+    }
+  // Each term is ~χ²-ish with mean about 1 (its variance estimate has one degree of freedom per integrator,
+  // so the tail is heavy); a bias of a few per cent gives hundreds.
+  EXPECT_LT(chi2 / blocks, 4.0);
+  // And the whole image's mean, within 4 σ of the two integrators' noise.
+  const double dp = region_mean(p1, 0, 0, n, n) - region_mean(p2, 0, 0, n, n), dq = region_mean(q1, 0, 0, n, n) - region_mean(q2, 0, 0, n, n);
+  const double mp = region_mean(p1, 0, 0, n, n) + region_mean(p2, 0, 0, n, n), mq = region_mean(q1, 0, 0, n, n) + region_mean(q2, 0, 0, n, n);
+  EXPECT_LT(std::abs(mp - mq) / 2, 4 * std::sqrt((dp * dp + dq * dq) / 4)) << mp / 2 << " " << mq / 2;
+}
+
+// The block test of the built-in box, for any scene: 8 × 8 block means of BDPT and path tracing agree within
+// the noise two renders of each show.
+void expect_same_image(const Scene& s, int n, int spp_path, int spp_bdpt) {
+  const int b = 8;
+  const Image p1 = render_scene(s, settings(n, n, spp_path, false, 1)), p2 = render_scene(s, settings(n, n, spp_path, false, 2));
+  const Image q1 = render_scene(s, settings(n, n, spp_bdpt, true, 3)), q2 = render_scene(s, settings(n, n, spp_bdpt, true, 4));
+  double chi2 = 0;
+  int blocks = 0;
+  for (int y = 0; y < n; y += b)
+    for (int x = 0; x < n; x += b, ++blocks) {
+      const double a1 = region_mean(p1, x, y, x + b, y + b), a2 = region_mean(p2, x, y, x + b, y + b);
+      const double c1 = region_mean(q1, x, y, x + b, y + b), c2 = region_mean(q2, x, y, x + b, y + b);
+      const double var = ((a1 - a2) * (a1 - a2) + (c1 - c2) * (c1 - c2)) / 4 + 1e-8;
+      chi2 += ((a1 + a2) / 2 - (c1 + c2) / 2) * ((a1 + a2) / 2 - (c1 + c2) / 2) / var;
+    }
+  EXPECT_LT(chi2 / blocks, 4.0);
+}
+
+TEST(Bdpt, ConvergesToThePathTracerOnRoughAndScratchedMetals) {
+  // The multiscatter compensation lobe (--multiscatter tables, on by default) matters on a very rough metal;
+  // scratches make the shading normal differ from the geometric one, where light paths need the adjoint
+  // correction. Platinum at α = 0.6 with the lobe, copper scratched.
+  Scene s = default_scene(compiled_metals());
+  ASSERT_EQ(s.metals.multiscatter, Multiscatter::tables);
+  s.materials[s.spheres[1].material].roughness = 0.6f;
+  s.materials[s.spheres[2].material].scratches = 40;
+  expect_same_image(s, 32, 128, 32);
+}
+
+TEST(Bdpt, CausticConvergesWithFarLessVarianceThanPathTracing) {
+  // The floor under the glass sphere sees the light only through the glass. Path tracing finds those paths
+  // when a diffuse bounce happens to hit the 20 cm light through the sphere; BDPT traces them from the light.
+  const Scene s = load_scene_file(kScenes + "caustic.json", compiled_metals());
+  const int w = 32, h = 32;
+  const Image p1 = render_scene(s, settings(w, h, 64, false, 1)), p2 = render_scene(s, settings(w, h, 64, false, 2));
+  const Image q1 = render_scene(s, settings(w, h, 16, true, 3)), q2 = render_scene(s, settings(w, h, 16, true, 4));
+  // The caustic region: the floor below the sphere.
+  const int x0 = 8, y0 = 16, x1 = 24, y1 = 27;
+  const double var_path = pixel_variance(p1, p2, x0, y0, x1, y1) * 64, var_bdpt = pixel_variance(q1, q2, x0, y0, x1, y1) * 16;  // per sample
+  EXPECT_GT(var_path / var_bdpt, 20.0) << var_path << " " << var_bdpt;
+  // Both estimate the same mean over the region, within the path tracer's noise (4 σ).
+  const double mp = (region_mean(p1, x0, y0, x1, y1) + region_mean(p2, x0, y0, x1, y1)) / 2;
+  const double mq = (region_mean(q1, x0, y0, x1, y1) + region_mean(q2, x0, y0, x1, y1)) / 2;
+  const double dp = region_mean(p1, x0, y0, x1, y1) - region_mean(p2, x0, y0, x1, y1);
+  const double dq = region_mean(q1, x0, y0, x1, y1) - region_mean(q2, x0, y0, x1, y1);
+  EXPECT_GT(mq, 0.1);  // there is a caustic to speak of
+  EXPECT_LT(std::abs(mp - mq), 4 * std::sqrt((dp * dp + dq * dq) / 4) + 1e-3) << mp << " " << mq;
+}
+
+TEST(Bdpt, EveryStrategyContributesFiniteValues) {
+  const Scene s = default_scene(compiled_metals());
+  auto sampler = make_sampler("random", 7);
+  std::vector<Splat> splats;
+  std::vector<StrategyRecord> record;
+  const int w = 16, h = 16;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int i = 0; i < 4; ++i) {
+        sampler->start(x, y, i, 4);
+        const P2 pixel = sampler->next2(), lens = sampler->next2();
+        const Ray ray = s.camera.ray((x + pixel.x) / w, (y + pixel.y) / h, 1.0f, lens);
+        const V3 l = bdpt_radiance(s, ray, *sampler, IntegratorSettings{}, w, h, splats, &record);
+        ASSERT_TRUE(finite(l));
+      }
+  std::set<std::pair<int, int>> seen;
+  for (const StrategyRecord& r : record) {
+    ASSERT_TRUE(finite(r.l)) << r.s << "," << r.t;
+    EXPECT_LE(r.s + r.t - 2, IntegratorSettings{}.max_depth);
+    seen.insert({r.s, r.t});
+  }
+  for (const Splat& sp : splats) {
+    ASSERT_TRUE(finite(sp.l));
+    ASSERT_LT(sp.pixel, static_cast<uint32_t>(w * h));
+  }
+  // Each kind of strategy is there: s = 0, s = 1, t = 1, and an inner connection.
+  for (auto st : {std::pair{0, 2}, std::pair{0, 3}, std::pair{1, 2}, std::pair{1, 3}, std::pair{2, 1}, std::pair{3, 1}, std::pair{2, 2}, std::pair{2, 3}})
+    EXPECT_TRUE(seen.count(st)) << st.first << "," << st.second;
+  EXPECT_FALSE(splats.empty());
+}
+
+TEST(Bdpt, ImageIsIdenticalWhateverTheThreadCount) {
+  // Light tracing splats into other tiles' pixels: they are summed in tile order, so 1 and 3 threads agree
+  // to the bit.
+  const Scene s = default_scene(compiled_metals());
+  RenderSettings rs = settings(40, 36, 4, true);
+  rs.threads = 1;
+  const Image a = render_scene(s, rs);
+  rs.threads = 3;
+  const Image b = render_scene(s, rs);
+  ASSERT_EQ(a.rgb.size(), b.rgb.size());
+  EXPECT_EQ(std::memcmp(a.rgb.data(), b.rgb.data(), a.rgb.size() * sizeof(float)), 0);
+}
+
+TEST(Bdpt, EnvironmentMapIsAClearError) {
+  Scene s = default_scene(compiled_metals());
+  s.environment_map = std::make_shared<EnvironmentMap>(2, 1, std::vector<float>{1, 1, 1, 1, 1, 1});
+  try {
+    render_scene(s, settings(8, 8, 1, true));
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("bdpt: environment maps are not supported yet"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace nkr
