@@ -36,24 +36,13 @@ file(WRITE ${PROJECT_BINARY_DIR}/lookup_header_text.cpp.in
      "namespace nk { extern const char* const kLookupHeader; const char* const kLookupHeader = R\"nklut(@NK_LUT_TEXT@)nklut\"; }\n")
 configure_file(${PROJECT_BINARY_DIR}/lookup_header_text.cpp.in ${PROJECT_BINARY_DIR}/lookup_header_text.cpp @ONLY)
 
-add_library(nkcore STATIC
-  lib/text_fields.cpp lib/freesnell.cpp lib/refractiveindex_yaml.cpp lib/dataset.cpp
-  lib/spectral_grid.cpp lib/cie.cpp lib/color_space.cpp lib/lut.cpp lib/r0_validation.cpp
-  lib/sha256.cpp lib/atomic_file.cpp lib/data_path.cpp lib/catalog.cpp
-  lib/compile_catalog.cpp lib/lut_writers.cpp lib/exr_atlas.cpp lib/image_io.cpp lib/json_file.cpp lib/ciede2000.cpp lib/cheap_models.cpp lib/row_order.cpp lib/recipe.cpp lib/spectral_fresnel.cpp lib/rough_tables.cpp lib/film/film_lut.cpp
-  ${PROJECT_BINARY_DIR}/lookup_header_text.cpp)
-target_include_directories(nkcore PUBLIC lib lib/templates)
-target_compile_definitions(nkcore PUBLIC NKC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(nkcore PUBLIC OpenEXR::OpenEXR nlohmann_json::nlohmann_json yaml-cpp OpenSSL::Crypto Threads::Threads PNG::PNG fmt::fmt nk_microfacet nk_film nk_gpu)
-
 # Concept libraries, each with its own CMakeLists.txt (library and its tests beside the code).
 find_package(GTest REQUIRED)
 include(GoogleTest)
 enable_testing()
-foreach(concept microfacet film multiscatter compensation gpu)
-  if(EXISTS ${PROJECT_SOURCE_DIR}/lib/${concept}/CMakeLists.txt)
-    add_subdirectory(lib/${concept})
-  endif()
+# Layout and allowed dependencies: README.md, "Layout".
+foreach(concept util datasets color optics tool_support nkc microfacet film multiscatter compensation gpu)
+  add_subdirectory(lib/${concept})
 endforeach()
 
 add_executable(nkc tools/nkc.cpp tools/material_report.cpp)
@@ -89,9 +78,9 @@ endif()
 add_library(nkrender_core STATIC
   lib/render/shapes.cpp lib/render/bvh.cpp lib/render/obj_mesh.cpp lib/render/scene.cpp lib/render/scene_file.cpp
   lib/render/metal_library.cpp lib/render/bsdf.cpp lib/render/integrator.cpp lib/render/renderer.cpp lib/render/sampler.cpp
-  lib/render/image_compare.cpp lib/render/gnuplot.cpp lib/render/progress.cpp lib/render/environment.cpp lib/render/environment_generators.cpp lib/render/cheap_fresnel.cpp)
+  lib/render/environment.cpp lib/render/environment_generators.cpp lib/render/cheap_fresnel.cpp)
 target_include_directories(nkrender_core PUBLIC lib/render lib/templates)
-target_link_libraries(nkrender_core PUBLIC nkcore nk_multiscatter)
+target_link_libraries(nkrender_core PUBLIC nkcore nk_multiscatter nk_tool_support nk_util)
 target_sources(nkrender_core PRIVATE lib/render/mesh_generators.cpp)
 target_sources(nkrender_core PRIVATE lib/render/bdpt.cpp)
 

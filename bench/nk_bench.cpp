@@ -14,7 +14,7 @@
 #include "dataset.h"
 #include "metals.h"
 #include "rough_tables.h"
-#include "render/renderer.h"
+#include "renderer.h"
 
 namespace {
 

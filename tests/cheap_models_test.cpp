@@ -21,7 +21,7 @@ struct Gold {
 Gold gold() {
   CompileSettings s;
   Colorimetry c = load_colorimetry(std::string(NKC_SOURCE_DIR) + "/cie/catalog.json", data_search_path(""), s.grid, "D65", color_space("srgb"));
-  const MaterialLut m = compile_material({"gold", "Gold", "nk/freesnell/au.nk", ""}, test::data("nk/freesnell/au.nk"), c, s);
+  const MaterialLut m = compile_material({"gold", "Gold", "nk/freesnell/au.nk", "", {}}, test::data("nk/freesnell/au.nk"), c, s);
   return {c, m.nk, media_on_grid(m.nk, 1.0)};
 }
 

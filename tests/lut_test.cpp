@@ -26,7 +26,7 @@ struct Compiled {
 
 Compiled compile_one(const std::string& dataset, const CompileSettings& s) {
   Colorimetry c = load_colorimetry(s.cie_catalog, data_search_path(""), s.grid, s.illuminant, color_space(s.space));
-  MaterialLut m = compile_material({"m", "M", dataset, ""}, test::data(dataset), c, s);
+  MaterialLut m = compile_material({"m", "M", dataset, "", {}}, test::data(dataset), c, s);
   auto media = media_on_grid(m.nk, s.ambient_ior);
   return {std::move(m), std::move(c), std::move(media)};
 }
@@ -220,7 +220,7 @@ TEST(Lut, DielectricFromInsideShowsTotalInternalReflection) {
   s.angles = 91;
   s.param = AngleParam::theta;
   Colorimetry c = load_colorimetry(s.cie_catalog, data_search_path(""), s.grid, s.illuminant, color_space(s.space));
-  const MaterialLut m = compile_material({"air", "Air", "air.nk", ""}, dir / "air.nk", c, s);
+  const MaterialLut m = compile_material({"air", "Air", "air.nk", "", {}}, dir / "air.nk", c, s);
   EXPECT_NEAR(m.rgb[0][1], 0.04, 1e-6);
   for (int deg = 42; deg <= 90; ++deg)
     for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(m.rgb[deg][ch], 1.0, 1e-5) << deg;

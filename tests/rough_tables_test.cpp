@@ -20,7 +20,7 @@ struct Gold {
   std::vector<FresnelMedium> media;
   AlbedoTables albedo;
   Gold() : r(recipe()), c(load_colorimetry(r.cie_catalog, data_search_path(""), r.grid, r.illuminant, color_space(r.space))) {
-    m = compile_material({"gold", "Gold", "nk/freesnell/au.nk", ""}, test::data("nk/freesnell/au.nk"), c, r);
+    m = compile_material({"gold", "Gold", "nk/freesnell/au.nk", "", {}}, test::data("nk/freesnell/au.nk"), c, r);
     media = media_on_grid(m.nk, r.ambient_ior);
     albedo = albedo_tables(r);
     m.rough = compile_rough(media, m.rgb, r, c, make_albedo_grid(r.rough_mu, r.rough_r), albedo);

@@ -19,10 +19,10 @@
 #include "atomic_file.h"
 #include "ciede2000.h"
 #include "image_io.h"
-#include "render/cheap_fresnel.h"
-#include "render/gnuplot.h"
-#include "render/progress.h"
-#include "render/scene_file.h"
+#include "cheap_fresnel.h"
+#include "gnuplot.h"
+#include "progress.h"
+#include "scene_file.h"
 
 namespace fs = std::filesystem;
 

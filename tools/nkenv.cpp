@@ -13,7 +13,7 @@
 #include "color_space.h"
 #include "data_path.h"
 #include "image_io.h"
-#include "render/environment_generators.h"
+#include "environment_generators.h"
 
 namespace {
 

@@ -1,9 +1,9 @@
 # Exact single-layer thin-film reflectance over a measured substrate (Airy summation), and its tests.
 add_library(nk_film STATIC thin_film.cpp)
-target_include_directories(nk_film PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/lib)
+target_include_directories(nk_film PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_executable(film_tests film_test.cpp)
-target_link_libraries(film_tests PRIVATE nk_film GTest::gtest_main)
+target_link_libraries(film_tests PRIVATE nk_film nk_optics GTest::gtest_main)
 gtest_discover_tests(film_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)
 
 # The coated metal's 2D (angle x thickness) RGB LUT (film_lut.cpp) is compiler code: it is built into nkcore,

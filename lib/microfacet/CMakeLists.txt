@@ -1,7 +1,7 @@
 # Pre-integrated GGX albedo for rough metals (see README.md): the library and its tests.
 add_library(nk_microfacet STATIC ggx_albedo.cpp)
-target_include_directories(nk_microfacet PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/lib)
+target_include_directories(nk_microfacet PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_executable(microfacet_tests microfacet_test.cpp)
-target_link_libraries(microfacet_tests PRIVATE nk_microfacet GTest::gtest_main)
+target_link_libraries(microfacet_tests PRIVATE nk_microfacet nk_optics GTest::gtest_main)
 gtest_discover_tests(microfacet_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)

@@ -10,14 +10,6 @@
 
 namespace nkr {
 
-float fresnel_dielectric(float cos_i, float eta) {
-  const float sin2_t = (1 - cos_i * cos_i) / (eta * eta);
-  if (sin2_t >= 1) return 1;  // total internal reflection
-  const float cos_t = std::sqrt(1 - sin2_t);
-  const float rs = (cos_i - eta * cos_t) / (cos_i + eta * cos_t), rp = (eta * cos_i - cos_t) / (eta * cos_i + cos_t);
-  return 0.5f * (rs * rs + rp * rp);
-}
-
 namespace {
 
 // The rough conductor of Material m: GGX single scattering plus, with Multiscatter::tables, Kulla & Conty's

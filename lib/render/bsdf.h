@@ -2,6 +2,7 @@
 // the microfacet's cos θ), and smooth dielectrics. Directions are local to the shading frame, z up,
 // wo on the z > 0 side.
 #pragma once
+#include "fresnel.h"
 #include "material.h"
 #include "metal_library.h"
 #include "sampler.h"
@@ -29,7 +30,7 @@ bool sample_bsdf(const Material& m, const MetalLibrary& metals, V3 wo, bool ente
 // f cos θi for a non-smooth material, and the density sample_bsdf has for wi.
 V3 eval_bsdf(const Material& m, const MetalLibrary& metals, V3 wo, V3 wi, float& pdf);
 
-// Unpolarised reflectance of a smooth dielectric, eta = n_transmitted / n_incident (Born & Wolf §1.5).
-float fresnel_dielectric(float cos_i, float eta);
+// Unpolarised reflectance of a smooth dielectric, eta = n_transmitted / n_incident: the compiler's own formula.
+using nk::fresnel_dielectric;
 
 }  // namespace nkr

@@ -6,19 +6,11 @@
 #include <string>
 #include <vector>
 
+#include "image.h"
 #include "integrator.h"
 #include "scene.h"
 
 namespace nkr {
-
-struct Image {
-  int width = 0, height = 0;
-  std::vector<float> rgb;  // row-major, y down, linear
-  V3 at(int x, int y) const {
-    const float* p = &rgb[(static_cast<size_t>(y) * width + x) * 3];
-    return {p[0], p[1], p[2]};
-  }
-};
 
 struct RenderSettings {
   int width = 512, height = 512, spp = 64;

@@ -19,12 +19,9 @@
 #include <vector>
 
 #include "pcg.h"
+#include "vecmath.h"  // P2
 
 namespace nkr {
-
-struct P2 {
-  float x, y;
-};
 
 class Sampler {
  public:

@@ -7,6 +7,11 @@ namespace nkr {
 
 constexpr float kPi = 3.14159265358979f;
 
+// A point of the unit square (or the disk): what samplers hand out.
+struct P2 {
+  float x, y;
+};
+
 struct V3 {
   float x = 0, y = 0, z = 0;
   float operator[](int i) const { return i == 0 ? x : i == 1 ? y : z; }

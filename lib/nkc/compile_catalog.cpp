@@ -64,7 +64,7 @@ CompileResult compile_catalog(const CompileSettings& s, const std::function<void
   validate(s);
   const auto roots = data_search_path(s.data_dir);
   const Catalog catalog = load_catalog(s.catalog);
-  CompileResult r{s, load_colorimetry(s.cie_catalog, roots, s.grid, s.illuminant, color_space(s.space)), {}, {}, {}};
+  CompileResult r{s, load_colorimetry(s.cie_catalog, roots, s.grid, s.illuminant, color_space(s.space)), {}, {}, {}, {}, {}};
   r.recipe.observer = r.colorimetry.observer.name;
   r.albedo = albedo_tables(s);
   const AlbedoGrid grid = make_albedo_grid(s.rough_mu, s.rough_r);  // the quadrature nodes, shared by every metal

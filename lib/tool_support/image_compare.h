@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "renderer.h"
+#include "image.h"
 
 namespace nkr {
 

@@ -57,7 +57,7 @@ Catalog load_catalog(const std::string& path) {
     const std::string where = "materials[" + std::to_string(i) + "]";
     if (!m.is_object()) throw InputError(path, 0, where + ": expected an object");
     CatalogEntry e{string_at(path, m, where, "name"), string_at(path, m, where, "display_name", false),
-                   string_at(path, m, where, "dataset"), string_at(path, m, where, "why", false)};
+                   string_at(path, m, where, "dataset"), string_at(path, m, where, "why", false), {}};
     if (!valid_identifier(e.name)) throw InputError(path, 0, where + ".name: '" + e.name + "' is not an identifier ([a-z][a-z0-9_]*)");
     for (const auto& other : c.materials)
       if (other.name == e.name) throw InputError(path, 0, where + ".name: '" + e.name + "' is listed twice");

@@ -41,6 +41,18 @@ struct FresnelMedium {
   }
 };
 
+// A dielectric interface, relative index η = n_t/n_i > 0, cos_i ≥ 0 on the incident side (Born & Wolf §1.5,
+// the real-index case of fresnel_reference): 1 under total internal reflection. A template so that the
+// renderer's float arithmetic uses the same formula as the compiler's double.
+template <typename T>
+T fresnel_dielectric(T cos_i, T eta) {
+  const T sin2_t = (1 - cos_i * cos_i) / (eta * eta);
+  if (sin2_t >= 1) return 1;
+  const T cos_t = std::sqrt(1 - sin2_t);
+  const T rs = (cos_i - eta * cos_t) / (cos_i + eta * cos_t), rp = (eta * cos_i - cos_t) / (eta * cos_i + cos_t);
+  return T(0.5) * (rs * rs + rp * rp);
+}
+
 // Normal incidence, ((n − n0)² + k²)/((n + n0)² + k²): the quantity FreeSnell's R(th=0) column tabulates.
 inline double fresnel_normal(double n, double k, double n0 = 1) {
   return ((n - n0) * (n - n0) + k * k) / ((n + n0) * (n + n0) + k * k);
