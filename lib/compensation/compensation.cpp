@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "catalog.h"
+#include "data_path.h"
 #include "ciede2000.h"
 #include "dataset.h"
 #include "ggx_albedo.h"

@@ -32,11 +32,4 @@ struct Catalog {
 
 Catalog load_catalog(const std::string& path);
 
-// The file a catalog names: beside the catalog, else in the data roots.
-std::string resolve_catalog_file(const std::string& catalog_path, const std::string& file, const std::vector<std::string>& roots);
-
-// The observer and the named illuminant (D65, E, A, or any the catalog adds) on the grid.
-Colorimetry load_colorimetry(const std::string& cie_catalog, const std::vector<std::string>& roots, const WavelengthGrid& grid,
-                             const std::string& illuminant, const ColorSpace& space);
-
 }  // namespace nk

@@ -11,16 +11,6 @@ double lut_cos_theta(AngleParam p, int i, int n) {
   return i == n - 1 ? 0.0 : std::cos(u * M_PI / 2);
 }
 
-Colorimetry make_colorimetry(Observer obs, Illuminant ill, const ColorSpace& space) {
-  Colorimetry c{std::move(obs), std::move(ill), space, {}, {}, {}, {}};
-  c.weights = tristimulus_weights(c.observer, c.illuminant);
-  c.white_xyz = c.weights.white();
-  // Adapt rather than normalise: the white integrated from the tables (for D65, x,y = 0.31272, 0.32903)
-  // is carried onto the space's nominal white, so a perfect reflector is RGB (1, 1, 1) under any illuminant.
-  c.xyz_to_rgb = mul(inverse(rgb_to_xyz(space)), bradford(c.white_xyz, xyz_from_chromaticity(space.white)));
-  return c;
-}
-
 std::vector<FresnelMedium> media_on_grid(const Resampled& nk, double ambient_ior) {
   std::vector<FresnelMedium> m;
   m.reserve(nk.n.size());

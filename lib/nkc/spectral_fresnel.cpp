@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "catalog.h"
+#include "data_path.h"
 #include "dataset.h"
 #include "film_lut.h"
 #include "lut.h"
