@@ -26,16 +26,17 @@ nk::CompileSettings settings() {
 }
 
 const nk::Colorimetry& colorimetry() {
-  static const nk::Colorimetry c = nk::load_colorimetry(settings().cie_catalog, nk::data_search_path(""), nk::WavelengthGrid{}, "D65",
-                                                        nk::color_space("srgb"));
+  static const nk::Colorimetry c = nk::load_colorimetry(settings().cie_catalog, nk::data_search_path(""),
+                                                        nk::WavelengthGrid{}, "D65", nk::color_space("srgb"));
   return c;
 }
 
 std::string gold_path() { return nk::resolve_data_file("nk/freesnell/au.nk", nk::data_search_path("")); }
 
 const std::vector<nk::FresnelMedium>& gold_media() {
-  static const auto m = nk::media_on_grid(nk::resample(nk::load_dataset(gold_path()), nk::WavelengthGrid{}, nk::Interpolation::wavelength,
-                                                       nk::Extrapolation::error), 1.0);
+  static const auto m = nk::media_on_grid(nk::resample(nk::load_dataset(gold_path()), nk::WavelengthGrid{},
+                                                       nk::Interpolation::wavelength, nk::Extrapolation::error),
+                                          1.0);
   return m;
 }
 
@@ -50,7 +51,8 @@ void BM_CompileCatalog(benchmark::State& state) {
     evaluations += r.materials.size() * static_cast<size_t>(s.angles) * static_cast<size_t>(s.grid.size());
     benchmark::DoNotOptimize(r.materials.data());
   }
-  state.counters["fresnel_evals_per_s"] = benchmark::Counter(static_cast<double>(evaluations), benchmark::Counter::kIsRate);
+  state.counters["fresnel_evals_per_s"] =
+      benchmark::Counter(static_cast<double>(evaluations), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_CompileCatalog)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
@@ -65,7 +67,8 @@ void BM_RoughTablesOneMetal(benchmark::State& state) {
   const nk::AlbedoGrid grid = nk::make_albedo_grid(32, 32);
   const nk::AlbedoTables albedo = nk::albedo_tables(s);
   const auto lut = nk::compile_lut(gold_media(), colorimetry(), nk::AngleParam::cos_theta, 1024, 1);
-  for (auto _ : state) benchmark::DoNotOptimize(nk::compile_rough(gold_media(), lut, s, colorimetry(), grid, albedo).e_f.data());
+  for (auto _ : state)
+    benchmark::DoNotOptimize(nk::compile_rough(gold_media(), lut, s, colorimetry(), grid, albedo).e_f.data());
 }
 BENCHMARK(BM_RoughTablesOneMetal)->Unit(benchmark::kMillisecond);
 
@@ -79,13 +82,15 @@ BENCHMARK(BM_StageParse)->Unit(benchmark::kMicrosecond);
 void BM_StageResample(benchmark::State& state) {
   const nk::NkTable t = nk::load_dataset(gold_path());
   for (auto _ : state)
-    benchmark::DoNotOptimize(nk::resample(t, nk::WavelengthGrid{}, nk::Interpolation::wavelength, nk::Extrapolation::error).n.data());
+    benchmark::DoNotOptimize(
+        nk::resample(t, nk::WavelengthGrid{}, nk::Interpolation::wavelength, nk::Extrapolation::error).n.data());
 }
 BENCHMARK(BM_StageResample)->Unit(benchmark::kMicrosecond);
 
 void BM_StageIntegrate(benchmark::State& state) {
   const auto& media = gold_media();
-  for (auto _ : state) benchmark::DoNotOptimize(nk::compile_lut(media, colorimetry(), nk::AngleParam::cos_theta, 1024, 1).data());
+  for (auto _ : state)
+    benchmark::DoNotOptimize(nk::compile_lut(media, colorimetry(), nk::AngleParam::cos_theta, 1024, 1).data());
   state.counters["fresnel_evals_per_s"] =
       benchmark::Counter(static_cast<double>(state.iterations()) * 1024 * media.size(), benchmark::Counter::kIsRate);
 }
@@ -150,8 +155,8 @@ void BM_SamplerNext2(benchmark::State& state, const char* name) {
     }
     ++pixel;
   }
-  state.counters["ns_per_sample"] =
-      benchmark::Counter(static_cast<double>(state.iterations()) * kSpp * kDims * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_sample"] = benchmark::Counter(static_cast<double>(state.iterations()) * kSpp * kDims * 1e-9,
+                                                       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK_CAPTURE(BM_SamplerNext2, random, "random");
 BENCHMARK_CAPTURE(BM_SamplerNext2, stratified, "stratified");
@@ -176,10 +181,16 @@ void BM_RenderSampler(benchmark::State& state, const char* name) {
   state.counters["paths_per_cpu_s"] = static_cast<double>(paths) / cpu;
 }
 BENCHMARK_CAPTURE(BM_RenderSampler, random, "random")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
-BENCHMARK_CAPTURE(BM_RenderSampler, stratified, "stratified")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK_CAPTURE(BM_RenderSampler, stratified, "stratified")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
 BENCHMARK_CAPTURE(BM_RenderSampler, sobol, "sobol")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 BENCHMARK_CAPTURE(BM_RenderSampler, halton, "halton")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
-BENCHMARK_CAPTURE(BM_RenderSampler, capitulum, "capitulum")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK_CAPTURE(BM_RenderSampler, capitulum, "capitulum")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
 
 // Peak resident memory of a whole tool run, from the kernel's accounting of the child (wait4).
 void BM_PeakMemory(benchmark::State& state, std::vector<std::string> argv) {
@@ -202,11 +213,16 @@ void BM_PeakMemory(benchmark::State& state, std::vector<std::string> argv) {
   }
   state.counters["peak_rss_MiB"] = peak_mib;
 }
-BENCHMARK_CAPTURE(BM_PeakMemory, nkc_catalog, {NKC_EXE, "compile", "--catalog", NKC_SOURCE_DIR "/nk_data/catalog.json", "--cie",
-                                               NKC_SOURCE_DIR "/cie/catalog.json", "--out", "/tmp/nk_bench_mem"})
-    ->Iterations(1)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_PeakMemory, nkrender_default_256, {NKRENDER_EXE, "--width", "256", "--height", "256", "--spp", "64", "-q", "-o", "/tmp/nk_bench_mem/render"})
-    ->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PeakMemory, nkc_catalog,
+                  {NKC_EXE, "compile", "--catalog", NKC_SOURCE_DIR "/nk_data/catalog.json", "--cie",
+                   NKC_SOURCE_DIR "/cie/catalog.json", "--out", "/tmp/nk_bench_mem"})
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PeakMemory, nkrender_default_256,
+                  {NKRENDER_EXE, "--width", "256", "--height", "256", "--spp", "64", "-q", "-o",
+                   "/tmp/nk_bench_mem/render"})
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

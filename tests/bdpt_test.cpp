@@ -55,7 +55,8 @@ double pixel_variance(const Image& a, const Image& b, int x0, int y0, int x1, in
 TEST(Camera, RasterInvertsRayForPinholeAndThinLens) {
   for (float aperture : {0.0f, 0.2f}) {
     Camera cam;
-    cam.position = {0.3f, 1.2f, 4}, cam.look_at = {-0.1f, 0.9f, 0}, cam.vfov_deg = 35, cam.aperture = aperture, cam.focus_distance = 3;
+    cam.position = {0.3f, 1.2f, 4}, cam.look_at = {-0.1f, 0.9f, 0}, cam.vfov_deg = 35, cam.aperture = aperture,
+    cam.focus_distance = 3;
     const float aspect = 1.5f;
     for (P2 s : {P2{0.5f, 0.5f}, P2{0.1f, 0.8f}, P2{0.93f, 0.07f}}) {
       const P2 u{0.3f, 0.7f};
@@ -164,8 +165,10 @@ TEST(Bdpt, ConvergesToThePathTracersImageOnTheBuiltInBox) {
   // so the tail is heavy); a bias of a few per cent gives hundreds.
   EXPECT_LT(chi2 / blocks, 4.0);
   // And the whole image's mean, within 4 σ of the two integrators' noise.
-  const double dp = region_mean(p1, 0, 0, n, n) - region_mean(p2, 0, 0, n, n), dq = region_mean(q1, 0, 0, n, n) - region_mean(q2, 0, 0, n, n);
-  const double mp = region_mean(p1, 0, 0, n, n) + region_mean(p2, 0, 0, n, n), mq = region_mean(q1, 0, 0, n, n) + region_mean(q2, 0, 0, n, n);
+  const double dp = region_mean(p1, 0, 0, n, n) - region_mean(p2, 0, 0, n, n),
+               dq = region_mean(q1, 0, 0, n, n) - region_mean(q2, 0, 0, n, n);
+  const double mp = region_mean(p1, 0, 0, n, n) + region_mean(p2, 0, 0, n, n),
+               mq = region_mean(q1, 0, 0, n, n) + region_mean(q2, 0, 0, n, n);
   EXPECT_LT(std::abs(mp - mq) / 2, 4 * std::sqrt((dp * dp + dq * dq) / 4)) << mp / 2 << " " << mq / 2;
 }
 
@@ -173,8 +176,10 @@ TEST(Bdpt, ConvergesToThePathTracersImageOnTheBuiltInBox) {
 // the noise two renders of each show.
 void expect_same_image(const Scene& s, int n, int spp_path, int spp_bdpt) {
   const int b = 8;
-  const Image p1 = render_scene(s, settings(n, n, spp_path, false, 1)), p2 = render_scene(s, settings(n, n, spp_path, false, 2));
-  const Image q1 = render_scene(s, settings(n, n, spp_bdpt, true, 3)), q2 = render_scene(s, settings(n, n, spp_bdpt, true, 4));
+  const Image p1 = render_scene(s, settings(n, n, spp_path, false, 1)),
+              p2 = render_scene(s, settings(n, n, spp_path, false, 2));
+  const Image q1 = render_scene(s, settings(n, n, spp_bdpt, true, 3)),
+              q2 = render_scene(s, settings(n, n, spp_bdpt, true, 4));
   double chi2 = 0;
   int blocks = 0;
   for (int y = 0; y < n; y += b)
@@ -207,7 +212,8 @@ TEST(Bdpt, CausticConvergesWithFarLessVarianceThanPathTracing) {
   const Image q1 = render_scene(s, settings(w, h, 16, true, 3)), q2 = render_scene(s, settings(w, h, 16, true, 4));
   // The caustic region: the floor below the sphere.
   const int x0 = 8, y0 = 16, x1 = 24, y1 = 27;
-  const double var_path = pixel_variance(p1, p2, x0, y0, x1, y1) * 64, var_bdpt = pixel_variance(q1, q2, x0, y0, x1, y1) * 16;  // per sample
+  const double var_path = pixel_variance(p1, p2, x0, y0, x1, y1) * 64,
+               var_bdpt = pixel_variance(q1, q2, x0, y0, x1, y1) * 16;  // per sample
   EXPECT_GT(var_path / var_bdpt, 20.0) << var_path << " " << var_bdpt;
   // Both estimate the same mean over the region, within the path tracer's noise (4 σ).
   const double mp = (region_mean(p1, x0, y0, x1, y1) + region_mean(p2, x0, y0, x1, y1)) / 2;
@@ -244,7 +250,8 @@ TEST(Bdpt, EveryStrategyContributesFiniteValues) {
     ASSERT_LT(sp.pixel, static_cast<uint32_t>(w * h));
   }
   // Each kind of strategy is there: s = 0, s = 1, t = 1, and an inner connection.
-  for (auto st : {std::pair{0, 2}, std::pair{0, 3}, std::pair{1, 2}, std::pair{1, 3}, std::pair{2, 1}, std::pair{3, 1}, std::pair{2, 2}, std::pair{2, 3}})
+  for (auto st : {std::pair{0, 2}, std::pair{0, 3}, std::pair{1, 2}, std::pair{1, 3}, std::pair{2, 1}, std::pair{3, 1},
+                  std::pair{2, 2}, std::pair{2, 3}})
     EXPECT_TRUE(seen.count(st)) << st.first << "," << st.second;
   EXPECT_FALSE(splats.empty());
 }
@@ -269,7 +276,8 @@ TEST(Bdpt, EnvironmentMapIsAClearError) {
     render_scene(s, settings(8, 8, 1, true));
     FAIL() << "no error";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("bdpt: environment maps are not supported yet"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("bdpt: environment maps are not supported yet"), std::string::npos)
+        << e.what();
   }
 }
 

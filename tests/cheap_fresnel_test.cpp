@@ -36,7 +36,8 @@ TEST(CheapFresnel, TablesAreTheFormulasWithTheLutsOwnParameters) {
         EXPECT_NEAR(cheap.fresnel(m, 0)[c], 1, 1e-6) << name;
       }
       if (model == CheapFresnel::f82_tint) {
-        for (int c = 0; c < 3; ++c) EXPECT_NEAR(cheap.fresnel(m, static_cast<float>(nk::kF82Mu))[c], f82[c], 2e-6) << name;
+        for (int c = 0; c < 3; ++c)
+          EXPECT_NEAR(cheap.fresnel(m, static_cast<float>(nk::kF82Mu))[c], f82[c], 2e-6) << name;
       }
     }
   }

@@ -20,8 +20,10 @@ struct Gold {
 
 Gold gold() {
   CompileSettings s;
-  Colorimetry c = load_colorimetry(std::string(NKC_SOURCE_DIR) + "/cie/catalog.json", data_search_path(""), s.grid, "D65", color_space("srgb"));
-  const MaterialLut m = compile_material({"gold", "Gold", "nk/freesnell/au.nk", "", {}}, test::data("nk/freesnell/au.nk"), c, s);
+  Colorimetry c = load_colorimetry(std::string(NKC_SOURCE_DIR) + "/cie/catalog.json", data_search_path(""), s.grid,
+                                   "D65", color_space("srgb"));
+  const MaterialLut m =
+      compile_material({"gold", "Gold", "nk/freesnell/au.nk", "", {}}, test::data("nk/freesnell/au.nk"), c, s);
   return {c, m.nk, media_on_grid(m.nk, 1.0)};
 }
 
@@ -119,12 +121,13 @@ TEST(CheapModels, ErrorsAreRecordedAndSchlickIsWorstNearGrazing) {
   const Vec3 f0 = spectral_rgb(g.media, g.c, 1.0);
   expect_same(m.schlick_error, recompute([&](double mu) { return schlick(f0, mu); }, g), "schlick");
   expect_same(m.f82_error, recompute([&](double mu) { return f82_tint(m.f82, mu); }, g), "f82");
-  expect_same(m.projected_error, recompute([&](double mu) { return rgb_ior_fresnel(m.projected, 1.0, mu); }, g), "projected");
+  expect_same(m.projected_error, recompute([&](double mu) { return rgb_ior_fresnel(m.projected, 1.0, mu); }, g),
+              "projected");
   expect_same(m.sampled_error, recompute([&](double mu) { return rgb_ior_fresnel(m.sampled, 1.0, mu); }, g), "sampled");
   EXPECT_GT(m.schlick_error.max_de, 1.0);  // gold: Schlick is visibly off
   EXPECT_GT(m.schlick_error.angle_of_max_deg, 70);
   EXPECT_LT(m.f82_error.max_de, m.schlick_error.max_de);  // the F82 term earns its keep
-  EXPECT_GT(m.projected_error.max_de, 1.0);  // gold's steep blue edge does not survive three numbers
+  EXPECT_GT(m.projected_error.max_de, 1.0);               // gold's steep blue edge does not survive three numbers
 }
 
 }  // namespace

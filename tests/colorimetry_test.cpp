@@ -9,7 +9,8 @@ namespace {
 Colorimetry colorimetry(const std::string& illuminant, const std::string& space, double step = 1) {
   WavelengthGrid g;
   g.step_nm = step;
-  return load_colorimetry(std::string(NKC_SOURCE_DIR) + "/cie/catalog.json", data_search_path(""), g, illuminant, color_space(space));
+  return load_colorimetry(std::string(NKC_SOURCE_DIR) + "/cie/catalog.json", data_search_path(""), g, illuminant,
+                          color_space(space));
 }
 
 Vec3 reflector_rgb(const Colorimetry& c, double albedo) {

@@ -26,7 +26,7 @@ std::vector<float> test_map(int w, int h) {
     for (int i = 0; i < w; ++i) {
       float* p = &rgb[(static_cast<size_t>(j) * w + i) * 3];
       const float base = 0.2f + 0.8f * std::abs(std::sin(0.37f * i + 1.3f * j)) * (1 + 0.5f * std::cos(0.11f * i * j));
-      const bool dark = i >= w / 8 && i < w / 4;                          // a band of zeros
+      const bool dark = i >= w / 8 && i < w / 4;                                       // a band of zeros
       const bool bright = i >= w / 2 && i < w / 2 + 3 && j >= h / 4 && j < h / 4 + 2;  // a patch 20× brighter
       const float v = dark ? 0 : bright ? 20 : base;
       p[0] = v, p[1] = v * 0.8f, p[2] = v * (0.5f + 0.5f * (i % 3));
@@ -40,18 +40,19 @@ TEST(Environment, MappingConventionIsAsDocumented) {
   const int w = 8, h = 4;
   std::vector<float> rgb(w * h * 3);
   for (int j = 0; j < h; ++j)
-    for (int i = 0; i < w; ++i) rgb[(j * w + i) * 3] = static_cast<float>(10 * j + i), rgb[(j * w + i) * 3 + 1] = 1;  // R = 10 row + column
+    for (int i = 0; i < w; ++i)
+      rgb[(j * w + i) * 3] = static_cast<float>(10 * j + i), rgb[(j * w + i) * 3 + 1] = 1;  // R = 10 row + column
   const EnvironmentMap map(w, h, rgb);
   auto pixel = [&](const EnvironmentMap& m, V3 d) { return static_cast<int>(std::lround(m.eval(d).x)); };
-  EXPECT_EQ(pixel(map, dir(0.05f, 0.1f, -1)), 14);    // −z, just above the horizon and right of centre: the image centre
-  EXPECT_EQ(pixel(map, dir(-0.05f, 0.1f, -1)), 13);   // just left of it
-  EXPECT_EQ(pixel(map, dir(1, 0.1f, 0.05f)), 16);     // +x: u = 3/4
-  EXPECT_EQ(pixel(map, dir(-1, 0.1f, -0.05f)), 12);   // −x, a little towards −z: u just above 1/4
-  EXPECT_EQ(pixel(map, dir(0.05f, 0.1f, 1)), 17);     // +z, behind the camera: the right edge ...
-  EXPECT_EQ(pixel(map, dir(-0.05f, 0.1f, 1)), 10);    // ... and the left edge
-  EXPECT_EQ(pixel(map, dir(0.3f, 1, 0.2f)) / 10, 0);  // up: the top row
-  EXPECT_EQ(pixel(map, dir(0.3f, -1, 0.2f)) / 10, 3); // down: the bottom row
-  EXPECT_EQ(pixel(map, dir(0.05f, -0.1f, -1)), 24);   // just below the horizon
+  EXPECT_EQ(pixel(map, dir(0.05f, 0.1f, -1)), 14);  // −z, just above the horizon and right of centre: the image centre
+  EXPECT_EQ(pixel(map, dir(-0.05f, 0.1f, -1)), 13);    // just left of it
+  EXPECT_EQ(pixel(map, dir(1, 0.1f, 0.05f)), 16);      // +x: u = 3/4
+  EXPECT_EQ(pixel(map, dir(-1, 0.1f, -0.05f)), 12);    // −x, a little towards −z: u just above 1/4
+  EXPECT_EQ(pixel(map, dir(0.05f, 0.1f, 1)), 17);      // +z, behind the camera: the right edge ...
+  EXPECT_EQ(pixel(map, dir(-0.05f, 0.1f, 1)), 10);     // ... and the left edge
+  EXPECT_EQ(pixel(map, dir(0.3f, 1, 0.2f)) / 10, 0);   // up: the top row
+  EXPECT_EQ(pixel(map, dir(0.3f, -1, 0.2f)) / 10, 3);  // down: the bottom row
+  EXPECT_EQ(pixel(map, dir(0.05f, -0.1f, -1)), 24);    // just below the horizon
   // Rotated by 90° (counter-clockwise seen from above), the image centre moves from −z to −x.
   const EnvironmentMap turned(w, h, rgb, 90);
   EXPECT_EQ(pixel(turned, dir(-1, 0.1f, -0.05f)), 14);
@@ -89,7 +90,8 @@ TEST(Environment, PdfIntegratesToOneOverTheSphere) {
       double row = 0;
       for (int b = 0; b < np; ++b) {
         const double phi = (b + 0.5) * 2 * M_PI / np;
-        row += map.pdf({static_cast<float>(std::sin(theta) * std::cos(phi)), static_cast<float>(std::cos(theta)), static_cast<float>(std::sin(theta) * std::sin(phi))});
+        row += map.pdf({static_cast<float>(std::sin(theta) * std::cos(phi)), static_cast<float>(std::cos(theta)),
+                        static_cast<float>(std::sin(theta) * std::sin(phi))});
       }
       sum += row * std::sin(theta);
     }
@@ -113,9 +115,11 @@ double chi_square(const EnvironmentMap& map, bool uniform_instead, int n, int& d
       double p = 0;  // dω = dφ dz: the midpoint rule in (φ, z) over the cell
       for (int a = 0; a < sub; ++a)
         for (int b = 0; b < sub; ++b) {
-          const double y = 1 - 2 * (band + (a + 0.5) / sub) / bands, phi = 2 * M_PI * (sector + (b + 0.5) / sub) / sectors;
+          const double y = 1 - 2 * (band + (a + 0.5) / sub) / bands,
+                       phi = 2 * M_PI * (sector + (b + 0.5) / sub) / sectors;
           const double s = std::sqrt(std::max(0.0, 1 - y * y));
-          p += map.pdf({static_cast<float>(s * std::cos(phi)), static_cast<float>(y), static_cast<float>(s * std::sin(phi))});
+          p += map.pdf(
+              {static_cast<float>(s * std::cos(phi)), static_cast<float>(y), static_cast<float>(s * std::sin(phi))});
         }
       expected[band * sectors + sector] = n * p * (2.0 / bands) * (2 * M_PI / sectors) / (sub * sub);
     }
@@ -133,7 +137,9 @@ double chi_square(const EnvironmentMap& map, bool uniform_instead, int n, int& d
       EXPECT_NEAR(length(wi), 1, 1e-5f);
       EXPECT_GT(pdf, 0);
       // What the sample says is what the density and the map say in its direction; never a black pixel.
-      if (std::abs(pdf - map.pdf(wi)) > 2e-3f * pdf || length(le - map.eval(wi)) > 1e-6f || !(luminance(map.eval(wi)) > 0)) ++boundary;
+      if (std::abs(pdf - map.pdf(wi)) > 2e-3f * pdf || length(le - map.eval(wi)) > 1e-6f ||
+          !(luminance(map.eval(wi)) > 0))
+        ++boundary;
     }
     seen[cell_of(wi)] += 1;
   }
@@ -261,14 +267,17 @@ TEST(EnvironmentRender, SmallBrightPatchOnADiffusePlaneConvergesToItsClosedForm)
   const double t0 = j0 * M_PI / h, t1 = j1 * M_PI / h, dphi = (i1 - i0) * 2 * M_PI / w;
   const double e = 0.5 * patch * dphi * (std::pow(std::sin(t1), 2) - std::pow(std::sin(t0), 2)) / 2;
   const double exact = 0.5 / M_PI * e;
-  const double omega = dphi * (std::cos(t0) - std::cos(t1)), small_patch = 0.5 / M_PI * 0.5 * patch * omega * std::cos((t0 + t1) / 2);
+  const double omega = dphi * (std::cos(t0) - std::cos(t1)),
+               small_patch = 0.5 / M_PI * 0.5 * patch * omega * std::cos((t0 + t1) / 2);
   const Image img = render_scene(s, 32, 32, 64);
   double sum = 0, sum2 = 0;
   const int n = 32 * 32;
   for (int p = 0; p < n; ++p) sum += img.rgb[p * 3 + 1], sum2 += img.rgb[p * 3 + 1] * img.rgb[p * 3 + 1];
   const double mean = sum / n, se = std::sqrt((sum2 / n - mean * mean) / (n - 1));
-  std::printf("plane %.6f, closed form %.6f (small-patch approximation %.6f), standard error %.2g\n", mean, exact, small_patch, se);
-  EXPECT_NEAR(mean, exact, 4.5 * se + 1e-5 * exact) << "small-patch approximation " << small_patch << ", standard error " << se;
+  std::printf("plane %.6f, closed form %.6f (small-patch approximation %.6f), standard error %.2g\n", mean, exact,
+              small_patch, se);
+  EXPECT_NEAR(mean, exact, 4.5 * se + 1e-5 * exact)
+      << "small-patch approximation " << small_patch << ", standard error " << se;
   EXPECT_LT(se, 0.01 * exact);  // the map is sampled as a light: a few-pixel source is not found by chance
 }
 
@@ -298,8 +307,9 @@ const nk::WavelengthGrid kGrid;
 
 TEST(EnvironmentGenerators, BlackbodyColoursHaveUnitLuminanceAndTheirHue) {
   const nk::Observer obs = analytic_observer(kGrid);
-  const V3 d65ish = blackbody_srgb(6504, obs, kGrid), tungsten = blackbody_srgb(3200, obs, kGrid), blue = blackbody_srgb(12000, obs, kGrid);
-  for (V3 c : {d65ish, tungsten, blue}) EXPECT_NEAR(luminance(c), 1, 2e-3);  // Y = 1 (nothing clamped)
+  const V3 d65ish = blackbody_srgb(6504, obs, kGrid), tungsten = blackbody_srgb(3200, obs, kGrid),
+           blue = blackbody_srgb(12000, obs, kGrid);
+  for (V3 c : {d65ish, tungsten, blue}) EXPECT_NEAR(luminance(c), 1, 2e-3);            // Y = 1 (nothing clamped)
   EXPECT_LT(max_component(d65ish) / std::min({d65ish.x, d65ish.y, d65ish.z}), 1.06f);  // 6504 K is near D65 white
   EXPECT_GT(tungsten.x, tungsten.y);
   EXPECT_GT(tungsten.y, tungsten.z);
@@ -318,12 +328,12 @@ TEST(EnvironmentGenerators, StudioIsTheGradientPlusItsBoxes) {
   };
   const V3 box = blackbody_srgb(5600, analytic_observer(kGrid), kGrid) * 10;
   const float grey30 = 0.015f + (0.05f - 0.015f) * 30 / 90;  // the gradient at 30° elevation
-  EXPECT_NEAR(at(90, 30).x, box.x + grey30, 0.01f);        // the box's centre, towards +x
+  EXPECT_NEAR(at(90, 30).x, box.x + grey30, 0.01f);          // the box's centre, towards +x
   EXPECT_NEAR(at(90, 30).z, box.z + grey30, 0.01f);
-  EXPECT_NEAR(at(-90, 30).y, grey30, 2e-3f);               // opposite it: the gradient alone
-  EXPECT_NEAR(at(0, 89).y, 0.05f, 2e-3f);                  // zenith
-  EXPECT_NEAR(at(0, -89).y, 0.005f, 2e-3f);                // nadir
-  EXPECT_NEAR(at(90 + 25, 30).y, grey30, 2e-3f);           // beyond the box's edge and its feather
+  EXPECT_NEAR(at(-90, 30).y, grey30, 2e-3f);      // opposite it: the gradient alone
+  EXPECT_NEAR(at(0, 89).y, 0.05f, 2e-3f);         // zenith
+  EXPECT_NEAR(at(0, -89).y, 0.005f, 2e-3f);       // nadir
+  EXPECT_NEAR(at(90 + 25, 30).y, grey30, 2e-3f);  // beyond the box's edge and its feather
 }
 
 TEST(EnvironmentGenerators, SkyIsNormalisedSoAWhitePlaneFacingUpHasRadianceOne) {

@@ -35,20 +35,24 @@ Outcome run_tool(const std::string& command) {
 
 // nkc compile of gold alone: the faults below do not need the whole catalog, which only takes longer.
 std::string nkc_gold(const test::ScratchDir& dir, const std::string& args) {
-  const std::string catalog = test::write_file(dir, "gold.json", R"({"materials": [{"name": "gold", "dataset": "nk/freesnell/au.nk"}]})");
-  return std::string(NKC_EXE) + " compile --catalog " + catalog + " --cie " + NKC_SOURCE_DIR + "/cie/catalog.json " + args;
+  const std::string catalog =
+      test::write_file(dir, "gold.json", R"({"materials": [{"name": "gold", "dataset": "nk/freesnell/au.nk"}]})");
+  return std::string(NKC_EXE) + " compile --catalog " + catalog + " --cie " + NKC_SOURCE_DIR + "/cie/catalog.json " +
+         args;
 }
 
 // Every regular file under dir with its content.
 std::map<std::string, std::string> snapshot(const std::string& dir) {
   std::map<std::string, std::string> m;
-  for (const auto& f : fs::directory_iterator(dir)) m[f.path().filename().string()] = test::read_file(f.path().string());
+  for (const auto& f : fs::directory_iterator(dir))
+    m[f.path().filename().string()] = test::read_file(f.path().string());
   return m;
 }
 
 TEST(Faults, OutputFolderThatCannotBeCreated) {
   const test::ScratchDir dir("uncreatable");
-  const Outcome a = run_tool(nkc_gold(dir, "--out /etc/passwd/luts"));  // a path under a file: not even root can create it
+  const Outcome a =
+      run_tool(nkc_gold(dir, "--out /etc/passwd/luts"));  // a path under a file: not even root can create it
   EXPECT_EQ(a.status, 1);
   EXPECT_NE(a.output.find("/etc/passwd/luts: cannot create the output folder"), std::string::npos) << a.output;
   const Outcome b = run_tool(std::string(NKRENDER_EXE) + " --width 8 --height 8 --spp 1 -q -o /etc/passwd/x/render");
@@ -63,9 +67,11 @@ TEST(Faults, MissingDatasetFailsNamingItAndWritesNothing) {
   const auto before = snapshot(dir / "out");
   test::write_file(dir, "catalog.json", R"({"materials": [{"name": "gold", "dataset": "nk/freesnell/au.nk"},
     {"name": "unobtainium", "dataset": "nk/freesnell/deleted.nk"}]})");
-  const Outcome r = run_tool(std::string(NKC_EXE) + " compile --catalog " + dir / "catalog.json" + " --out " + dir / "out");
+  const Outcome r =
+      run_tool(std::string(NKC_EXE) + " compile --catalog " + dir / "catalog.json" + " --out " + dir / "out");
   EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.output.find("unobtainium: nk/freesnell/deleted.nk: not found in the data search path"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("unobtainium: nk/freesnell/deleted.nk: not found in the data search path"), std::string::npos)
+      << r.output;
   EXPECT_NE(r.output.find("nothing was written"), std::string::npos) << r.output;
   EXPECT_EQ(snapshot(dir / "out"), before);
 }
@@ -113,7 +119,8 @@ TEST_F(FullDisk, CompileLeavesThePreviousOutputsIntact) {
 
 TEST_F(FullDisk, RenderLeavesThePreviousImageIntact) {
   if (!mount_tmpfs(256)) GTEST_SKIP() << "cannot mount a small tmpfs here (not root?)";
-  ASSERT_EQ(run_tool(std::string(NKRENDER_EXE) + " --width 16 --height 16 --spp 1 -q -o " + dir_ + "/render").status, 0);
+  ASSERT_EQ(run_tool(std::string(NKRENDER_EXE) + " --width 16 --height 16 --spp 1 -q -o " + dir_ + "/render").status,
+            0);
   const auto before = snapshot(dir_);
   const Outcome r = run_tool(std::string(NKRENDER_EXE) + " --width 200 --height 200 --spp 1 -q -o " + dir_ + "/render");
   EXPECT_EQ(r.status, 1);
@@ -126,7 +133,8 @@ std::string read_until(int fd, double seconds, const std::function<bool(const st
   std::string text;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
   while (!done(text)) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()).count();
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()).count();
     if (left <= 0) break;
     pollfd p{fd, POLLIN, 0};
     if (::poll(&p, 1, static_cast<int>(left)) <= 0) continue;
@@ -149,13 +157,16 @@ TEST(Faults, SigintWritesThePartialImageUnderItsOwnName) {
   if (pid == 0) {
     ::close(err[0]);
     if (::dup2(err[1], STDERR_FILENO) < 0 || !freopen("/dev/null", "w", stdout)) _exit(126);
-    execl(NKRENDER_EXE, NKRENDER_EXE, "--width", "512", "--height", "512", "--spp", "4000", "--threads", "1", "-o", base.c_str(), nullptr);
+    execl(NKRENDER_EXE, NKRENDER_EXE, "--width", "512", "--height", "512", "--spp", "4000", "--threads", "1", "-o",
+          base.c_str(), nullptr);
     _exit(127);
   }
   ::close(err[1]);
   // The render has begun once the progress bar has printed its first line (its 0% line when stderr is not
   // a terminal): then SIGINT, at most 20 s later.
-  const std::string first = read_until(err[0], 20, [](const std::string& t) { return t.find("%") != std::string::npos && t.find('\n') != std::string::npos; });
+  const std::string first = read_until(err[0], 20, [](const std::string& t) {
+    return t.find("%") != std::string::npos && t.find('\n') != std::string::npos;
+  });
   const bool started = first.find('%') != std::string::npos;
   ::kill(pid, started ? SIGINT : SIGKILL);
   // Drain stderr until the child closes it (so it never blocks on a full pipe), again bounded.
@@ -177,7 +188,8 @@ TEST(Faults, SigintWritesThePartialImageUnderItsOwnName) {
   EXPECT_TRUE(fs::exists(base + ".partial.exr"));
   EXPECT_TRUE(fs::exists(base + ".partial.png"));
   EXPECT_EQ(test::read_file(base + ".png"), complete);  // the previous complete image is untouched
-  for (const auto& f : fs::directory_iterator(dir.path)) EXPECT_EQ(f.path().string().find(".tmp."), std::string::npos) << f.path();
+  for (const auto& f : fs::directory_iterator(dir.path))
+    EXPECT_EQ(f.path().string().find(".tmp."), std::string::npos) << f.path();
 }
 
 }  // namespace

@@ -22,7 +22,9 @@ TEST(Film, ShippedTablesInterpolateWithinHalfADeltaE) {
   enable_spectral_fresnel(lib, "");
   const nk::ColorSpace srgb = nk::color_space("srgb");
   uint64_t state = 99;
-  auto next = [&] { return static_cast<float>(((state = state * 6364136223846793005ULL + 1442695040888963407ULL) >> 40) * 0x1p-24); };
+  auto next = [&] {
+    return static_cast<float>(((state = state * 6364136223846793005ULL + 1442695040888963407ULL) >> 40) * 0x1p-24);
+  };
   int coated = 0;
   for (size_t m = 0; m < lib.luts.size(); ++m) {
     const nklut::FilmLut* f = lib.luts[m].film;
@@ -48,8 +50,10 @@ TEST(Film, ShippedTablesInterpolateWithinHalfADeltaE) {
 
 Scene scene_with(const std::string& material, MetalLibrary lib) {
   nk::test::ScratchDir dir("film_scene");
-  const std::string path = nk::test::write_file(dir, "s.json", R"({"camera": {"position": [0, 0, 4], "look_at": [0, 0, 0], "fov": 30},
-    "environment": [1, 1, 1], "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": )" + material + "}]}");
+  const std::string path = nk::test::write_file(dir, "s.json",
+                                                R"({"camera": {"position": [0, 0, 4], "look_at": [0, 0, 0], "fov": 30},
+    "environment": [1, 1, 1], "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": )" +
+                                                    material + "}]}");
   return load_scene_file(path, std::move(lib));
 }
 
@@ -57,18 +61,21 @@ TEST(Film, LutRenderMatchesTheSpectralAirySum) {
   REQUIRE_DATA();
   MetalLibrary spectral = compiled_metals();
   enable_spectral_fresnel(spectral, "");
-  const std::string m = R"({"metal": "anodised_titanium", "film_ramp": {"from": [-1, 0, 0], "to": [1, 0, 0], "thickness_nm": [0, 300]}})";
+  const std::string m =
+      R"({"metal": "anodised_titanium", "film_ramp": {"from": [-1, 0, 0], "to": [1, 0, 0], "thickness_nm": [0, 300]}})";
   RenderSettings rs;
   rs.width = rs.height = 24, rs.spp = 2, rs.integrator.max_depth = 1;
   RenderStats stats;
-  const Image a = render(scene_with(m, compiled_metals()), rs, stats), b = render(scene_with(m, std::move(spectral)), rs, stats);
+  const Image a = render(scene_with(m, compiled_metals()), rs, stats),
+              b = render(scene_with(m, std::move(spectral)), rs, stats);
   const nk::ColorSpace srgb = nk::color_space("srgb");
   double worst = 0, spread = 0;
   for (int y = 0; y < 24; ++y)
     for (int x = 0; x < 24; ++x) {
       const V3 p = a.at(x, y), q = b.at(x, y);
       worst = std::max(worst, nk::delta_e_rgb({p.x, p.y, p.z}, {q.x, q.y, q.z}, srgb));
-      spread = std::max(spread, nk::delta_e_rgb({p.x, p.y, p.z}, {a.at(12, 12).x, a.at(12, 12).y, a.at(12, 12).z}, srgb));
+      spread =
+          std::max(spread, nk::delta_e_rgb({p.x, p.y, p.z}, {a.at(12, 12).x, a.at(12, 12).y, a.at(12, 12).z}, srgb));
     }
   EXPECT_LT(worst, 0.5);
   EXPECT_GT(spread, 20);  // the ramp really shows the interference colours
@@ -83,11 +90,16 @@ TEST(Film, SceneErrorsNameTheField) {
     }
     return std::string("no error");
   };
-  EXPECT_NE(error_of(R"({"metal": "gold", "film_nm": 100})").find("objects[0].material.metal: 'gold' has no film"), std::string::npos);
-  EXPECT_NE(error_of(R"({"metal": "anodised_titanium", "film_nm": 400})").find("film_nm: expected a thickness in the compiled range"), std::string::npos);
-  EXPECT_NE(error_of(R"({"metal": "anodised_titanium", "film_ramp": {"from": [0, 0, 0], "to": [0, 0, 0], "thickness_nm": [0, 10]}})")
-                .find("film_ramp.to: expected a point other than 'from'"),
+  EXPECT_NE(error_of(R"({"metal": "gold", "film_nm": 100})").find("objects[0].material.metal: 'gold' has no film"),
             std::string::npos);
+  EXPECT_NE(error_of(R"({"metal": "anodised_titanium", "film_nm": 400})")
+                .find("film_nm: expected a thickness in the compiled range"),
+            std::string::npos);
+  EXPECT_NE(
+      error_of(
+          R"({"metal": "anodised_titanium", "film_ramp": {"from": [0, 0, 0], "to": [0, 0, 0], "thickness_nm": [0, 10]}})")
+          .find("film_ramp.to: expected a point other than 'from'"),
+      std::string::npos);
 }
 
 }  // namespace

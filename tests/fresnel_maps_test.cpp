@@ -56,7 +56,8 @@ TEST(FresnelMaps, RenderAgainstItselfIsExactlyZero) {
   nkr::RenderSettings rs;
   rs.width = rs.height = 12, rs.spp = 4;
   nkr::RenderStats stats;
-  const nkr::Image img = nkr::render(nkr::load_scene_file(std::string(TESTS_DIR) + "/scenes/mirror_gold.json", nkr::compiled_metals()), rs, stats);
+  const nkr::Image img = nkr::render(
+      nkr::load_scene_file(std::string(TESTS_DIR) + "/scenes/mirror_gold.json", nkr::compiled_metals()), rs, stats);
   for (float d : delta_e_map(img, img, nk::color_space("srgb"), 1)) ASSERT_EQ(d, 0.0f);
 }
 
@@ -75,11 +76,14 @@ TEST(FresnelMaps, SharmaPairsPlacedInAnImageGiveTheirPublishedDeltaE) {
       const nk::Mat3 to_rgb = nk::inverse(nk::rgb_to_xyz(cs));
       nkr::Image a{4, 1, {}}, b{4, 1, {}};
       for (const auto& p : pairs) {
-        for (int c = 0; c < 3; ++c) a.rgb.push_back(static_cast<float>(nk::mul(to_rgb, lab_to_xyz(p[0], p[1], p[2], white))[c]));
-        for (int c = 0; c < 3; ++c) b.rgb.push_back(static_cast<float>(nk::mul(to_rgb, lab_to_xyz(p[3], p[4], p[5], white))[c]));
+        for (int c = 0; c < 3; ++c)
+          a.rgb.push_back(static_cast<float>(nk::mul(to_rgb, lab_to_xyz(p[0], p[1], p[2], white))[c]));
+        for (int c = 0; c < 3; ++c)
+          b.rgb.push_back(static_cast<float>(nk::mul(to_rgb, lab_to_xyz(p[3], p[4], p[5], white))[c]));
       }
       const std::vector<float> map = delta_e_map(a, b, cs, white_y);
-      for (int i = 0; i < 4; ++i) EXPECT_NEAR(map[i], pairs[i][6], 2e-4) << space_name << ", white Y " << white_y << ", pixel " << i;
+      for (int i = 0; i < 4; ++i)
+        EXPECT_NEAR(map[i], pairs[i][6], 2e-4) << space_name << ", white Y " << white_y << ", pixel " << i;
     }
 }
 
@@ -115,10 +119,12 @@ TEST(FresnelMaps, SubcommandWritesEveryFileAndLutIsCloserThanSchlick) {
   REQUIRE_DATA();
   ScratchDir dir("fresnel_maps");
   std::string out;
-  const std::string cmd = std::string(NKRENDER_EXE) + " fresnel-maps " + TESTS_DIR + "/scenes/mirror_gold.json --width 16 --height 16 --spp 4 -q --out " +
-                          dir.path + " --data-dir " + nk::test::data_root();
+  const std::string cmd = std::string(NKRENDER_EXE) + " fresnel-maps " + TESTS_DIR +
+                          "/scenes/mirror_gold.json --width 16 --height 16 --spp 4 -q --out " + dir.path +
+                          " --data-dir " + nk::test::data_root();
   ASSERT_EQ(run(cmd, dir, out), 0) << out;
-  for (const std::string f : {"spectral", "lut", "schlick", "f82", "spectral_seed2", "delta_e_noise_floor", "delta_e_lut", "delta_e_schlick", "delta_e_f82"}) {
+  for (const std::string f : {"spectral", "lut", "schlick", "f82", "spectral_seed2", "delta_e_noise_floor",
+                              "delta_e_lut", "delta_e_schlick", "delta_e_f82"}) {
     EXPECT_TRUE(fs::exists(dir / (f + ".exr"))) << f;
     EXPECT_TRUE(fs::exists(dir / (f + ".png"))) << f;
   }
@@ -129,19 +135,25 @@ TEST(FresnelMaps, SubcommandWritesEveryFileAndLutIsCloserThanSchlick) {
   std::string quantity;
   const std::vector<float> map = read_map_exr(dir / "delta_e_schlick.exr", w, h, quantity);
   EXPECT_NE(quantity.find("CIEDE2000"), std::string::npos) << quantity;
-  const std::vector<float> spectral = nk::read_exr_rgb(dir / "spectral.exr", sw, sh), schlick = nk::read_exr_rgb(dir / "schlick.exr", lw, lh);
+  const std::vector<float> spectral = nk::read_exr_rgb(dir / "spectral.exr", sw, sh),
+                           schlick = nk::read_exr_rgb(dir / "schlick.exr", lw, lh);
   ASSERT_EQ(w * h, 256);
   ASSERT_EQ(sw * sh, 256);
   const nk::ColorSpace srgb = nk::color_space("srgb");
   for (int i = 0; i < 256; ++i) {
-    const nk::Vec3 p{schlick[3 * i], schlick[3 * i + 1], schlick[3 * i + 2]}, q{spectral[3 * i], spectral[3 * i + 1], spectral[3 * i + 2]};
-    ASSERT_NEAR(map[i], nk::ciede2000(nk::xyz_to_lab(nk::mul(nk::rgb_to_xyz(srgb), p), nk::xyz_from_chromaticity(srgb.white)),
-                                      nk::xyz_to_lab(nk::mul(nk::rgb_to_xyz(srgb), q), nk::xyz_from_chromaticity(srgb.white))), 1e-4) << "pixel " << i;
+    const nk::Vec3 p{schlick[3 * i], schlick[3 * i + 1], schlick[3 * i + 2]},
+        q{spectral[3 * i], spectral[3 * i + 1], spectral[3 * i + 2]};
+    ASSERT_NEAR(map[i],
+                nk::ciede2000(nk::xyz_to_lab(nk::mul(nk::rgb_to_xyz(srgb), p), nk::xyz_from_chromaticity(srgb.white)),
+                              nk::xyz_to_lab(nk::mul(nk::rgb_to_xyz(srgb), q), nk::xyz_from_chromaticity(srgb.white))),
+                1e-4)
+        << "pixel " << i;
   }
 
   const nlohmann::json r = nlohmann::json::parse(nk::test::read_file(dir / "results.json"));
   const auto& m = r["models"];
-  const double lut_max = m["lut"]["all_pixels"]["max"], schlick_mean = m["schlick"]["all_pixels"]["mean"], lut_mean = m["lut"]["all_pixels"]["mean"];
+  const double lut_max = m["lut"]["all_pixels"]["max"], schlick_mean = m["schlick"]["all_pixels"]["mean"],
+               lut_mean = m["lut"]["all_pixels"]["mean"];
   EXPECT_LT(lut_max, 0.02);
   EXPECT_GT(schlick_mean, 0.1);
   EXPECT_LT(lut_mean * 20, schlick_mean);

@@ -155,13 +155,13 @@ TEST(Resample, LinearInEnergyMatchesHandValues) {
   ASSERT_EQ(static_cast<int>(r.n.size()), g.size());
   auto at = [&](const std::vector<double>& v, int nm) { return v[nm - 360]; };
   EXPECT_NEAR(at(r.n, 360), 1 + 2 * (2.5 - 750.0 / 360), 1e-12);  // u = 0.41667: n = 1.8333
-  EXPECT_NEAR(at(r.n, 375), 2.0, 1e-12);                           // u = 1/2
-  EXPECT_NEAR(at(r.n, 450), 8.0 / 3, 1e-12);                       // u = 5/6
-  EXPECT_NEAR(at(r.k, 450), 2.0, 1e-12);                           // k is flat on the first segment
-  EXPECT_NEAR(at(r.n, 500), 3.0, 1e-12);                           // a row
-  EXPECT_NEAR(at(r.n, 600), 2.625, 1e-12);                         // u = 3/8
+  EXPECT_NEAR(at(r.n, 375), 2.0, 1e-12);                          // u = 1/2
+  EXPECT_NEAR(at(r.n, 450), 8.0 / 3, 1e-12);                      // u = 5/6
+  EXPECT_NEAR(at(r.k, 450), 2.0, 1e-12);                          // k is flat on the first segment
+  EXPECT_NEAR(at(r.n, 500), 3.0, 1e-12);                          // a row
+  EXPECT_NEAR(at(r.n, 600), 2.625, 1e-12);                        // u = 3/8
   EXPECT_NEAR(at(r.k, 600), 3.125, 1e-12);
-  EXPECT_NEAR(at(r.n, 750), 2.25, 1e-12);                          // u = 3/4
+  EXPECT_NEAR(at(r.n, 750), 2.25, 1e-12);  // u = 3/4
   EXPECT_NEAR(at(r.k, 750), 4.25, 1e-12);
   EXPECT_EQ(r.clamped, 0);
   // Linear in wavelength, the same points: u = (λ − 300)/200 and (λ − 500)/400.

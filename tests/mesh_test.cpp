@@ -40,7 +40,9 @@ Measure measure(const std::vector<Triangle>& tris, V3 origin) {
 // The polyhedral torus's exact volume: each of the nu wedges sweeps the tube's inscribed nv-gon along
 // chords, and the Jacobian of that sweep is ρ sin(2π/nu), so V = nu sin(2π/nu) × A_polygon × ρ_centroid
 // (Pappus with 2π replaced by nu sin(2π/nu)), A_polygon = (nv/2) r² sin(2π/nv), ρ_centroid = R.
-double torus_mesh_volume(double R, double r, int nu, int nv) { return nu * std::sin(2 * kPiD / nu) * nv / 2 * r * r * std::sin(2 * kPiD / nv) * R; }
+double torus_mesh_volume(double R, double r, int nu, int nv) {
+  return nu * std::sin(2 * kPiD / nu) * nv / 2 * r * r * std::sin(2 * kPiD / nv) * R;
+}
 
 // Its exact area: the quads are isosceles trapezoids, parallel sides 2ρ_j sin(π/nu) and 2ρ_{j+1} sin(π/nu),
 // height the distance between those sides' midpoints.
@@ -61,7 +63,8 @@ TEST(TorusMesh, AreaAndVolumeAreThePolyhedronsAndConvergeQuadraticallyToTheTorus
   double last_area_error = 0, last_volume_error = 0;
   for (int n = 12; n <= 192; n *= 2) {
     TorusShape s;
-    s.major_radius = static_cast<float>(R), s.minor_radius = static_cast<float>(r), s.segments_u = 2 * n, s.segments_v = n;
+    s.major_radius = static_cast<float>(R), s.minor_radius = static_cast<float>(r), s.segments_u = 2 * n,
+    s.segments_v = n;
     const auto tris = make_torus(s, Placement{}, 0);
     ASSERT_EQ(tris.size(), static_cast<size_t>(2 * 2 * n * n));
     const Measure m = measure(tris, {});
@@ -71,7 +74,9 @@ TEST(TorusMesh, AreaAndVolumeAreThePolyhedronsAndConvergeQuadraticallyToTheTorus
     // Inscribed polygons: relative error ≈ (2π²/3)(1/nu² + 1/nv²) for the volume, halving h quarters it.
     const double area_error = area - m.area, volume_error = volume - m.volume;
     EXPECT_GT(area_error, 0);
-    EXPECT_NEAR(volume_error / volume, 2 * kPiD * kPiD / 3 * (1.0 / (4 * n * n) + 1.0 / (n * n)), 0.1 * volume_error / volume) << n;
+    EXPECT_NEAR(volume_error / volume, 2 * kPiD * kPiD / 3 * (1.0 / (4 * n * n) + 1.0 / (n * n)),
+                0.1 * volume_error / volume)
+        << n;
     if (last_area_error > 0) {
       EXPECT_NEAR(last_area_error / area_error, 4, 0.3) << n;
       EXPECT_NEAR(last_volume_error / volume_error, 4, 0.3) << n;
@@ -136,7 +141,8 @@ TEST(TorusMesh, InterpolatedNormalsAreAnalyticAtVerticesUnitInsideAndTangentsRun
       ASSERT_TRUE(t.intersect({o, normalize(target - o)}, 1e30f, h)) << i;
       EXPECT_NEAR(length(h.ns), 1, 1e-6f);
       EXPECT_GT(dot(h.ns, h.n), 0.97f) << "within the facets' turning angle";
-      const float along = dot(h.dpdu, axis), across = dot(h.dpdu, normalize(h.p - at.center - dot(h.p - at.center, axis) * axis));
+      const float along = dot(h.dpdu, axis),
+                  across = dot(h.dpdu, normalize(h.p - at.center - dot(h.p - at.center, axis) * axis));
       EXPECT_NEAR(along, 0, 1e-5f);
       EXPECT_NEAR(across, 0, 0.07f) << "round the ring, not across it";
     }
@@ -149,7 +155,8 @@ TEST(TorusMesh, InterpolatedNormalsAreAnalyticAtVerticesUnitInsideAndTangentsRun
 
 CoinShape test_coin() {
   CoinShape c;
-  c.radius = 1, c.thickness = 0.12f, c.bevel = 0.03f, c.rim_width = 0.08f, c.relief = 0.015f, c.segments = 256, c.face_rings = 96;
+  c.radius = 1, c.thickness = 0.12f, c.bevel = 0.03f, c.rim_width = 0.08f, c.relief = 0.015f, c.segments = 256,
+  c.face_rings = 96;
   return c;
 }
 
@@ -167,7 +174,8 @@ TEST(CoinMesh, SilhouetteThicknessBevelAndReliefHaveTheirDimensions) {
   float max_rho = 0;
   for (const Triangle& t : tris)
     for (const V3 p : {t.a, t.b, t.c}) {
-      lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)}, hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+      lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)},
+      hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
       max_rho = std::max(max_rho, std::hypot(p.x, p.y));
     }
   EXPECT_NEAR(max_rho, 1, 1e-6f);
@@ -229,9 +237,12 @@ std::string square_obj(const char* normals) {
 
 Image render_square(const nk::test::ScratchDir& dir, const char* name, const char* normals) {
   nk::test::write_file(dir.path, std::string(name) + ".obj", square_obj(normals));
-  const std::string scene = R"({"camera": {"position": [0.3, 0.2, 4], "look_at": [0, 0, 0], "fov": 40}, "environment": [1, 1, 1],
-    "objects": [{"type": "mesh", "file": ")" + std::string(name) + R"(.obj", "material": {"type": "diffuse", "albedo": [0.25, 0.5, 0.75]}}]})";
-  const Scene s = load_scene_file(nk::test::write_file(dir.path, std::string(name) + ".json", scene), compiled_metals());
+  const std::string scene =
+      R"({"camera": {"position": [0.3, 0.2, 4], "look_at": [0, 0, 0], "fov": 40}, "environment": [1, 1, 1],
+    "objects": [{"type": "mesh", "file": ")" +
+      std::string(name) + R"(.obj", "material": {"type": "diffuse", "albedo": [0.25, 0.5, 0.75]}}]})";
+  const Scene s =
+      load_scene_file(nk::test::write_file(dir.path, std::string(name) + ".json", scene), compiled_metals());
   RenderSettings rs;
   rs.width = 24, rs.height = 24, rs.spp = 4;
   RenderStats stats;
@@ -276,8 +287,9 @@ TEST(ObjNormals, FacesWithNormalsAreSmoothOthersFlatAndBadIndicesNameTheLine) {
   EXPECT_NEAR(h.ns.y, blend.y, 1e-5f);
   EXPECT_NEAR(h.ns.z, blend.z, 1e-5f);
   EXPECT_EQ(h.n.z, 1);  // the geometric normal stays the facet's
-  for (const auto& [text, expect] : {std::pair{"v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//2 3//1\n", ":5: normal index 2 out of range"},
-                                     std::pair{"v 0 0 0\nvn 0 0 0\n", ":2: expected a normal of non-zero length"}}) {
+  for (const auto& [text, expect] :
+       {std::pair{"v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//2 3//1\n", ":5: normal index 2 out of range"},
+        std::pair{"v 0 0 0\nvn 0 0 0\n", ":2: expected a normal of non-zero length"}}) {
     const std::string bad = nk::test::write_file(dir.path, "bad.obj", text);
     try {
       load_obj(bad, 0, 1, {});
@@ -297,13 +309,16 @@ void PrintTo(const BadObject& b, std::ostream* os) { *os << b.name; }
 class BadGeneratedMesh : public testing::TestWithParam<BadObject> {};
 
 TEST_P(BadGeneratedMesh, NamesItsJsonPath) {
-  const std::string text = std::string(R"({"objects": [{"type": "sphere", "center": [0,0,0], "radius": 1, "material": {"type": "diffuse"}}, )") +
-                           GetParam().object + "]}";
+  const std::string text =
+      std::string(
+          R"({"objects": [{"type": "sphere", "center": [0,0,0], "radius": 1, "material": {"type": "diffuse"}}, )") +
+      GetParam().object + "]}";
   try {
     load_scene_text("scene.json", text, compiled_metals());
     FAIL() << "accepted";
   } catch (const nk::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(std::string("scene.json: ") + GetParam().expect), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(std::string("scene.json: ") + GetParam().expect), std::string::npos)
+        << e.what();
   }
 }
 
@@ -311,23 +326,31 @@ TEST_P(BadGeneratedMesh, NamesItsJsonPath) {
 #define COIN(fields) R"({"type": "coin", "center": [0, 0, 0], "material": {"metal": "copper"}, )" fields "}"
 INSTANTIATE_TEST_SUITE_P(
     Scenes, BadGeneratedMesh,
-    testing::Values(BadObject{"negative_radius", TORUS(R"("major_radius": -1, "minor_radius": 0.2)"), "objects[1].major_radius: expected a positive radius"},
-                    BadObject{"minor_ge_major", TORUS(R"("major_radius": 1, "minor_radius": 1)"), "objects[1].minor_radius: expected a radius in (0, major_radius)"},
-                    BadObject{"few_segments", TORUS(R"("major_radius": 1, "minor_radius": 0.2, "segments": [64, 2])"),
-                              "objects[1].segments[1]: expected an integer from 3 to 100000"},
-                    BadObject{"too_many_segments", TORUS(R"("major_radius": 1, "minor_radius": 0.2, "segments": [1000, 1000])"),
-                              "objects[1].segments: expected at most 262144 segments in all"},
-                    BadObject{"fractional_segments", TORUS(R"("major_radius": 1, "minor_radius": 0.2, "segments": [6.5, 8])"),
-                              "objects[1].segments[0]: expected an integer"},
-                    BadObject{"zero_axis", TORUS(R"("major_radius": 1, "minor_radius": 0.2, "axis": [0, 0, 0])"),
-                              "objects[1].axis: expected a non-zero direction"},
-                    BadObject{"missing_radius", TORUS(R"("minor_radius": 0.2)"), "objects[1].major_radius: missing, expected a number"},
-                    BadObject{"coin_radius", COIN(R"("radius": 0)"), "objects[1].radius: expected a positive radius"},
-                    BadObject{"coin_bevel", COIN(R"("radius": 1, "thickness": 0.1, "bevel": 0.06)"), "objects[1].bevel: expected a radius in (0, thickness / 2]"},
-                    BadObject{"coin_rim", COIN(R"("radius": 1, "rim_width": 1)"), "objects[1].rim_width: expected a width in [0, radius - bevel)"},
-                    BadObject{"coin_relief", COIN(R"("radius": 1, "thickness": 0.1, "relief": 0.05)"), "objects[1].relief: expected a height in [0, thickness / 2)"},
-                    BadObject{"coin_motif", COIN(R"("radius": 1, "motif": "eagle")"), "objects[1].motif: expected \"star\" or \"none\", got \"eagle\""},
-                    BadObject{"coin_field", COIN(R"("radius": 1, "diameter": 2)"), "objects[1].diameter: unknown field"}),
+    testing::Values(
+        BadObject{"negative_radius", TORUS(R"("major_radius": -1, "minor_radius": 0.2)"),
+                  "objects[1].major_radius: expected a positive radius"},
+        BadObject{"minor_ge_major", TORUS(R"("major_radius": 1, "minor_radius": 1)"),
+                  "objects[1].minor_radius: expected a radius in (0, major_radius)"},
+        BadObject{"few_segments", TORUS(R"("major_radius": 1, "minor_radius": 0.2, "segments": [64, 2])"),
+                  "objects[1].segments[1]: expected an integer from 3 to 100000"},
+        BadObject{"too_many_segments", TORUS(R"("major_radius": 1, "minor_radius": 0.2, "segments": [1000, 1000])"),
+                  "objects[1].segments: expected at most 262144 segments in all"},
+        BadObject{"fractional_segments", TORUS(R"("major_radius": 1, "minor_radius": 0.2, "segments": [6.5, 8])"),
+                  "objects[1].segments[0]: expected an integer"},
+        BadObject{"zero_axis", TORUS(R"("major_radius": 1, "minor_radius": 0.2, "axis": [0, 0, 0])"),
+                  "objects[1].axis: expected a non-zero direction"},
+        BadObject{"missing_radius", TORUS(R"("minor_radius": 0.2)"),
+                  "objects[1].major_radius: missing, expected a number"},
+        BadObject{"coin_radius", COIN(R"("radius": 0)"), "objects[1].radius: expected a positive radius"},
+        BadObject{"coin_bevel", COIN(R"("radius": 1, "thickness": 0.1, "bevel": 0.06)"),
+                  "objects[1].bevel: expected a radius in (0, thickness / 2]"},
+        BadObject{"coin_rim", COIN(R"("radius": 1, "rim_width": 1)"),
+                  "objects[1].rim_width: expected a width in [0, radius - bevel)"},
+        BadObject{"coin_relief", COIN(R"("radius": 1, "thickness": 0.1, "relief": 0.05)"),
+                  "objects[1].relief: expected a height in [0, thickness / 2)"},
+        BadObject{"coin_motif", COIN(R"("radius": 1, "motif": "eagle")"),
+                  "objects[1].motif: expected \"star\" or \"none\", got \"eagle\""},
+        BadObject{"coin_field", COIN(R"("radius": 1, "diameter": 2)"), "objects[1].diameter: unknown field"}),
     [](const testing::TestParamInfo<BadObject>& info) { return std::string(info.param.name); });
 
 }  // namespace

@@ -32,7 +32,8 @@ int run(const std::string& command) {
 
 std::string nkc_compile(const std::string& out, const std::string& extra = "",
                         const std::string& catalog = std::string(NKC_SOURCE_DIR) + "/nk_data/catalog.json") {
-  return std::string(NKC_EXE) + " compile --catalog " + catalog + " --cie " + NKC_SOURCE_DIR + "/cie/catalog.json --out " + out + " " + extra;
+  return std::string(NKC_EXE) + " compile --catalog " + catalog + " --cie " + NKC_SOURCE_DIR +
+         "/cie/catalog.json --out " + out + " " + extra;
 }
 
 // A LUT CSV's r, g, b columns, row after row.
@@ -60,7 +61,8 @@ TEST(Outputs, RecompilingReproducesGeneratedByteForByte) {
   EXPECT_EQ(made, committed);
   for (const auto& name : made) {
     if (name == "manifest.json") continue;
-    EXPECT_TRUE(test::read_file(out / name) == test::read_file(kGenerated + "/" + name)) << name << " differs from generated/";
+    EXPECT_TRUE(test::read_file(out / name) == test::read_file(kGenerated + "/" + name))
+        << name << " differs from generated/";
   }
   // The manifest names its catalogs relative to its own folder: the same files, by other paths.
   auto made_json = nlohmann::json::parse(test::read_file(out / "manifest.json"));
@@ -70,7 +72,8 @@ TEST(Outputs, RecompilingReproducesGeneratedByteForByte) {
   EXPECT_TRUE(fs::equivalent(a.catalog, b.catalog)) << a.catalog << " vs " << b.catalog;
   EXPECT_TRUE(fs::equivalent(a.cie_catalog, b.cie_catalog));
   EXPECT_TRUE(fs::equivalent(b.catalog, std::string(NKC_SOURCE_DIR) + "/nk_data/catalog.json"));
-  for (auto* j : {&made_json, &committed_json}) (*j)["settings"].erase("catalog"), (*j)["settings"].erase("cie_catalog");
+  for (auto* j : {&made_json, &committed_json})
+    (*j)["settings"].erase("catalog"), (*j)["settings"].erase("cie_catalog");
   EXPECT_EQ(made_json.dump(2), committed_json.dump(2));
 }
 
@@ -78,11 +81,14 @@ TEST(Outputs, ByteIdenticalWhateverTheThreadCount) {
   REQUIRE_DATA();
   // Three metals and a coated one: enough to share out over two workers, without the whole catalog's time.
   const test::ScratchDir a("threads1"), b("threads2");
-  const std::vector<std::string> metals{"gold", "copper", "zinc"};  // each folder its own copy: the manifests name "../catalog.json"
+  const std::vector<std::string> metals{"gold", "copper",
+                                        "zinc"};  // each folder its own copy: the manifests name "../catalog.json"
   const std::string settings = "--angles 333 --param theta --space acescg --illuminant A ";
   ASSERT_EQ(run(nkc_compile(a / "out", settings + "--threads 1", test::catalog_of(a, metals, true))), 0);
   ASSERT_EQ(run(nkc_compile(b / "out", settings + "--threads 2", test::catalog_of(b, metals, true))), 0);
-  const auto count = [](const std::string& d) { return std::distance(fs::directory_iterator(d), fs::directory_iterator{}); };
+  const auto count = [](const std::string& d) {
+    return std::distance(fs::directory_iterator(d), fs::directory_iterator{});
+  };
   EXPECT_EQ(count(a / "out"), count(b / "out"));
   EXPECT_GE(count(a / "out"), 8);
   for (const auto& f : fs::directory_iterator(a / "out")) {
@@ -97,12 +103,14 @@ TEST(Outputs, AFailedMaterialLeavesThePreviousOutputsIntact) {
   const std::string out = dir / "out";
   ASSERT_EQ(run(nkc_compile(out, "", test::catalog_of(dir, {"gold", "silver"}))), 0);  // the previous outputs
   const std::string before = test::read_file(out + "/manifest.json"), exr = test::read_file(out + "/metals.exr");
-  const std::string cat = test::write_file(dir, "bad_catalog.json",
+  const std::string cat = test::write_file(
+      dir, "bad_catalog.json",
       R"({"materials": [{"name": "gold", "dataset": "nk/freesnell/au.nk"}, {"name": "plastic", "dataset": "nk/freesnell/hdpe.nk"}]})");
   EXPECT_EQ(run(std::string(NKC_EXE) + " compile --catalog " + cat + " --out " + out), 1);
   EXPECT_EQ(test::read_file(out + "/manifest.json"), before);
   EXPECT_EQ(test::read_file(out + "/metals.exr"), exr);
-  for (const auto& f : fs::directory_iterator(out)) EXPECT_EQ(f.path().string().find(".tmp."), std::string::npos) << f.path();
+  for (const auto& f : fs::directory_iterator(out))
+    EXPECT_EQ(f.path().string().find(".tmp."), std::string::npos) << f.path();
 }
 
 TEST(Outputs, ManifestRecordsSettingsAndPerMaterialFacts) {
@@ -127,7 +135,8 @@ TEST(Outputs, ManifestRecordsSettingsAndPerMaterialFacts) {
     ASSERT_EQ(rgb.size(), 3u * j["settings"]["angles"].get<size_t>()) << m["name"];
     for (int c = 0; c < 3; ++c) EXPECT_EQ(rgb[c], m["f0"][c].get<float>()) << m["name"];
   }
-  for (const char* m : {"gold", "silver", "copper", "aluminium", "chromium", "iron", "nickel", "titanium", "tungsten", "zinc", "platinum", "palladium"})
+  for (const char* m : {"gold", "silver", "copper", "aluminium", "chromium", "iron", "nickel", "titanium", "tungsten",
+                        "zinc", "platinum", "palladium"})
     EXPECT_TRUE(names.count(m)) << m;
 }
 
@@ -145,13 +154,17 @@ TEST(Outputs, ExrAtlasHoldsTheLutsNamesAndChromaticities) {
   std::vector<float> px(static_cast<size_t>(w) * rows * 3);
   Imf::FrameBuffer fb;
   for (int c = 0; c < 3; ++c)
-    fb.insert(c == 0 ? "R" : c == 1 ? "G" : "B", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(px.data() + c), 12, 12 * w));
+    fb.insert(c == 0   ? "R"
+              : c == 1 ? "G"
+                       : "B",
+              Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(px.data() + c), 12, 12 * w));
   file.setFrameBuffer(fb);
   file.readPixels(box.min.y, box.max.y);
   const auto j = nlohmann::json::parse(test::read_file(kGenerated + "/manifest.json"));
   for (int y = 0; y < rows; ++y) {
     EXPECT_EQ(names->value()[y], j["materials"][y]["name"]);
-    for (int c = 0; c < 3; ++c) EXPECT_EQ(px[static_cast<size_t>(y) * w * 3 + c], j["materials"][y]["f0"][c].get<float>());
+    for (int c = 0; c < 3; ++c)
+      EXPECT_EQ(px[static_cast<size_t>(y) * w * 3 + c], j["materials"][y]["f0"][c].get<float>());
   }
 }
 
@@ -162,7 +175,8 @@ TEST(Outputs, ExampleProgramLooksUpGoldAtSixtyDegrees) {
   const std::string text = test::read_file(dir / "out.txt");
   float r = 0, g = 0, b = 0;
   char space[32] = {};
-  ASSERT_EQ(std::sscanf(text.c_str(), "Gold at 60 deg: R=%f G=%f B=%f (linear %31[a-z0-9])", &r, &g, &b, space), 4) << text;
+  ASSERT_EQ(std::sscanf(text.c_str(), "Gold at 60 deg: R=%f G=%f B=%f (linear %31[a-z0-9])", &r, &g, &b, space), 4)
+      << text;
   const auto j = nlohmann::json::parse(test::read_file(kGenerated + "/manifest.json"));
   EXPECT_EQ(space, j["settings"]["color_space"]["name"].get<std::string>());
   const std::vector<float> rgb = csv_rgb(kGenerated + "/gold.csv");
@@ -171,7 +185,7 @@ TEST(Outputs, ExampleProgramLooksUpGoldAtSixtyDegrees) {
   gold.meta.param = j["settings"]["parametrisation"] == "uniform-theta" ? nklut::Param::theta : nklut::Param::cos_theta;
   gold.rgb = rgb.data();
   const nklut::Rgb want = nklut::lookup(gold, std::cos(60.0f * 3.14159265f / 180.0f));  // as the example computes it
-  EXPECT_NEAR(r, want.r, 5.1e-5);  // printed with four decimals
+  EXPECT_NEAR(r, want.r, 5.1e-5);                                                       // printed with four decimals
   EXPECT_NEAR(g, want.g, 5.1e-5);
   EXPECT_NEAR(b, want.b, 5.1e-5);
   EXPECT_GT(r, 1.0f);  // gold at 60°: red above 1 (outside sRGB), blue well below

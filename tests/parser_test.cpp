@@ -117,7 +117,8 @@ TEST(RefractiveIndexYaml, PolynomialFormulaWithTabulatedK) {
 TEST(DispersionFormula, SchottNbk7Sellmeier) {
   // SCHOTT N-BK7: B = 1.03961212, 0.231792344, 1.01046945; C = 0.00600069867, 0.0200179144, 103.560653 µm².
   // Formula 1 takes sqrt(C) as its coefficients; n at 587.56 nm is 1.51680.
-  const std::vector<double> c{0, 1.03961212, std::sqrt(0.00600069867), 0.231792344, std::sqrt(0.0200179144), 1.01046945, std::sqrt(103.560653)};
+  const std::vector<double> c{
+      0, 1.03961212, std::sqrt(0.00600069867), 0.231792344, std::sqrt(0.0200179144), 1.01046945, std::sqrt(103.560653)};
   EXPECT_NEAR(dispersion_formula(1, c, 0.58756), 1.51680, 1e-5);
   const std::vector<double> c2{0, 1.03961212, 0.00600069867, 0.231792344, 0.0200179144, 1.01046945, 103.560653};
   EXPECT_NEAR(dispersion_formula(2, c2, 0.58756), 1.51680, 1e-5);
@@ -158,20 +159,31 @@ INSTANTIATE_TEST_SUITE_P(
         Malformed{"empty", "e.nk", "", "e.nk: empty file"},
         Malformed{"comments_only", "c.nk", ";just a comment\n\n", "empty file"},
         Malformed{"header_only", "h.nk", ";Src\n eV n k ; metal\n", ":2: header only"},
-        Malformed{"non_numeric", "nn.nk", ";S\n eV n k\n1.0 0.5 2.0\n1.5 abc 2.0\n", ":4: expected a finite number for n, got 'abc'"},
-        Malformed{"nan", "nan.nk", ";S\n eV n k\n1.0 0.5 2.0\n1.5 0.5 nan\n", ":4: expected a finite number for k, got 'nan'"},
+        Malformed{"non_numeric", "nn.nk", ";S\n eV n k\n1.0 0.5 2.0\n1.5 abc 2.0\n",
+                  ":4: expected a finite number for n, got 'abc'"},
+        Malformed{"nan", "nan.nk", ";S\n eV n k\n1.0 0.5 2.0\n1.5 0.5 nan\n",
+                  ":4: expected a finite number for k, got 'nan'"},
         Malformed{"negative_k", "negk.nk", ";S\n eV n k\n1.0 0.5 2.0\n1.5 0.5 -0.1\n", ":4: k must be non-negative"},
-        Malformed{"unsorted", "uns.nk", ";S\n eV n k\n1.0 0.5 2.0\n2.0 0.5 2.0\n1.5 0.5 2.0\n", ":4: wavelength 619.921 nm out of order after 826.561 nm on line 5"},
-        Malformed{"duplicate", "dup.nk", ";S\n eV n k\n1.0 0.5 2.0\n1.0 0.6 2.0\n", ":4: the same wavelength (1239.84 nm) as line 3 with other values"},
+        Malformed{"unsorted", "uns.nk", ";S\n eV n k\n1.0 0.5 2.0\n2.0 0.5 2.0\n1.5 0.5 2.0\n",
+                  ":4: wavelength 619.921 nm out of order after 826.561 nm on line 5"},
+        Malformed{"duplicate", "dup.nk", ";S\n eV n k\n1.0 0.5 2.0\n1.0 0.6 2.0\n",
+                  ":4: the same wavelength (1239.84 nm) as line 3 with other values"},
         Malformed{"unknown_unit", "unit.nk", ";S\n THz n k\n1.0 0.5 2.0\n", ":2: unknown spectral unit 'THz'"},
         Malformed{"missing_k_head", "nok.nk", ";S\n eV n\n1.0 0.5\n", "expected column heads 'n' and 'k'"},
-        Malformed{"truncated", "trunc.nk", ";S\n eV n k R(th=0)\n1.0 0.5 2.0 0.9\n1.5 0.5", ":4: expected 3 to 4 fields as the header names, got 2 (truncated row?)"},
-        Malformed{"binary", "bin.nk", ";S\n eV n k\n1.0 0.5 2.0\n\x7f" "ELF\x02\x01\x01", ":4: binary data"},
-        Malformed{"sopra_count", "sopra.nk", "1 1.0 3.0 5\n1.5 0.1\n1.6 0.1\n1.7 0.1\n", "announces count 5 but the file has 3 rows"},
+        Malformed{"truncated", "trunc.nk", ";S\n eV n k R(th=0)\n1.0 0.5 2.0 0.9\n1.5 0.5",
+                  ":4: expected 3 to 4 fields as the header names, got 2 (truncated row?)"},
+        Malformed{"binary", "bin.nk",
+                  ";S\n eV n k\n1.0 0.5 2.0\n\x7f"
+                  "ELF\x02\x01\x01",
+                  ":4: binary data"},
+        Malformed{"sopra_count", "sopra.nk", "1 1.0 3.0 5\n1.5 0.1\n1.6 0.1\n1.7 0.1\n",
+                  "announces count 5 but the file has 3 rows"},
         Malformed{"sopra_unit", "sopra_unit.nk", "7 1.0 3.0 2\n1.5 0.1\n1.6 0.1\n", ":1: unknown SOPRA unit code '7'"},
-        Malformed{"yaml_type", "t.yml", "REFERENCES: x\nDATA:\n  - type: tabulated xyz\n    data: |\n        0.5 1 2\n", ":3: unknown DATA type 'tabulated xyz'"},
+        Malformed{"yaml_type", "t.yml", "REFERENCES: x\nDATA:\n  - type: tabulated xyz\n    data: |\n        0.5 1 2\n",
+                  ":3: unknown DATA type 'tabulated xyz'"},
         Malformed{"yaml_syntax", "s.yml", "DATA: [\n  - type: : :\n", "YAML syntax error"},
-        Malformed{"yaml_row", "r.yml", "DATA:\n  - type: tabulated nk\n    data: |\n        0.5 1 2\n        0.6 1\n", ":5: expected 3 numbers per row, got 2"},
+        Malformed{"yaml_row", "r.yml", "DATA:\n  - type: tabulated nk\n    data: |\n        0.5 1 2\n        0.6 1\n",
+                  ":5: expected 3 numbers per row, got 2"},
         Malformed{"yaml_no_data", "nd.yml", "REFERENCES: x\n", "expected a non-empty DATA list"},
         Malformed{"extension", "x.txt", "eV n k\n", "unknown dataset format"}),
     [](const testing::TestParamInfo<Malformed>& i) { return std::string(i.param.name); });

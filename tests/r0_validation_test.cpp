@@ -12,7 +12,8 @@ namespace {
 TEST(R0Column, MetalsAgreeWithTheirTabulatedReflectance) {
   REQUIRE_DATA();
   for (const char* m : {"ag", "al", "cu", "cr", "fe", "ni", "ti", "w"}) {
-    const R0Validation v = validate_r0(load_dataset(test::data(std::string("nk/freesnell/") + m + ".nk")), WavelengthGrid{});
+    const R0Validation v =
+        validate_r0(load_dataset(test::data(std::string("nk/freesnell/") + m + ".nk")), WavelengthGrid{});
     EXPECT_GE(v.rows_checked, 5) << m;
     EXPECT_LT(v.max_abs_dr, 0.0025) << m << " at line " << v.max_line;
     EXPECT_FALSE(v.inconsistent) << m;
@@ -34,8 +35,8 @@ TEST(R0Column, ZirconiumIsReportedInconsistent) {
 TEST(R0Column, OneBadRowIsAWarningNotAnInconsistency) {
   const test::ScratchDir dir("r0");
   // n = 0.2, k = 3: R = 0.9234; the third row's column says 0.90.
-  const std::string p = test::write_file(dir, "m.nk",
-                                         ";S\n nm n k R(th=0)\n400 0.2 3 0.923\n500 0.2 3 0.923\n600 0.2 3 0.900\n700 0.2 3 0.923\n");
+  const std::string p = test::write_file(
+      dir, "m.nk", ";S\n nm n k R(th=0)\n400 0.2 3 0.923\n500 0.2 3 0.923\n600 0.2 3 0.900\n700 0.2 3 0.923\n");
   const R0Validation v = validate_r0(load_dataset(p), WavelengthGrid{});
   EXPECT_EQ(v.rows_checked, 4);
   ASSERT_EQ(v.warned_lines, std::vector<int>{5});

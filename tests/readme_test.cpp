@@ -52,7 +52,8 @@ std::map<std::string, json> by(const json& m, const char* key) {
   return out;
 }
 
-void expect_every_material_has_a_row(const std::map<std::string, json>& materials, const std::vector<std::vector<std::string>>& rows) {
+void expect_every_material_has_a_row(const std::map<std::string, json>& materials,
+                                     const std::vector<std::vector<std::string>>& rows) {
   std::string missing;
   for (const auto& [name, mat] : materials) {
     bool found = false;
@@ -64,7 +65,8 @@ void expect_every_material_has_a_row(const std::map<std::string, json>& material
 
 // A number printed with `decimals` decimals stands for the value it rounds from.
 void expect_printed(const std::string& printed, double value, int decimals, const std::string& where) {
-  EXPECT_NEAR(std::stod(printed), value, 0.5 * std::pow(10.0, -decimals) + 1e-9) << where << ": README says " << printed << ", manifest " << value;
+  EXPECT_NEAR(std::stod(printed), value, 0.5 * std::pow(10.0, -decimals) + 1e-9)
+      << where << ": README says " << printed << ", manifest " << value;
 }
 
 TEST(Readme, CatalogTableF0IsTheManifests) {
@@ -94,7 +96,8 @@ void expect_model_cell(const std::string& cell, const json& error, const std::st
   ASSERT_NE(close, std::string::npos) << where << ": " << cell;
   const std::string max = trim(cell.substr(0, std::min(at, open)));
   expect_printed(max, error["max_de00"].get<double>(), 2, where + " max");
-  expect_printed(cell.substr(open + 1, close - open - 1), error["max_de00_0_to_60_deg"].get<double>(), 2, where + " max 0-60");
+  expect_printed(cell.substr(open + 1, close - open - 1), error["max_de00_0_to_60_deg"].get<double>(), 2,
+                 where + " max 0-60");
   if (at != std::string::npos && at < open) {
     EXPECT_EQ(std::stod(cell.substr(at + 4)), error["angle_of_max_deg"].get<double>()) << where << ": " << cell;
   }
@@ -110,7 +113,8 @@ TEST(Readme, CheapModelTableIsTheManifests) {
     ASSERT_EQ(row.size(), 5u) << row[0];
     ASSERT_TRUE(materials.count(row[0])) << row[0] << " is in the README but not compiled";
     const json& mat = materials.at(row[0]);
-    for (int k = 0; k < 4; ++k) expect_model_cell(row[k + 1], mat["models"][models[k]]["error"], row[0] + " " + models[k]);
+    for (int k = 0; k < 4; ++k)
+      expect_model_cell(row[k + 1], mat["models"][models[k]]["error"], row[0] + " " + models[k]);
   }
 }
 
@@ -130,7 +134,8 @@ TEST(Readme, CoatingTableIsTheManifests) {
       if (!r.empty() && r[0] == name) row = &r;
     ASSERT_NE(row, nullptr) << name << " is coated but not in the README's coatings table";
     ASSERT_EQ(row->size(), 5u) << name;
-    EXPECT_EQ((*row)[3], std::to_string(f["mu_count"].get<int>()) + " × " + std::to_string(f["d_count"].get<int>())) << name;
+    EXPECT_EQ((*row)[3], std::to_string(f["mu_count"].get<int>()) + " × " + std::to_string(f["d_count"].get<int>()))
+        << name;
     expect_printed((*row)[4], f["bilinear_max_de00"].get<double>(), 3, name + " worst");
     EXPECT_LE(f["bilinear_max_de00"].get<double>(), 0.5) << name;
   }

@@ -27,15 +27,18 @@ int run(const std::string& command) {
 }
 
 // nkc compile of a few metals of the catalog (test::catalog_of), written beside the outputs' folder.
-std::string nkc_compile(const test::ScratchDir& dir, const std::vector<std::string>& metals, const std::string& out, const std::string& extra) {
-  return std::string(NKC_EXE) + " compile --catalog " + test::catalog_of(dir, metals) + " --cie " + NKC_SOURCE_DIR + "/cie/catalog.json --out " +
-         out + " " + extra;
+std::string nkc_compile(const test::ScratchDir& dir, const std::vector<std::string>& metals, const std::string& out,
+                        const std::string& extra) {
+  return std::string(NKC_EXE) + " compile --catalog " + test::catalog_of(dir, metals) + " --cie " + NKC_SOURCE_DIR +
+         "/cie/catalog.json --out " + out + " " + extra;
 }
 
 TEST(Recipe, EverySpellingRoundTrips) {
   for (AngleParam p : {AngleParam::cos_theta, AngleParam::theta}) EXPECT_EQ(angle_param_from_string(to_string(p)), p);
-  for (Interpolation i : {Interpolation::wavelength, Interpolation::energy}) EXPECT_EQ(interpolation_from_string(to_string(i)), i);
-  for (Extrapolation e : {Extrapolation::error, Extrapolation::clamp}) EXPECT_EQ(extrapolation_from_string(to_string(e)), e);
+  for (Interpolation i : {Interpolation::wavelength, Interpolation::energy})
+    EXPECT_EQ(interpolation_from_string(to_string(i)), i);
+  for (Extrapolation e : {Extrapolation::error, Extrapolation::clamp})
+    EXPECT_EQ(extrapolation_from_string(to_string(e)), e);
   EXPECT_EQ(to_string(AngleParam::theta), "uniform-theta");
   EXPECT_EQ(angle_param_from_string("cos"), AngleParam::cos_theta);  // the command line's short name
   EXPECT_THROW(angle_param_from_string("uniform-sin"), std::invalid_argument);
@@ -104,9 +107,10 @@ TEST(Recipe, SpectralTruthFollowsTheManifestsGrid) {
 TEST(Recipe, RenderIsLabelledWithItsMetalsSpaceAndNamedAsAsked) {
   REQUIRE_DATA();
   test::ScratchDir dir("recipe_acescg");
-  ASSERT_EQ(run(nkc_compile(dir, {"gold", "platinum", "copper"}, dir / "lut", "--space acescg --angles 64")), 0);  // the default scene's
-  ASSERT_EQ(run(std::string(NKRENDER_EXE) + " --materials " + dir.path + "/lut/manifest.json --width 8 --height 8 --spp 1 -q -o " + dir.path +
-                "/img.exr"),
+  ASSERT_EQ(run(nkc_compile(dir, {"gold", "platinum", "copper"}, dir / "lut", "--space acescg --angles 64")),
+            0);  // the default scene's
+  ASSERT_EQ(run(std::string(NKRENDER_EXE) + " --materials " + dir.path +
+                "/lut/manifest.json --width 8 --height 8 --spp 1 -q -o " + dir.path + "/img.exr"),
             0);
   EXPECT_TRUE(fs::exists(dir.path + "/img.exr"));
   EXPECT_TRUE(fs::exists(dir.path + "/img.png"));

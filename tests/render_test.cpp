@@ -32,7 +32,9 @@ Image render_file(const std::string& name, const RenderSettings& rs, bool spectr
   return render(s, rs, stats);
 }
 
-Image render_file(const std::string& name, int w, int h, int spp, bool spectral = false) { return render_file(name, sized(w, h, spp), spectral); }
+Image render_file(const std::string& name, int w, int h, int spp, bool spectral = false) {
+  return render_file(name, sized(w, h, spp), spectral);
+}
 
 TEST(Render, WhiteFurnaceSphereOfAlbedoOneRendersOne) {
   const Image img = render_file("furnace.json", 32, 32, 4);
@@ -156,8 +158,8 @@ TEST(Camera, ThinLensFocusesOnThePlaneAtTheFocusDistance) {
     for (int i = 0; i < 8; ++i)
       for (int j = 0; j < 8; ++j) {
         const Ray r = lens.ray(image.x, image.y, 1.5f, {(i + 0.5f) / 8, (j + 0.5f) / 8});
-        EXPECT_NEAR(dot(r.o - pinhole.position, w), 0.0f, 1e-5f);    // on the lens plane
-        EXPECT_LE(length(r.o - pinhole.position), 0.25f + 1e-5f);   // within the lens radius
+        EXPECT_NEAR(dot(r.o - pinhole.position, w), 0.0f, 1e-5f);  // on the lens plane
+        EXPECT_LE(length(r.o - pinhole.position), 0.25f + 1e-5f);  // within the lens radius
         EXPECT_LT(length(at_depth(r, 3) - sharp), 1e-4f) << image.x << " " << image.y;
         widest = std::max(widest, length(at_depth(r, 1.5f) - chief));
       }
@@ -166,7 +168,10 @@ TEST(Camera, ThinLensFocusesOnThePlaneAtTheFocusDistance) {
   }
   // Focus distance 0: the plane through look_at, and the image centre is look_at itself.
   lens.focus_distance = 0;
-  for (const P2 u : {P2{0.1f, 0.9f}, P2{0.7f, 0.3f}}) EXPECT_LT(length(at_depth(lens.ray(0.5f, 0.5f, 1.5f, u), length(pinhole.position - pinhole.look_at)) - pinhole.look_at), 1e-4f);
+  for (const P2 u : {P2{0.1f, 0.9f}, P2{0.7f, 0.3f}})
+    EXPECT_LT(
+        length(at_depth(lens.ray(0.5f, 0.5f, 1.5f, u), length(pinhole.position - pinhole.look_at)) - pinhole.look_at),
+        1e-4f);
 }
 
 // The BVH finds what testing every triangle finds: the same triangle at the same distance, or nothing.
@@ -244,7 +249,7 @@ TEST(Render, DefaultSceneIsLitAndColoured) {
   const Image img = render(s, rs, stats);
   V3 left{}, right{};
   for (int y = 16; y < 48; ++y) left += img.at(2, y), right += img.at(61, y);
-  EXPECT_GT(left.x, 2 * left.y);    // red wall
+  EXPECT_GT(left.x, 2 * left.y);       // red wall
   EXPECT_GT(right.y, 1.5f * right.x);  // green wall
   float brightest = 0;
   for (float v : img.rgb) brightest = std::max(brightest, v);
@@ -291,7 +296,8 @@ TEST(Bsdf, RoughConductorSamplingAgreesWithEvaluation) {
       const int n = 400000;
       for (int i = 0; i < n; ++i) {
         BsdfSample bs;
-        if (sample_bsdf(m, lib, wo, true, {rng.uniform(), rng.uniform()}, rng.uniform(), bs)) by_sampling += bs.weight.x;
+        if (sample_bsdf(m, lib, wo, true, {rng.uniform(), rng.uniform()}, rng.uniform(), bs))
+          by_sampling += bs.weight.x;
         const float z = rng.uniform(), phi = 2 * kPi * rng.uniform(), r = std::sqrt(1 - z * z);
         float pdf;
         by_uniform += eval_bsdf(m, lib, wo, {r * std::cos(phi), r * std::sin(phi), z}, pdf).x * 2 * kPi;
@@ -315,7 +321,8 @@ TEST(Metals, ManifestAndExrGiveTheCompiledInLuts) {
   for (size_t i = 0; i < a.luts.size(); ++i) {
     EXPECT_STREQ(a.luts[i].meta.name, b.luts[i].meta.name);
     EXPECT_STREQ(a.luts[i].meta.sha256, b.luts[i].meta.sha256);
-    EXPECT_EQ(std::memcmp(a.luts[i].rgb, b.luts[i].rgb, sizeof(float) * 3 * a.luts[i].meta.size), 0) << a.luts[i].meta.name;
+    EXPECT_EQ(std::memcmp(a.luts[i].rgb, b.luts[i].rgb, sizeof(float) * 3 * a.luts[i].meta.size), 0)
+        << a.luts[i].meta.name;
   }
 }
 
@@ -344,20 +351,33 @@ INSTANTIATE_TEST_SUITE_P(
     Scenes, BadSceneFile,
     testing::Values(
         BadScene{"syntax", "{\n  \"objects\": [\n    {\"type\": \"sphere\",, }\n  ]\n}\n", ":3: JSON syntax error"},
-        BadScene{"unknown_metal", R"({"objects": [{"type": "sphere", "center": [0,0,0], "radius": 1, "material": {"metal": "unobtainium"}}]})",
-                 "objects[0].material.metal: unknown metal 'unobtainium'; known metals: gold, silver, copper"},
-        BadScene{"negative_radius", R"({"objects": [{"type": "sphere", "center": [0,0,0], "radius": -1, "material": {"type": "diffuse"}}]})",
-                 "objects[0].radius: expected a positive radius"},
-        BadScene{"missing_field", R"({"objects": [{"type": "quad", "corner": [0,0,0], "u": [1,0,0], "material": {"type": "diffuse"}}]})",
+        BadScene{
+            "unknown_metal",
+            R"({"objects": [{"type": "sphere", "center": [0,0,0], "radius": 1, "material": {"metal": "unobtainium"}}]})",
+            "objects[0].material.metal: unknown metal 'unobtainium'; known metals: gold, silver, copper"},
+        BadScene{
+            "negative_radius",
+            R"({"objects": [{"type": "sphere", "center": [0,0,0], "radius": -1, "material": {"type": "diffuse"}}]})",
+            "objects[0].radius: expected a positive radius"},
+        BadScene{"missing_field",
+                 R"({"objects": [{"type": "quad", "corner": [0,0,0], "u": [1,0,0], "material": {"type": "diffuse"}}]})",
                  "objects[0].v: missing, expected [x, y, z]"},
-        BadScene{"missing_material", R"({"objects": [{}, {"type": "sphere", "center": [0,0,0], "radius": 1}]})", "objects[0].material: missing"},
-        BadScene{"unknown_field", R"({"objects": [{"type": "sphere", "centre": [0,0,0], "radius": 1, "material": {"type": "diffuse"}}]})",
-                 "objects[0].centre: unknown field"},
-        BadScene{"bad_vector", R"({"camera": {"position": [0, 1]}, "objects": []})", "camera.position: expected an array of three numbers"},
-        BadScene{"undefined_material", R"({"objects": [{"type": "sphere", "center": [0,0,0], "radius": 1, "material": "steel"}]})",
+        BadScene{"missing_material", R"({"objects": [{}, {"type": "sphere", "center": [0,0,0], "radius": 1}]})",
+                 "objects[0].material: missing"},
+        BadScene{
+            "unknown_field",
+            R"({"objects": [{"type": "sphere", "centre": [0,0,0], "radius": 1, "material": {"type": "diffuse"}}]})",
+            "objects[0].centre: unknown field"},
+        BadScene{"bad_vector", R"({"camera": {"position": [0, 1]}, "objects": []})",
+                 "camera.position: expected an array of three numbers"},
+        BadScene{"undefined_material",
+                 R"({"objects": [{"type": "sphere", "center": [0,0,0], "radius": 1, "material": "steel"}]})",
                  "objects[0].material: no material named 'steel'"},
-        BadScene{"bad_type", R"({"objects": [{"type": "cone", "material": {"type": "diffuse"}}]})", "objects[0].type: expected \"sphere\", \"quad\", \"mesh\", \"torus\" or \"coin\""},
-        BadScene{"bad_obj", R"({"objects": [{"type": "mesh", "file": "nothere.obj", "material": {"type": "diffuse"}}]})", "nothere.obj: cannot open"}),
+        BadScene{"bad_type", R"({"objects": [{"type": "cone", "material": {"type": "diffuse"}}]})",
+                 "objects[0].type: expected \"sphere\", \"quad\", \"mesh\", \"torus\" or \"coin\""},
+        BadScene{"bad_obj",
+                 R"({"objects": [{"type": "mesh", "file": "nothere.obj", "material": {"type": "diffuse"}}]})",
+                 "nothere.obj: cannot open"}),
     [](const testing::TestParamInfo<BadScene>& i) { return std::string(i.param.name); });
 
 }  // namespace

@@ -26,7 +26,8 @@ int pixels_near(const std::vector<unsigned char>& rgb, int r, int g, int b) {
 TEST(ReportParts, GnuplotDrawsCurvesInTheirColoursAtTheAskedSize) {
   const test::ScratchDir dir("report_plot");
   const std::string png = dir / "plot.png";
-  nkr::run_gnuplot("set terminal pngcairo size 320,200\nset output '" + png + "'\nset xrange [0:1]\n"
+  nkr::run_gnuplot("set terminal pngcairo size 320,200\nset output '" + png +
+                   "'\nset xrange [0:1]\n"
                    "plot x with lines lw 2.5 lc rgb '#d62728', 1 - x with lines lw 2.5 lc rgb '#1f77b4'\n");
   int w, h;
   const auto rgb = read_png_rgb(png, w, h);
@@ -80,14 +81,16 @@ TEST(Report, TwoMetalCatalogEndToEnd) {
   test::write_file(dir, "catalog.json", R"({"materials": [
     {"name": "gold", "display_name": "Gold", "dataset": "nk/freesnell/au.nk"},
     {"name": "copper", "display_name": "Copper", "dataset": "nk/freesnell/cu.nk"}]})");
-  const std::string compile = std::string(NKC_EXE) + " compile --catalog " + dir / "catalog.json" + " --cie " + NKC_SOURCE_DIR +
-                              "/cie/catalog.json --angles 256 --out " + dir / "lut" + " > " + dir / "compile.txt" + " 2>&1";
+  const std::string compile = std::string(NKC_EXE) + " compile --catalog " + dir / "catalog.json" + " --cie " +
+                              NKC_SOURCE_DIR + "/cie/catalog.json --angles 256 --out " + dir / "lut" + " > " +
+                              dir / "compile.txt" + " 2>&1";
   ASSERT_EQ(std::system(compile.c_str()), 0) << test::read_file(dir / "compile.txt");
   const std::string out = dir / "report";
   const std::string cmd = std::string(NKC_EXE) + " report --manifest " + dir / "lut/manifest.json" + " --out " + out +
                           " --swatch-size 24 --swatch-spp 2 > " + dir / "report.txt" + " 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << test::read_file(dir / "report.txt");
-  EXPECT_NE(test::read_file(dir / "report.txt").find("nkc report: 2 materials"), std::string::npos) << test::read_file(dir / "report.txt");
+  EXPECT_NE(test::read_file(dir / "report.txt").find("nkc report: 2 materials"), std::string::npos)
+      << test::read_file(dir / "report.txt");
   int w, h;
   const auto plot = read_png_rgb(out + "/gold_reflectance.png", w, h);
   EXPECT_EQ(w, 720);
@@ -101,8 +104,8 @@ TEST(Report, TwoMetalCatalogEndToEnd) {
   EXPECT_GT(pixels_near(nk_plot, 0x94, 0x67, 0xbd), 300);  // n
   EXPECT_GT(pixels_near(nk_plot, 0xff, 0x7f, 0x0e), 300);  // k
   read_png_rgb(out + "/swatches.png", w, h);
-  EXPECT_EQ(w, 2 * 24 + 4);           // two swatches, 4 px apart
-  EXPECT_EQ(h, 3 * 24 + 8 + 64);      // LUT, spectral and difference rows under the label band
+  EXPECT_EQ(w, 2 * 24 + 4);       // two swatches, 4 px apart
+  EXPECT_EQ(h, 3 * 24 + 8 + 64);  // LUT, spectral and difference rows under the label band
   EXPECT_FALSE(std::filesystem::exists(out + "/swatches_unlabelled.png"));
   const std::string page = test::read_file(out + "/index.html");
   EXPECT_NE(page.find("data:image/png;base64,"), std::string::npos);
@@ -123,14 +126,16 @@ TEST(FilmReport, OneCoatedMetalEndToEnd) {
   REQUIRE_DATA();
   const test::ScratchDir dir("film_report");
   test::catalog_of(dir, {"gold", "heat_tinted_iron"});
-  const std::string compile = std::string(NKC_EXE) + " compile --catalog " + dir / "catalog.json" + " --cie " + NKC_SOURCE_DIR +
-                              "/cie/catalog.json --angles 64 --out " + dir / "lut" + " > " + dir / "compile.txt" + " 2>&1";
+  const std::string compile = std::string(NKC_EXE) + " compile --catalog " + dir / "catalog.json" + " --cie " +
+                              NKC_SOURCE_DIR + "/cie/catalog.json --angles 64 --out " + dir / "lut" + " > " +
+                              dir / "compile.txt" + " 2>&1";
   ASSERT_EQ(std::system(compile.c_str()), 0) << test::read_file(dir / "compile.txt");
   const std::string out = dir / "film";
-  const std::string cmd = std::string(NKC_EXE) + " film-report --manifest " + dir / "lut/manifest.json" + " --out " + out +
-                          " --d-step 20 --ramp-width 40 > " + dir / "film.txt" + " 2>&1";
+  const std::string cmd = std::string(NKC_EXE) + " film-report --manifest " + dir / "lut/manifest.json" + " --out " +
+                          out + " --d-step 20 --ramp-width 40 > " + dir / "film.txt" + " 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << test::read_file(dir / "film.txt");
-  EXPECT_NE(test::read_file(dir / "film.txt").find("nkc film-report: 1 coated materials"), std::string::npos) << test::read_file(dir / "film.txt");
+  EXPECT_NE(test::read_file(dir / "film.txt").find("nkc film-report: 1 coated materials"), std::string::npos)
+      << test::read_file(dir / "film.txt");
 
   int w, h;
   read_png_rgb(out + "/film_ramps.png", w, h);
@@ -147,13 +152,16 @@ TEST(FilmReport, OneCoatedMetalEndToEnd) {
   const auto& f0 = manifest["materials"][1]["f0"];
   ASSERT_EQ(manifest["materials"][1]["name"], "heat_tinted_iron");
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(ramps[static_cast<size_t>(w) * 3 + c], f0[c].get<double>(), 1e-6) << c;
-  for (int x = 0; x < w; ++x) EXPECT_LT(ramps[(static_cast<size_t>(2) * w + x) * 3], 0.5) << "the LUT's own target, at d index " << x;
+  for (int x = 0; x < w; ++x)
+    EXPECT_LT(ramps[(static_cast<size_t>(2) * w + x) * 3], 0.5) << "the LUT's own target, at d index " << x;
 
   const std::string csv = test::read_file(out + "/film_shortcuts.csv");
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3 + 2 * 51);  // two comment lines, a header, 0-1000 nm every 20 at 0° and 60°
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'),
+            3 + 2 * 51);  // two comment lines, a header, 0-1000 nm every 20 at 0° and 60°
   const std::string md = test::read_file(out + "/film_report.md");
   EXPECT_NE(md.find("| heat_tinted_iron | 60° | F82-tint |"), std::string::npos) << md;
-  EXPECT_EQ(md.find("| heat_tinted_iron | 0° | F82-tint |"), std::string::npos) << "exact at normal incidence by construction: not a finding";
+  EXPECT_EQ(md.find("| heat_tinted_iron | 0° | F82-tint |"), std::string::npos)
+      << "exact at normal incidence by construction: not a finding";
   EXPECT_EQ(md.find("gold"), std::string::npos);
 }
 
@@ -161,11 +169,12 @@ TEST(FilmReport, AManifestWithoutCoatingsIsAnError) {
   REQUIRE_DATA();
   const test::ScratchDir dir("film_report_bare");
   test::catalog_of(dir, {"gold"});
-  const std::string compile = std::string(NKC_EXE) + " compile --catalog " + dir / "catalog.json" + " --cie " + NKC_SOURCE_DIR +
-                              "/cie/catalog.json --angles 64 --out " + dir / "lut" + " > " + dir / "compile.txt" + " 2>&1";
+  const std::string compile = std::string(NKC_EXE) + " compile --catalog " + dir / "catalog.json" + " --cie " +
+                              NKC_SOURCE_DIR + "/cie/catalog.json --angles 64 --out " + dir / "lut" + " > " +
+                              dir / "compile.txt" + " 2>&1";
   ASSERT_EQ(std::system(compile.c_str()), 0) << test::read_file(dir / "compile.txt");
-  const std::string cmd = std::string(NKC_EXE) + " film-report --manifest " + dir / "lut/manifest.json" + " --out " + dir / "film" + " > " +
-                          dir / "film.txt" + " 2>&1";
+  const std::string cmd = std::string(NKC_EXE) + " film-report --manifest " + dir / "lut/manifest.json" + " --out " +
+                          dir / "film" + " > " + dir / "film.txt" + " 2>&1";
   EXPECT_NE(std::system(cmd.c_str()), 0);
   const std::string said = test::read_file(dir / "film.txt");
   EXPECT_NE(said.find("manifest.json: materials: no coated material"), std::string::npos) << said;

@@ -27,7 +27,8 @@ struct WhiteMetal {
     f_ms.assign(3 * a.r_count, 1.0f);
     rough = {e_f.data(), f_avg, f_ms.data()};
     nklut::Lut white{};
-    white.meta.name = "white", white.meta.size = 64, white.meta.color_space = "srgb", white.rgb = ones.data(), white.rough = &rough;
+    white.meta.name = "white", white.meta.size = 64, white.meta.color_space = "srgb", white.rgb = ones.data(),
+    white.rough = &rough;
     lib.luts.push_back(white);
     lib.albedo = a;
   }
@@ -54,7 +55,8 @@ V3 albedo_by_sampling(const Material& m, const MetalLibrary& lib, float mu, int 
 TEST(RoughMetal, TablesConserveEnergyInAWhiteFurnace) {
   WhiteMetal w;
   for (float r : {0.1f, 0.25f, 0.5f, 0.75f, 1.0f})
-    for (float mu : {1.0f, 0.7f, 0.4f, 0.2f}) EXPECT_NEAR(albedo_by_sampling(conductor(r), w.lib, mu, 200000).x, 1.0f, 0.002f) << r << " " << mu;
+    for (float mu : {1.0f, 0.7f, 0.4f, 0.2f})
+      EXPECT_NEAR(albedo_by_sampling(conductor(r), w.lib, mu, 200000).x, 1.0f, 0.002f) << r << " " << mu;
 }
 
 TEST(RoughMetal, NoneIsSingleScatteringAlone) {
@@ -62,7 +64,8 @@ TEST(RoughMetal, NoneIsSingleScatteringAlone) {
   w.lib.multiscatter = Multiscatter::none;
   for (float r : {0.5f, 1.0f})
     for (float mu : {1.0f, 0.5f, 0.25f})
-      EXPECT_NEAR(albedo_by_sampling(conductor(r), w.lib, mu, 200000).x, nk::ggx_albedo(mu, r), 0.003) << r << " " << mu;
+      EXPECT_NEAR(albedo_by_sampling(conductor(r), w.lib, mu, 200000).x, nk::ggx_albedo(mu, r), 0.003)
+          << r << " " << mu;
   EXPECT_NEAR(albedo_by_sampling(conductor(1), w.lib, 1, 200000).x, 0.307f, 0.003f);  // the published figure
 }
 
@@ -83,9 +86,11 @@ TEST(RoughMetal, SamplingAgreesWithEvaluationWithTheLobeOn) {
 
 Image furnace(MetalLibrary lib, float r, int spp) {
   nk::test::ScratchDir dir("rough_furnace");
-  const std::string scene = nk::test::write_file(dir, "s.json", R"({"camera": {"position": [0, 0, 4], "look_at": [0, 0, 0], "fov": 30},
+  const std::string scene = nk::test::write_file(dir, "s.json",
+                                                 R"({"camera": {"position": [0, 0, 4], "look_at": [0, 0, 0], "fov": 30},
     "environment": [1, 1, 1], "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1,
-    "material": {"metal": "white", "roughness": )" + std::to_string(r * r) + "}}]}");
+    "material": {"metal": "white", "roughness": )" + std::to_string(r * r) +
+                                                     "}}]}");
   const Scene s = load_scene_file(scene, std::move(lib));
   RenderSettings rs;
   rs.width = rs.height = 24, rs.spp = spp, rs.integrator.max_depth = 1;
@@ -130,7 +135,8 @@ TEST(RoughMetal, GoldTablesAgreeWithTheSpectralWalk) {
       m.metal = gold;
       const V3 a = albedo_by_sampling(m, tables, mu, 50000), b = albedo_by_sampling(m, walk, mu, 12000, 9);
       const double de = nk::delta_e_rgb({a.x, a.y, a.z}, {b.x, b.y, b.z}, srgb);
-      EXPECT_LT(de, r < 1 ? 1.0 : 2.0) << "r " << r << " mu " << mu << ": tables " << a.x << " " << a.y << " " << a.z << ", walk " << b.x << " " << b.y << " " << b.z;
+      EXPECT_LT(de, r < 1 ? 1.0 : 2.0) << "r " << r << " mu " << mu << ": tables " << a.x << " " << a.y << " " << a.z
+                                       << ", walk " << b.x << " " << b.y << " " << b.z;
     }
 }
 

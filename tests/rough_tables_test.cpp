@@ -19,7 +19,9 @@ struct Gold {
   MaterialLut m;
   std::vector<FresnelMedium> media;
   AlbedoTables albedo;
-  Gold() : r(recipe()), c(load_colorimetry(r.cie_catalog, data_search_path(""), r.grid, r.illuminant, color_space(r.space))) {
+  Gold()
+      : r(recipe()),
+        c(load_colorimetry(r.cie_catalog, data_search_path(""), r.grid, r.illuminant, color_space(r.space))) {
     m = compile_material({"gold", "Gold", "nk/freesnell/au.nk", "", {}}, test::data("nk/freesnell/au.nk"), c, r);
     media = media_on_grid(m.nk, r.ambient_ior);
     albedo = albedo_tables(r);
@@ -34,7 +36,8 @@ struct Gold {
   Vec3 rgb_of(const std::vector<double>& reflectance) const {
     Vec3 xyz{0, 0, 0};
     for (size_t l = 0; l < reflectance.size(); ++l)
-      xyz[0] += reflectance[l] * c.weights.x[l], xyz[1] += reflectance[l] * c.weights.y[l], xyz[2] += reflectance[l] * c.weights.z[l];
+      xyz[0] += reflectance[l] * c.weights.x[l], xyz[1] += reflectance[l] * c.weights.y[l],
+          xyz[2] += reflectance[l] * c.weights.z[l];
     return mul(c.xyz_to_rgb, xyz);
   }
 };
@@ -87,7 +90,8 @@ TEST(RoughTables, FavgAndFmsPerWavelength) {
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(g.m.rough.f_ms.back()[c], expected[c], 1e-6);
   // Gold's red F_ms from the RGB F_avg overshoots: engines' shortcut is visibly off (ΔE00 > 5 at r = 1).
   EXPECT_GT(g.m.rough.f_ms_de.back(), 5.0);
-  EXPECT_NEAR(g.m.rough.f_ms_rgb.back()[0], g.m.rough.f_avg[0] * g.m.rough.f_avg[0] * e_avg / (1 - g.m.rough.f_avg[0] * (1 - e_avg)), 1e-12);
+  EXPECT_NEAR(g.m.rough.f_ms_rgb.back()[0],
+              g.m.rough.f_avg[0] * g.m.rough.f_avg[0] * e_avg / (1 - g.m.rough.f_avg[0] * (1 - e_avg)), 1e-12);
 }
 
 // Bilinear interpolation of the shipped 32 × 32 tables, at random points against the exact values. Linear

@@ -74,7 +74,8 @@ TEST(Sampler, PermutationIsABijectionForAnyN) {
 
 TEST(Sampler, DeterministicPerSeedAndPixel) {
   for (const auto& name : sampler_names()) {
-    const auto a = point_set(name, 16, 5), b = point_set(name, 16, 5), c = point_set(name, 16, 6), d = point_set(name, 16, 5, {}, 8);
+    const auto a = point_set(name, 16, 5), b = point_set(name, 16, 5), c = point_set(name, 16, 6),
+               d = point_set(name, 16, 5, {}, 8);
     for (int i = 0; i < 16; ++i) {
       EXPECT_EQ(a[i].x, b[i].x) << name;
       EXPECT_EQ(a[i].y, b[i].y) << name;
@@ -103,7 +104,8 @@ const Integrand kIntegrands[] = {
     {"cap", cap_light, std::pow(std::sin(20 * M_PI / 180), 2) * std::cos(40 * M_PI / 180)},
 };
 
-double rmse(const std::string& sampler, const Integrand& g, int n, int trials, double* bias = nullptr, SamplerOptions o = {}) {
+double rmse(const std::string& sampler, const Integrand& g, int n, int trials, double* bias = nullptr,
+            SamplerOptions o = {}) {
   double se = 0, sum = 0;
   for (int t = 0; t < trials; ++t) {
     double est = 0;
@@ -126,7 +128,8 @@ TEST(Sampler, CosineWeightedSetsIntegrateClosedFormsWithoutBias) {
         EXPECT_LT(std::abs(bias), 4 * e / std::sqrt(trials) + 1e-7) << name << " " << g.name << " N=" << n;
         // Never worse than independent random sampling's σ/√N (σ of the integrand under p), with slack for noise.
         double var = 0;
-        for (const P2& u : point_set("random", 20000, 999)) var += std::pow(g.f(square_to_cosine_hemisphere(u)) - g.exact, 2);
+        for (const P2& u : point_set("random", 20000, 999))
+          var += std::pow(g.f(square_to_cosine_hemisphere(u)) - g.exact, 2);
         const double random_rmse = std::sqrt(var / 20000 / n);
         EXPECT_LT(e, 1.2 * random_rmse) << name << " " << g.name << " N=" << n;
         if (name == "random") {
@@ -266,7 +269,9 @@ TEST(Sampler, PaddingPermutesEachDimensionIndependently) {
     EXPECT_EQ(a0, b0) << name;
     // Rank of sample i's point within each dimension: unpadded the ranks agree between the two dimensions
     // far more often than a random pairing's 1 in N.
-    auto rank = [&](const std::vector<float>& v, int i) { return std::count_if(v.begin(), v.end(), [&](float x) { return x < v[i]; }); };
+    auto rank = [&](const std::vector<float>& v, int i) {
+      return std::count_if(v.begin(), v.end(), [&](float x) { return x < v[i]; });
+    };
     for (int i = 0; i < n; ++i) same_slot += rank(p0, i) == rank(p1, i);
     EXPECT_LE(same_slot, 5) << name;  // a random pairing: about 1 match in expectation
   }

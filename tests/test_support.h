@@ -21,8 +21,9 @@ inline std::string data_root() {
   return {};
 }
 
-#define REQUIRE_DATA()                                                    \
-  if (nk::test::data_root().empty()) GTEST_FAIL() << "datasets not found: set NKC_DATA_DIR or place them in ../shared/data"
+#define REQUIRE_DATA()               \
+  if (nk::test::data_root().empty()) \
+  GTEST_FAIL() << "datasets not found: set NKC_DATA_DIR or place them in ../shared/data"
 
 inline std::string data(const std::string& relative) { return data_root() + "/" + relative; }
 
@@ -31,7 +32,8 @@ inline std::string data(const std::string& relative) { return data_root() + "/" 
 struct ScratchDir {
   std::string path;
   explicit ScratchDir(const std::string& name)
-      : path((std::filesystem::temp_directory_path() / ("nkc_test_" + name + "_" + std::to_string(::getpid()))).string()) {
+      : path((std::filesystem::temp_directory_path() / ("nkc_test_" + name + "_" + std::to_string(::getpid())))
+                 .string()) {
     std::filesystem::remove_all(path);
     std::filesystem::create_directories(path);
   }
@@ -58,7 +60,8 @@ inline std::string read_file(const std::string& path) {
 
 // A catalog of the source catalog's entries named in `names` (and, if asked, its first coated entry),
 // written into dir as catalog.json: for compiles that need a few materials, not the whole catalog.
-inline std::string catalog_of(const std::string& dir, const std::vector<std::string>& names, bool first_coated = false) {
+inline std::string catalog_of(const std::string& dir, const std::vector<std::string>& names,
+                              bool first_coated = false) {
   const auto all = nlohmann::json::parse(read_file(std::string(NKC_SOURCE_DIR) + "/nk_data/catalog.json"));
   nlohmann::json some = {{"materials", nlohmann::json::array()}};
   for (const auto& m : all["materials"]) {

@@ -65,27 +65,35 @@ void validate(const FresnelMapsOptions& o) {
     return std::string(b);
   };
   if (o.spp <= 0) fail("--spp: expected a positive number of samples per pixel, got " + std::to_string(o.spp));
-  if (o.width <= 0 || o.height <= 0) fail("--width/--height: expected positive sizes, got " + std::to_string(o.width) + "x" + std::to_string(o.height));
+  if (o.width <= 0 || o.height <= 0)
+    fail("--width/--height: expected positive sizes, got " + std::to_string(o.width) + "x" + std::to_string(o.height));
   if (o.models.empty()) fail("--models: expected at least one of lut, schlick, f82");
   for (size_t i = 0; i < o.models.size(); ++i) {
     const std::string& m = o.models[i];
-    if (m == "spectral") fail("--models: 'spectral' is the reference every model is compared with; list only lut, schlick, f82");
-    if (std::find(kModels.begin(), kModels.end(), m) == kModels.end()) fail("--models: unknown model '" + m + "' (expected lut, schlick or f82)");
-    if (std::find(o.models.begin(), o.models.begin() + i, m) != o.models.begin() + i) fail("--models: '" + m + "' is listed twice");
+    if (m == "spectral")
+      fail("--models: 'spectral' is the reference every model is compared with; list only lut, schlick, f82");
+    if (std::find(kModels.begin(), kModels.end(), m) == kModels.end())
+      fail("--models: unknown model '" + m + "' (expected lut, schlick or f82)");
+    if (std::find(o.models.begin(), o.models.begin() + i, m) != o.models.begin() + i)
+      fail("--models: '" + m + "' is listed twice");
   }
   if (!(o.white_y > 0)) fail("--white-y: expected a positive reference white luminance, got " + num(o.white_y));
   if (!(o.scale_max > 0)) fail("--scale-max: expected a positive ΔE00, got " + num(o.scale_max));
-  if (o.noise_floor && o.noise_seed == o.seed) fail("--noise-seed: must differ from --seed (" + std::to_string(o.seed) + ") to measure the noise floor");
+  if (o.noise_floor && o.noise_seed == o.seed)
+    fail("--noise-seed: must differ from --seed (" + std::to_string(o.seed) + ") to measure the noise floor");
 }
 
 // The scene with its metals' Fresnel replaced by `model`, as `nkrender --fresnel <model>` would render it.
 nkr::Scene load_scene(const FresnelMapsOptions& o, const std::string& model) {
   nkr::MetalLibrary m = o.manifest.empty() ? nkr::compiled_metals() : nkr::load_manifest_metals(o.manifest);
   if (model == "spectral") nkr::enable_spectral_fresnel(m, o.data_dir);
-  if (model == "schlick" || model == "f82") nkr::use_cheap_fresnel(m, model == "schlick" ? nkr::CheapFresnel::schlick : nkr::CheapFresnel::f82_tint);
+  if (model == "schlick" || model == "f82")
+    nkr::use_cheap_fresnel(m, model == "schlick" ? nkr::CheapFresnel::schlick : nkr::CheapFresnel::f82_tint);
   m.multiscatter = nkr::multiscatter_from_string(o.multiscatter);
   if (m.multiscatter == nkr::Multiscatter::tables && !m.has_rough_tables())
-    throw std::runtime_error("--multiscatter tables: the metals have no rough tables (recompile them with this nkc), or pass --multiscatter none");
+    throw std::runtime_error(
+        "--multiscatter tables: the metals have no rough tables (recompile them with this nkc), or pass --multiscatter "
+        "none");
   return o.scene_file.empty() ? nkr::default_scene(std::move(m)) : nkr::load_scene_file(o.scene_file, std::move(m));
 }
 
@@ -96,8 +104,8 @@ std::vector<unsigned char> metal_mask(const nkr::Scene& s, int w, int h) {
     for (int x = 0; x < w; ++x) {
       nkr::Hit hit;
       const nkr::Ray r = s.camera.ray((x + 0.5f) / w, (y + 0.5f) / h, static_cast<float>(w) / h, {0.5f, 0.5f});
-      mask[static_cast<size_t>(y) * w + x] =
-          s.intersect(r, std::numeric_limits<float>::max(), hit) && s.materials[hit.material].type == nkr::MaterialType::conductor;
+      mask[static_cast<size_t>(y) * w + x] = s.intersect(r, std::numeric_limits<float>::max(), hit) &&
+                                             s.materials[hit.material].type == nkr::MaterialType::conductor;
     }
   return mask;
 }
@@ -106,8 +114,10 @@ std::vector<unsigned char> metal_mask(const nkr::Scene& s, int w, int h) {
 std::vector<float> display_rgb(const nkr::Image& img, const nk::ColorSpace& cs) {
   const nk::ColorSpace srgb = nk::color_space("srgb");
   if (cs.name == srgb.name) return img.rgb;
-  const nk::Mat3 m = nk::mul(nk::inverse(nk::rgb_to_xyz(srgb)),
-                             nk::mul(nk::bradford(nk::xyz_from_chromaticity(cs.white), nk::xyz_from_chromaticity(srgb.white)), nk::rgb_to_xyz(cs)));
+  const nk::Mat3 m =
+      nk::mul(nk::inverse(nk::rgb_to_xyz(srgb)),
+              nk::mul(nk::bradford(nk::xyz_from_chromaticity(cs.white), nk::xyz_from_chromaticity(srgb.white)),
+                      nk::rgb_to_xyz(cs)));
   std::vector<float> out(img.rgb.size());
   for (size_t i = 0; i + 2 < out.size(); i += 3) {
     const nk::Vec3 v = nk::mul(m, nk::Vec3{img.rgb[i], img.rgb[i + 1], img.rgb[i + 2]});
@@ -116,8 +126,8 @@ std::vector<float> display_rgb(const nkr::Image& img, const nk::ColorSpace& cs) 
   return out;
 }
 
-void write_render(const std::string& base, const nkr::Image& img, const nk::ColorSpace& cs, const std::string& model, uint64_t seed,
-                  const FresnelMapsOptions& o) {
+void write_render(const std::string& base, const nkr::Image& img, const nk::ColorSpace& cs, const std::string& model,
+                  uint64_t seed, const FresnelMapsOptions& o) {
   Imf::Header h = nk::exr_header(img.width, img.height, cs);
   h.insert("nkrender_color_space", Imf::StringAttribute(cs.name + " (linear)"));
   h.insert("nkrender_spp", Imf::IntAttribute(o.spp));
@@ -128,12 +138,14 @@ void write_render(const std::string& base, const nkr::Image& img, const nk::Colo
   const std::vector<float> png = display_rgb(img, cs);
   nk::StagedWrites files;  // both images or neither
   files.write(base + ".exr", [&](const std::string& tmp) { nk::write_exr_file(tmp, h, img.rgb, base + ".exr"); });
-  files.write(base + ".png", [&](const std::string& tmp) { nk::write_png_file(tmp, img.width, img.height, png, base + ".png"); });
+  files.write(base + ".png",
+              [&](const std::string& tmp) { nk::write_png_file(tmp, img.width, img.height, png, base + ".png"); });
   files.commit();
 }
 
 // A single-channel ("Y") float EXR whose header says what the values are.
-void write_map_exr(const std::string& path, int w, int h, const std::vector<float>& map, const std::string& what, const std::string& white) {
+void write_map_exr(const std::string& path, int w, int h, const std::vector<float>& map, const std::string& what,
+                   const std::string& white) {
   Imf::Header header(w, h);
   header.compression() = Imf::ZIP_COMPRESSION;
   header.channels().insert("Y", Imf::Channel(Imf::FLOAT));
@@ -144,7 +156,8 @@ void write_map_exr(const std::string& path, int w, int h, const std::vector<floa
     try {
       Imf::OutputFile file(tmp.c_str(), header);
       Imf::FrameBuffer fb;
-      fb.insert("Y", Imf::Slice(Imf::FLOAT, const_cast<char*>(reinterpret_cast<const char*>(map.data())), sizeof(float), sizeof(float) * w));
+      fb.insert("Y", Imf::Slice(Imf::FLOAT, const_cast<char*>(reinterpret_cast<const char*>(map.data())), sizeof(float),
+                                sizeof(float) * w));
       file.setFrameBuffer(fb);
       file.writePixels(h);
     } catch (const std::exception& e) {
@@ -156,7 +169,8 @@ void write_map_exr(const std::string& path, int w, int h, const std::vector<floa
 // The false-colour scale: matplotlib's "inferno" (van der Walt & Smith 2015) at seven nodes, sRGB-encoded;
 // perceptually ordered, so a larger ΔE00 always looks brighter. Returns linear sRGB for the PNG writer.
 nkr::V3 false_colour(double t) {
-  static const float nodes[7][3] = {{0, 0, 4}, {40, 11, 84}, {101, 21, 110}, {159, 42, 99}, {212, 72, 66}, {245, 125, 21}, {252, 255, 164}};
+  static const float nodes[7][3] = {{0, 0, 4},     {40, 11, 84},   {101, 21, 110}, {159, 42, 99},
+                                    {212, 72, 66}, {245, 125, 21}, {252, 255, 164}};
   t = std::clamp(t, 0.0, 1.0) * 6;
   const int i = std::min(5, static_cast<int>(t));
   const float f = static_cast<float>(t - i);
@@ -203,7 +217,8 @@ struct Canvas {
     for (int v = 0; v <= scale_max + 1e-9; v += step) {
       const int x = x0 + static_cast<int>(std::lround(v / scale_max * (x1 - x0)));
       for (int y = y0 + bar_h; y < y0 + bar_h + 4; ++y) set(x, y, {1, 1, 1});
-      texts.push_back({static_cast<double>(x), y0 + bar_h + 12.0, v + step > scale_max + 1e-9 ? "≥" + std::to_string(v) : std::to_string(v), true});
+      texts.push_back({static_cast<double>(x), y0 + bar_h + 12.0,
+                       v + step > scale_max + 1e-9 ? "≥" + std::to_string(v) : std::to_string(v), true});
     }
     texts.push_back({x0 - 8.0, y0 + bar_h / 2.0, "ΔE00", false});
   }
@@ -213,14 +228,17 @@ struct Canvas {
     if (texts.empty()) return;
     const std::string tmp = path + ".labelled.png";
     const int w = img.width, h = img.height;
-    std::string s = "set terminal pngcairo size " + std::to_string(w) + "," + std::to_string(h) + " background rgb 'black'\nset output '" + tmp +
-                    "'\nset margins 0,0,0,0\nunset border\nunset tics\nunset key\nset xrange [0:" + std::to_string(w) + "]\nset yrange [0:" +
-                    std::to_string(h) + "]\n";
+    std::string s = "set terminal pngcairo size " + std::to_string(w) + "," + std::to_string(h) +
+                    " background rgb 'black'\nset output '" + tmp +
+                    "'\nset margins 0,0,0,0\nunset border\nunset tics\nunset key\nset xrange [0:" + std::to_string(w) +
+                    "]\nset yrange [0:" + std::to_string(h) + "]\n";
     for (size_t k = 0; k < texts.size(); ++k) {
       std::string t;
-      for (char c : texts[k].text) t += c == '\n' ? std::string("\\n") : c == '"' ? std::string("'") : std::string(1, c);
-      s += "set label " + std::to_string(k + 1) + " \"" + t + "\" at " + std::to_string(texts[k].x) + "," + std::to_string(h - texts[k].y) +
-           (texts[k].centre ? " center" : " right") + " front tc rgb 'white' font ',10'\n";
+      for (char c : texts[k].text)
+        t += c == '\n' ? std::string("\\n") : c == '"' ? std::string("'") : std::string(1, c);
+      s += "set label " + std::to_string(k + 1) + " \"" + t + "\" at " + std::to_string(texts[k].x) + "," +
+           std::to_string(h - texts[k].y) + (texts[k].centre ? " center" : " right") +
+           " front tc rgb 'white' font ',10'\n";
     }
     s += "plot '" + path + "' binary filetype=png origin=(0.5,0.5) dx=1 dy=1 with rgbimage\n";
     try {
@@ -256,7 +274,12 @@ std::string fixed(double v, int digits) {
 }
 
 nlohmann::json to_json(const DeltaEStats& s) {
-  return {{"pixels", s.pixels}, {"fraction_above_1", s.above1}, {"fraction_above_2", s.above2}, {"mean", s.mean}, {"p99", s.p99}, {"max", s.max}};
+  return {{"pixels", s.pixels},
+          {"fraction_above_1", s.above1},
+          {"fraction_above_2", s.above2},
+          {"mean", s.mean},
+          {"p99", s.p99},
+          {"max", s.max}};
 }
 
 struct Compared {
@@ -284,13 +307,18 @@ int run(const FresnelMapsOptions& o, const std::atomic<bool>* cancel) {
     if (cancel && cancel->load()) return false;
     const nkr::Scene scene = load_scene(o, model);
     if (mask.empty()) {
-      const bool has_metal = std::any_of(scene.materials.begin(), scene.materials.end(), [](const nkr::Material& m) { return m.type == nkr::MaterialType::conductor; });
-      if (!has_metal) throw std::runtime_error(scene_name + ": the scene has no metal (no material {\"metal\": ...}); fresnel-maps compares the Fresnel models of metals");
+      const bool has_metal = std::any_of(scene.materials.begin(), scene.materials.end(),
+                                         [](const nkr::Material& m) { return m.type == nkr::MaterialType::conductor; });
+      if (!has_metal)
+        throw std::runtime_error(scene_name +
+                                 ": the scene has no metal (no material {\"metal\": ...}); fresnel-maps compares the "
+                                 "Fresnel models of metals");
       space = nk::color_space(scene.metals.color_space());
       mask = metal_mask(scene, o.width, o.height);
     }
     nkr::RenderSettings rs;
-    rs.width = o.width, rs.height = o.height, rs.spp = o.spp, rs.seed = seed, rs.threads = o.threads, rs.sampler = o.sampler;
+    rs.width = o.width, rs.height = o.height, rs.spp = o.spp, rs.seed = seed, rs.threads = o.threads,
+    rs.sampler = o.sampler;
     rs.integrator.max_depth = o.max_depth;
     nkr::RenderStats stats;
     nkr::Progress bar(file + " ");
@@ -302,11 +330,14 @@ int run(const FresnelMapsOptions& o, const std::atomic<bool>* cancel) {
     const std::string base = o.out + "/" + file;
     if (stats.interrupted) {
       write_render(base + ".partial", c.img, space, model, seed, o);
-      std::fprintf(stderr, "nkrender fresnel-maps: interrupted; the pixels of %s finished so far are in %s.partial.exr/png\n", file.c_str(), base.c_str());
+      std::fprintf(stderr,
+                   "nkrender fresnel-maps: interrupted; the pixels of %s finished so far are in %s.partial.exr/png\n",
+                   file.c_str(), base.c_str());
       return false;
     }
     write_render(base, c.img, space, model, seed, o);
-    std::fprintf(stderr, "fresnel-maps: %s, %.1f s -> %s.exr, %s.png\n", file.c_str(), stats.seconds, base.c_str(), base.c_str());
+    std::fprintf(stderr, "fresnel-maps: %s, %.1f s -> %s.exr, %s.png\n", file.c_str(), stats.seconds, base.c_str(),
+                 base.c_str());
     return true;
   };
 
@@ -318,7 +349,8 @@ int run(const FresnelMapsOptions& o, const std::atomic<bool>* cancel) {
     if (!render(m, o.seed, m, rows.back())) return 130;
   }
   if (o.noise_floor) {
-    rows.insert(rows.begin(), Compared{"noise_floor", "spectral, seed " + std::to_string(o.noise_seed) + " (noise floor)"});
+    rows.insert(rows.begin(),
+                Compared{"noise_floor", "spectral, seed " + std::to_string(o.noise_seed) + " (noise floor)"});
     if (!render("spectral", o.noise_seed, "spectral_seed" + std::to_string(o.noise_seed), rows.front())) return 130;
     for (auto& r : rows) {
       if (r.name == "noise_floor") continue;
@@ -329,17 +361,19 @@ int run(const FresnelMapsOptions& o, const std::atomic<bool>* cancel) {
   }
 
   const int w = o.width, h = o.height;
-  const std::string white = space.name + " white (x " + fixed(space.white.x, 4) + ", y " + fixed(space.white.y, 4) + ") at Y = " + fixed(o.white_y, 3) +
-                            " in the render's linear " + space.name + " values";
+  const std::string white = space.name + " white (x " + fixed(space.white.x, 4) + ", y " + fixed(space.white.y, 4) +
+                            ") at Y = " + fixed(o.white_y, 3) + " in the render's linear " + space.name + " values";
   nlohmann::json models = nlohmann::json::object();
   for (auto& r : rows) {
     r.map = delta_e_map(r.img, spectral.img, space, o.white_y);
     r.all = delta_e_stats(r.map), r.metal = delta_e_stats(r.map, mask);
-    const std::string what = "CIEDE2000 colour difference (ΔE00, kL = kC = kH = 1, unitless) per pixel of the " + r.label +
-                             " render against the spectral render, seed " + std::to_string(o.seed) + ", " + std::to_string(o.spp) + " spp";
+    const std::string what = "CIEDE2000 colour difference (ΔE00, kL = kC = kH = 1, unitless) per pixel of the " +
+                             r.label + " render against the spectral render, seed " + std::to_string(o.seed) + ", " +
+                             std::to_string(o.spp) + " spp";
     write_map_exr(o.out + "/delta_e_" + r.name + ".exr", w, h, r.map, what, white);
     write_map_png(o.out + "/delta_e_" + r.name + ".png", w, h, r.map, o.scale_max);
-    models[r.name] = {{"label", r.label}, {"seconds", r.seconds}, {"all_pixels", to_json(r.all)}, {"metal_pixels", to_json(r.metal)}};
+    models[r.name] = {
+        {"label", r.label}, {"seconds", r.seconds}, {"all_pixels", to_json(r.all)}, {"metal_pixels", to_json(r.metal)}};
     if (!r.again.rgb.empty()) {
       const std::vector<float> again = delta_e_map(r.again, rows.front().img, space, o.white_y);
       r.repeat = delta_e_stats(again);
@@ -359,36 +393,61 @@ int run(const FresnelMapsOptions& o, const std::atomic<bool>* cancel) {
     }
     if (c.name != "spectral") {
       grid.paste_map(x, 2 * band + h, w, h, c.map, o.scale_max);
-      grid.texts.push_back({x + w / 2.0, band + h + 12.0, (c.name == "noise_floor" ? "noise floor: spectral, seed " + std::to_string(o.noise_seed) : c.name + " vs spectral") +
-                                                            "\n> 1: " + percent(c.all.above1) + ",  > 2: " + percent(c.all.above2) + ",  mean " + fixed(c.all.mean, 2),
+      grid.texts.push_back({x + w / 2.0, band + h + 12.0,
+                            (c.name == "noise_floor" ? "noise floor: spectral, seed " + std::to_string(o.noise_seed)
+                                                     : c.name + " vs spectral") +
+                                "\n> 1: " + percent(c.all.above1) + ",  > 2: " + percent(c.all.above2) + ",  mean " +
+                                fixed(c.all.mean, 2),
                             true});
     }
   };
   column(spectral, 0);
-  for (const auto& r : rows) column(r, r.name == "noise_floor" ? 0 : 1 + static_cast<int>(std::find(o.models.begin(), o.models.end(), r.name) - o.models.begin()));
+  for (const auto& r : rows)
+    column(r, r.name == "noise_floor"
+                  ? 0
+                  : 1 + static_cast<int>(std::find(o.models.begin(), o.models.end(), r.name) - o.models.begin()));
   grid.scale_bar(grid.img.width / 3, 2 * grid.img.width / 3, 2 * (band + h) + 8, o.scale_max);
   grid.write(o.out + "/grid.png");
 
-  std::string md = "| " + scene_name + ", " + std::to_string(w) + "x" + std::to_string(h) + ", " + std::to_string(o.spp) +
-                   " spp | render | ΔE00 > 1 | > 2 | mean | 99th pct | metal pixels: > 1 | > 2 | mean | 99th pct | at seed " + std::to_string(o.noise_seed) +
-                   ": > 1 | > 2 | mean abs change |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  std::string md =
+      "| " + scene_name + ", " + std::to_string(w) + "x" + std::to_string(h) + ", " + std::to_string(o.spp) +
+      " spp | render | ΔE00 > 1 | > 2 | mean | 99th pct | metal pixels: > 1 | > 2 | mean | 99th pct | at seed " +
+      std::to_string(o.noise_seed) +
+      ": > 1 | > 2 | mean abs change |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   md += "| spectral (reference) | " + fixed(spectral.seconds, 1) + " s | | | | | | | | | | | |\n";
   for (const auto& r : rows)
-    md += "| " + r.label + " | " + fixed(r.seconds, 1) + " s | " + percent(r.all.above1) + " | " + percent(r.all.above2) + " | " + fixed(r.all.mean, 3) + " | " +
-          fixed(r.all.p99, 2) + " | " + percent(r.metal.above1) + " | " + percent(r.metal.above2) + " | " + fixed(r.metal.mean, 3) + " | " +
-          fixed(r.metal.p99, 2) + " | " + (r.again.rgb.empty() ? std::string(" |  |  |") : percent(r.repeat.above1) + " | " + percent(r.repeat.above2) + " | " + fixed(r.map_change, 3) + " |") + "\n";
+    md += "| " + r.label + " | " + fixed(r.seconds, 1) + " s | " + percent(r.all.above1) + " | " +
+          percent(r.all.above2) + " | " + fixed(r.all.mean, 3) + " | " + fixed(r.all.p99, 2) + " | " +
+          percent(r.metal.above1) + " | " + percent(r.metal.above2) + " | " + fixed(r.metal.mean, 3) + " | " +
+          fixed(r.metal.p99, 2) + " | " +
+          (r.again.rgb.empty()
+               ? std::string(" |  |  |")
+               : percent(r.repeat.above1) + " | " + percent(r.repeat.above2) + " | " + fixed(r.map_change, 3) + " |") +
+          "\n";
   md += "\nΔE00 per pixel against the spectral render, CIELAB relative to the " + white + ". Metal pixels: the " +
-        std::to_string(std::count(mask.begin(), mask.end(), 1)) + " pixels whose centre sees a metal directly. At seed " +
-        std::to_string(o.noise_seed) + ": the same comparison with both renders at the noise seed; the mean abs change is the mean over pixels of the "
+        std::to_string(std::count(mask.begin(), mask.end(), 1)) +
+        " pixels whose centre sees a metal directly. At seed " + std::to_string(o.noise_seed) +
+        ": the same comparison with both renders at the noise seed; the mean abs change is the mean over pixels of the "
         "change in ΔE00 between the two maps, the noise in a same-seed comparison.\n";
-  const nlohmann::json doc = {{"scene", scene_name}, {"width", w}, {"height", h}, {"spp", o.spp}, {"seed", o.seed}, {"sampler", o.sampler},
-                              {"max_depth", o.max_depth}, {"multiscatter", o.multiscatter}, {"color_space", space.name},
-                              {"lab_white", white}, {"white_y", o.white_y}, {"spectral_seconds", spectral.seconds},
+  const nlohmann::json doc = {{"scene", scene_name},
+                              {"width", w},
+                              {"height", h},
+                              {"spp", o.spp},
+                              {"seed", o.seed},
+                              {"sampler", o.sampler},
+                              {"max_depth", o.max_depth},
+                              {"multiscatter", o.multiscatter},
+                              {"color_space", space.name},
+                              {"lab_white", white},
+                              {"white_y", o.white_y},
+                              {"spectral_seconds", spectral.seconds},
                               {"noise_seed", o.noise_floor ? nlohmann::json(o.noise_seed) : nlohmann::json(nullptr)},
-                              {"percentile", "nearest rank"}, {"models", models}};
+                              {"percentile", "nearest rank"},
+                              {"models", models}};
   nk::write_text_atomically(o.out + "/results.json", doc.dump(2) + "\n");
   nk::write_text_atomically(o.out + "/results.md", md);
-  std::printf("%s\nfresnel-maps: wrote %s/grid.png, results.json, results.md, the renders and the ΔE00 maps\n", md.c_str(), o.out.c_str());
+  std::printf("%s\nfresnel-maps: wrote %s/grid.png, results.json, results.md, the renders and the ΔE00 maps\n",
+              md.c_str(), o.out.c_str());
   return 0;
 }
 
@@ -404,21 +463,34 @@ int run_fresnel_maps(const FresnelMapsOptions& o, const std::atomic<bool>* cance
 }
 
 CLI::App* add_fresnel_maps_command(CLI::App& app, FresnelMapsOptions& o) {
-  auto* c = app.add_subcommand("fresnel-maps", "render one scene with each Fresnel model and write per-pixel CIEDE2000 maps against spectral; writes out/fresnel_maps/");
+  auto* c = app.add_subcommand("fresnel-maps",
+                               "render one scene with each Fresnel model and write per-pixel CIEDE2000 maps against "
+                               "spectral; writes out/fresnel_maps/");
   c->add_option("scene", o.scene_file, "scene file; omitted: the built-in Cornell box");
-  c->add_option("--models", o.models, "models compared with spectral: lut, schlick, f82")->capture_default_str()->delimiter(',');
+  c->add_option("--models", o.models, "models compared with spectral: lut, schlick, f82")
+      ->capture_default_str()
+      ->delimiter(',');
   c->add_option("--spp", o.spp, "samples per pixel of every render")->capture_default_str();
   c->add_option("--width", o.width, "image width")->capture_default_str();
   c->add_option("--height", o.height, "image height")->capture_default_str();
   c->add_option("--seed", o.seed, "seed of every render")->capture_default_str();
-  c->add_option("--noise-seed", o.noise_seed, "seed of the second spectral render, the noise floor")->capture_default_str();
+  c->add_option("--noise-seed", o.noise_seed, "seed of the second spectral render, the noise floor")
+      ->capture_default_str();
   c->add_flag("!--no-noise-floor", o.noise_floor, "skip the second spectral render");
-  c->add_option("--white-y", o.white_y, "CIELAB reference white: the space's white chromaticity at this Y of the linear render")->capture_default_str();
+  c->add_option("--white-y", o.white_y,
+                "CIELAB reference white: the space's white chromaticity at this Y of the linear render")
+      ->capture_default_str();
   c->add_option("--scale-max", o.scale_max, "ΔE00 at the top of the false-colour scale")->capture_default_str();
-  c->add_option("--threads", o.threads, "worker threads (0: all cores)")->capture_default_str()->check(CLI::NonNegativeNumber);
+  c->add_option("--threads", o.threads, "worker threads (0: all cores)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   c->add_option("--max-depth", o.max_depth, "maximum bounces")->capture_default_str()->check(CLI::Range(0, 1000));
-  c->add_option("--sampler", o.sampler, "sampling strategy")->capture_default_str()->check(CLI::IsMember(nkr::sampler_names()));
-  c->add_option("--multiscatter", o.multiscatter, "rough conductors: none, tables, random-walk")->capture_default_str()->check(CLI::IsMember({"none", "tables", "random-walk"}));
+  c->add_option("--sampler", o.sampler, "sampling strategy")
+      ->capture_default_str()
+      ->check(CLI::IsMember(nkr::sampler_names()));
+  c->add_option("--multiscatter", o.multiscatter, "rough conductors: none, tables, random-walk")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"none", "tables", "random-walk"}));
   c->add_option("--materials", o.manifest, "metals from an nkc manifest.json instead of the compiled-in LUTs");
   c->add_option("--data-dir", o.data_dir, "dataset root for the spectral renders");
   c->add_option("--out", o.out, "output folder")->capture_default_str();

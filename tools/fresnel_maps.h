@@ -15,15 +15,15 @@ class App;
 }
 
 struct FresnelMapsOptions {
-  std::string scene_file;                                // empty: the built-in Cornell box
+  std::string scene_file;  // empty: the built-in Cornell box
   std::string out = "out/fresnel_maps";
   std::vector<std::string> models{"lut", "schlick", "f82"};  // each compared with spectral, the reference
   int spp = 256, width = 480, height = 270, threads = 0, max_depth = 8;
   uint64_t seed = 1;
   uint64_t noise_seed = 2;  // the second spectral render, whose ΔE against the first is the noise floor
   bool noise_floor = true;
-  double white_y = 1;        // CIELAB white: the space's white chromaticity at this Y (1: the PNG's white)
-  double scale_max = 3;      // ΔE00 at the top of the false-colour scale: 1 purple, 2 orange, 3 and above pale yellow
+  double white_y = 1;    // CIELAB white: the space's white chromaticity at this Y (1: the PNG's white)
+  double scale_max = 3;  // ΔE00 at the top of the false-colour scale: 1 purple, 2 orange, 3 and above pale yellow
   std::string sampler = "random", multiscatter = "tables", manifest, data_dir;
   bool quiet = false;
 };
@@ -34,7 +34,7 @@ std::vector<float> delta_e_map(const nkr::Image& a, const nkr::Image& b, const n
 
 struct DeltaEStats {
   size_t pixels = 0;
-  double above1 = 0, above2 = 0;  // fractions of the pixels with ΔE00 > 1 and > 2
+  double above1 = 0, above2 = 0;      // fractions of the pixels with ΔE00 > 1 and > 2
   double mean = 0, p99 = 0, max = 0;  // p99: nearest rank, the smallest value ≥ 99% of the pixels
 };
 // Over the pixels where mask is non-zero (every pixel if mask is empty).

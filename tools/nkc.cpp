@@ -26,11 +26,13 @@ int run_compile(nk::CompileSettings s) {
   s.catalog = locate_default(s.catalog);
   s.cie_catalog = locate_default(s.cie_catalog);
   const auto start = std::chrono::steady_clock::now();
-  const nk::CompileResult r = nk::compile_catalog(s, [](const std::string& name) { std::fprintf(stderr, "nkc: compiled %s\n", name.c_str()); });
+  const nk::CompileResult r =
+      nk::compile_catalog(s, [](const std::string& name) { std::fprintf(stderr, "nkc: compiled %s\n", name.c_str()); });
   for (const auto& w : r.warnings) std::fprintf(stderr, "nkc: warning: %s\n", w.c_str());
   if (!r.failures.empty()) {
     for (const auto& f : r.failures) std::fprintf(stderr, "nkc: error: %s\n", f.c_str());
-    std::fprintf(stderr, "nkc: %zu of %zu materials failed; nothing was written, the previous outputs in %s are intact\n",
+    std::fprintf(stderr,
+                 "nkc: %zu of %zu materials failed; nothing was written, the previous outputs in %s are intact\n",
                  r.failures.size(), r.failures.size() + r.materials.size(), s.out_dir.c_str());
     return 1;
   }
@@ -38,10 +40,11 @@ int run_compile(nk::CompileSettings s) {
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   std::printf("%-12s %-36s %-26s %-26s %s\n", "material", "dataset", "F0 (linear RGB)", "F82", "max|dR0|");
   for (const auto& m : r.materials)
-    std::printf("%-12s %-36s %.3f %.3f %.3f        %.3f %.3f %.3f        %s\n", m.entry.name.c_str(), m.table.source.c_str(), m.f0[0], m.f0[1],
-                m.f0[2], m.f82[0], m.f82[1], m.f82[2], m.r0.rows_checked ? std::to_string(m.r0.max_abs_dr).substr(0, 6).c_str() : "-");
-  std::printf("nkc: %zu materials, %d angles, %s, %s, linear %s -> %s/ in %.0f ms\n", r.materials.size(), s.angles, nk::to_string(s.param).c_str(),
-              s.illuminant.c_str(), s.space.c_str(), s.out_dir.c_str(), ms);
+    std::printf("%-12s %-36s %.3f %.3f %.3f        %.3f %.3f %.3f        %s\n", m.entry.name.c_str(),
+                m.table.source.c_str(), m.f0[0], m.f0[1], m.f0[2], m.f82[0], m.f82[1], m.f82[2],
+                m.r0.rows_checked ? std::to_string(m.r0.max_abs_dr).substr(0, 6).c_str() : "-");
+  std::printf("nkc: %zu materials, %d angles, %s, %s, linear %s -> %s/ in %.0f ms\n", r.materials.size(), s.angles,
+              nk::to_string(s.param).c_str(), s.illuminant.c_str(), s.space.c_str(), s.out_dir.c_str(), ms);
   return 0;
 }
 
@@ -49,15 +52,16 @@ int run_info(const std::string& file, const std::string& data_dir) {
   std::string path = file;
   if (!std::filesystem::exists(path)) path = nk::resolve_data_file(file, nk::data_search_path(data_dir));
   const nk::NkTable t = nk::load_dataset(path);
-  std::printf("file:        %s\nformat:      %s\nunit:        %s\nrows:        %zu\nrange:       %.2f - %.2f nm\n", path.c_str(), t.format.c_str(),
-              t.unit.c_str(), t.rows.size(), t.min_nm(), t.max_nm());
-  std::printf("covers 360-830 nm: %s\ncitation:    %s\ndescription: %s\n", t.min_nm() <= 360 && t.max_nm() >= 830 ? "yes" : "no",
-              t.citation.c_str(), t.description.c_str());
+  std::printf("file:        %s\nformat:      %s\nunit:        %s\nrows:        %zu\nrange:       %.2f - %.2f nm\n",
+              path.c_str(), t.format.c_str(), t.unit.c_str(), t.rows.size(), t.min_nm(), t.max_nm());
+  std::printf("covers 360-830 nm: %s\ncitation:    %s\ndescription: %s\n",
+              t.min_nm() <= 360 && t.max_nm() >= 830 ? "yes" : "no", t.citation.c_str(), t.description.c_str());
   for (const auto& w : t.warnings) std::printf("warning:     %s\n", w.c_str());
   std::printf("\n%12s %10s %10s %10s  line\n", "lambda_nm", "n", "k", "R(th=0)");
   for (size_t i = 0; i < t.rows.size(); i += std::max<size_t>(1, t.rows.size() / 8)) {
     const auto& r = t.rows[i];
-    std::printf("%12.3f %10.4f %10.4f %10s  %d\n", r.wavelength_nm, r.n, r.k, r.r0 ? std::to_string(*r.r0).substr(0, 6).c_str() : "-", r.line);
+    std::printf("%12.3f %10.4f %10.4f %10s  %d\n", r.wavelength_nm, r.n, r.k,
+                r.r0 ? std::to_string(*r.r0).substr(0, 6).c_str() : "-", r.line);
   }
   return 0;
 }
@@ -73,7 +77,8 @@ int main(int argc, char** argv) {
       "  nkc compile --illuminant A --space acescg --ambient-ior 1.33   # tungsten light, metals under water\n"
       "  nkc info nk/freesnell/au.nk                  # what a dataset holds\n"
       "  nkc report                                   # plots, swatches and model errors -> out/report/index.html\n"
-      "  nkc film-report                              # coated metals: ramps and RGB thin-film shortcuts -> out/film_report/\n"
+      "  nkc film-report                              # coated metals: ramps and RGB thin-film shortcuts -> "
+      "out/film_report/\n"
       "Datasets are found through --data-dir, then $NKC_DATA_DIR, then ../shared/data beside the repository.");
   app.require_subcommand(1);
 
@@ -81,22 +86,44 @@ int main(int argc, char** argv) {
   std::string param = "cos", interp = "wavelength", extrap = "none";
   auto* compile = app.add_subcommand("compile", "compile every material of the catalog into LUTs");
   compile->add_option("--catalog", s.catalog, "material catalog (JSON)")->capture_default_str();
-  compile->add_option("--cie", s.cie_catalog, "colorimetry catalog (JSON): observer and illuminants")->capture_default_str();
+  compile->add_option("--cie", s.cie_catalog, "colorimetry catalog (JSON): observer and illuminants")
+      ->capture_default_str();
   compile->add_option("--data-dir", s.data_dir, "root of the datasets (first in the search path)");
   compile->add_option("--out", s.out_dir, "output folder")->capture_default_str();
-  compile->add_option("--angles", s.angles, "LUT entries from normal to grazing")->capture_default_str()->check(CLI::Range(2, 1 << 20));
-  compile->add_option("--param", param, "LUT spacing: uniform in cos theta, or in theta")->capture_default_str()->check(CLI::IsMember({"cos", "theta"}));
-  compile->add_option("--illuminant", s.illuminant, "illuminant from the colorimetry catalog (D65, E, A)")->capture_default_str();
-  compile->add_option("--space", s.space, "linear RGB output space")->capture_default_str()->check(CLI::IsMember({"srgb", "rec2020", "acescg"}));
-  compile->add_option("--ambient-ior", s.ambient_ior, "real index of the medium light arrives from (1.33: water)")->capture_default_str()->check(CLI::PositiveNumber);
-  compile->add_option("--step", s.grid.step_nm, "wavelength step of the integral in nm (must divide 470)")->capture_default_str()->check(CLI::PositiveNumber);
-  compile->add_option("--interpolate", interp, "resample n, k linearly in wavelength or in photon energy")->capture_default_str()->check(CLI::IsMember({"wavelength", "energy"}));
-  compile->add_option("--extrapolate", extrap, "outside a dataset's range: none (error) or clamp (hold end values)")->capture_default_str()->check(CLI::IsMember({"none", "clamp"}));
-  compile->add_option("--depfile", s.depfile, "also write a Make/Ninja depfile: the manifest depends on every file read");
+  compile->add_option("--angles", s.angles, "LUT entries from normal to grazing")
+      ->capture_default_str()
+      ->check(CLI::Range(2, 1 << 20));
+  compile->add_option("--param", param, "LUT spacing: uniform in cos theta, or in theta")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"cos", "theta"}));
+  compile->add_option("--illuminant", s.illuminant, "illuminant from the colorimetry catalog (D65, E, A)")
+      ->capture_default_str();
+  compile->add_option("--space", s.space, "linear RGB output space")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"srgb", "rec2020", "acescg"}));
+  compile->add_option("--ambient-ior", s.ambient_ior, "real index of the medium light arrives from (1.33: water)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  compile->add_option("--step", s.grid.step_nm, "wavelength step of the integral in nm (must divide 470)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  compile->add_option("--interpolate", interp, "resample n, k linearly in wavelength or in photon energy")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"wavelength", "energy"}));
+  compile->add_option("--extrapolate", extrap, "outside a dataset's range: none (error) or clamp (hold end values)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"none", "clamp"}));
+  compile->add_option("--depfile", s.depfile,
+                      "also write a Make/Ninja depfile: the manifest depends on every file read");
   std::vector<int> rough_size{s.rough_mu, s.rough_r};
   compile->add_option("--rough-size", rough_size, "rough-metal tables: entries along mu and along r (alpha = r^2)")
-      ->delimiter(',')->expected(2)->capture_default_str()->check(CLI::Range(2, 4096));
-  compile->add_option("--threads", s.threads, "worker threads (0: all cores); outputs do not depend on it")->capture_default_str()->check(CLI::NonNegativeNumber);
+      ->delimiter(',')
+      ->expected(2)
+      ->capture_default_str()
+      ->check(CLI::Range(2, 4096));
+  compile->add_option("--threads", s.threads, "worker threads (0: all cores); outputs do not depend on it")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
 
   std::string info_file, info_data_dir;
   auto* info = app.add_subcommand("info", "describe a dataset: unit, range, rows, citation, a few rows");
@@ -104,31 +131,53 @@ int main(int argc, char** argv) {
   info->add_option("--data-dir", info_data_dir, "root of the datasets");
 
   ReportOptions ro;
-  auto* report = app.add_subcommand("report", "plots, swatches and model errors of every compiled material -> out/report/index.html");
+  auto* report = app.add_subcommand(
+      "report", "plots, swatches and model errors of every compiled material -> out/report/index.html");
   report->add_option("--manifest", ro.manifest, "manifest.json written by nkc compile")->capture_default_str();
   report->add_option("--data-dir", ro.data_dir, "root of the datasets (for n, k and the spectral swatches)");
   report->add_option("--out", ro.out, "output folder")->capture_default_str();
-  report->add_option("--swatch-size", ro.swatch_size, "swatch size in pixels")->capture_default_str()->check(CLI::Range(16, 2048));
-  report->add_option("--swatch-spp", ro.swatch_spp, "samples per pixel of the swatches")->capture_default_str()->check(CLI::Range(1, 1 << 16));
+  report->add_option("--swatch-size", ro.swatch_size, "swatch size in pixels")
+      ->capture_default_str()
+      ->check(CLI::Range(16, 2048));
+  report->add_option("--swatch-spp", ro.swatch_spp, "samples per pixel of the swatches")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1 << 16));
 
   FilmReportOptions fo;  // nkc film-report: tools/material_report.h
-  auto* film = app.add_subcommand("film-report", "coated metals: thickness ramps (LUT vs exact) and the cost of RGB thin-film shortcuts");
+  auto* film = app.add_subcommand(
+      "film-report", "coated metals: thickness ramps (LUT vs exact) and the cost of RGB thin-film shortcuts");
   film->add_option("--manifest", fo.manifest, "manifest.json written by nkc compile")->capture_default_str();
   film->add_option("--data-dir", fo.data_dir, "root of the datasets");
   film->add_option("--out", fo.out, "output folder")->capture_default_str();
-  film->add_option("--d-max", fo.d_max_nm, "largest film thickness of the shortcut comparison, nm")->capture_default_str()->check(CLI::PositiveNumber);
-  film->add_option("--d-step", fo.d_step_nm, "thickness step of the shortcut comparison, nm")->capture_default_str()->check(CLI::PositiveNumber);
-  film->add_option("--ramp-width", fo.ramp_width, "samples along each thickness ramp")->capture_default_str()->check(CLI::Range(2, 1 << 16));
-  film->add_option("--threads", fo.threads, "worker threads (0: all cores); outputs do not depend on it")->capture_default_str()->check(CLI::NonNegativeNumber);
+  film->add_option("--d-max", fo.d_max_nm, "largest film thickness of the shortcut comparison, nm")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  film->add_option("--d-step", fo.d_step_nm, "thickness step of the shortcut comparison, nm")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  film->add_option("--ramp-width", fo.ramp_width, "samples along each thickness ramp")
+      ->capture_default_str()
+      ->check(CLI::Range(2, 1 << 16));
+  film->add_option("--threads", fo.threads, "worker threads (0: all cores); outputs do not depend on it")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
 
   nk::CompensationReportOptions co;  // nkc compensation: lib/compensation/compensation_report.h
-  auto* comp = app.add_subcommand("compensation", "CIEDE2000 of each multiple-scattering shortcut against the spectral random walk");
+  auto* comp = app.add_subcommand("compensation",
+                                  "CIEDE2000 of each multiple-scattering shortcut against the spectral random walk");
   comp->add_option("--manifest", co.manifest, "manifest.json written by nkc compile")->capture_default_str();
   comp->add_option("--data-dir", co.data_dir, "root of the datasets");
-  comp->add_option("--roughness", co.roughness, "roughness values r (alpha = r^2), comma-separated")->delimiter(',')->capture_default_str()->check(CLI::Range(0.0, 1.0));
-  comp->add_option("--walks", co.walks, "random walks per estimate")->capture_default_str()->check(CLI::Range(2, 1 << 30));
+  comp->add_option("--roughness", co.roughness, "roughness values r (alpha = r^2), comma-separated")
+      ->delimiter(',')
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+  comp->add_option("--walks", co.walks, "random walks per estimate")
+      ->capture_default_str()
+      ->check(CLI::Range(2, 1 << 30));
   comp->add_option("--out", co.out, "output folder")->capture_default_str();
-  comp->add_option("--threads", co.threads, "worker threads (0: all cores); outputs do not depend on it")->capture_default_str()->check(CLI::NonNegativeNumber);
+  comp->add_option("--threads", co.threads, "worker threads (0: all cores); outputs do not depend on it")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
 
   CLI11_PARSE(app, argc, argv);
   try {

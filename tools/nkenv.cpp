@@ -36,8 +36,9 @@ void write(const std::string& path, const nkr::LatLongImage& img, const std::str
   h.insert("nkenv_kind", Imf::StringAttribute(kind));
   h.insert("nkenv_command", Imf::StringAttribute(command));
   h.insert("nkenv_observer", Imf::StringAttribute(observer_name));
-  h.insert("nkenv_mapping", Imf::StringAttribute("lat-long, +y up: v = theta/pi from +y (top row up), u = 1/2 + atan2(x, -z)/(2 pi): "
-                                                 "the centre is -z, +x at u = 3/4; linear sRGB"));
+  h.insert("nkenv_mapping",
+           Imf::StringAttribute("lat-long, +y up: v = theta/pi from +y (top row up), u = 1/2 + atan2(x, -z)/(2 pi): "
+                                "the centre is -z, +x at u = 3/4; linear sRGB"));
   for (const auto& [k, v] : extra) h.insert("nkenv_" + k, Imf::StringAttribute(v));
   nk::write_exr_rgb(path, h, img.rgb);
   if (png) {
@@ -56,7 +57,8 @@ std::string joined(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"nkenv: write lat-long OpenEXR environments for nkrender (a studio of soft boxes, a clear sky with a sun)"};
+  CLI::App app{
+      "nkenv: write lat-long OpenEXR environments for nkrender (a studio of soft boxes, a clear sky with a sun)"};
   app.require_subcommand(1);
   app.footer(
       "Examples:\n"
@@ -76,25 +78,36 @@ int main(int argc, char** argv) {
   auto common = [&](CLI::App* c, std::string& out, int& width, int& height) {
     c->add_option("-o,--output", out, "output OpenEXR file")->capture_default_str();
     c->add_option("--width", width, "image width")->capture_default_str()->check(CLI::Range(2, 1 << 15));
-    c->add_option("--height", height, "image height (even: the horizon is a row boundary)")->capture_default_str()->check(CLI::Range(2, 1 << 15));
+    c->add_option("--height", height, "image height (even: the horizon is a row boundary)")
+        ->capture_default_str()
+        ->check(CLI::Range(2, 1 << 15));
     c->add_option("--cie", cie, "colorimetry catalog (the observer's table)")->capture_default_str();
     c->add_option("--data-dir", data_dir, "data root where the catalog's tables are");
     c->add_flag("--png", png, "also write an sRGB PNG preview beside it (clamped)");
   };
   auto* s = app.add_subcommand("studio", "soft boxes of given colour temperature over a dim grey gradient");
   common(s, studio_out, studio.width, studio.height);
-  s->add_option("--box", boxes, "a soft box: azimuth,elevation,width,height (degrees),kelvin,luminance; repeat for more; replaces the default four");
+  s->add_option("--box", boxes,
+                "a soft box: azimuth,elevation,width,height (degrees),kelvin,luminance; repeat for more; replaces the "
+                "default four");
   s->add_option("--zenith", studio.zenith, "gradient radiance straight up")->capture_default_str();
   s->add_option("--horizon", studio.horizon, "gradient radiance at the horizon")->capture_default_str();
   s->add_option("--nadir", studio.nadir, "gradient radiance straight down")->capture_default_str();
   s->add_option("--feather", studio.feather_deg, "width of each box edge's ramp, degrees")->capture_default_str();
-  auto* k = app.add_subcommand("sky", "a clear sky (Preetham et al. 1999) with a sun, normalised so a white plane facing up has radiance 1");
+  auto* k = app.add_subcommand(
+      "sky", "a clear sky (Preetham et al. 1999) with a sun, normalised so a white plane facing up has radiance 1");
   common(k, sky_out, sky.width, sky.height);
   k->add_option("--turbidity", sky.turbidity, "Preetham's turbidity T (2: very clear, 6: hazy)")->capture_default_str();
   k->add_option("--sun-elevation", sky.sun_elevation_deg, "degrees above the horizon")->capture_default_str();
-  k->add_option("--sun-azimuth", sky.sun_azimuth_deg, "degrees from -z towards +x (135: behind a camera at +z, to its right)")->capture_default_str();
-  k->add_option("--sun-radius", sky.sun_radius_deg, "angular radius of the sun disk, degrees (real: 0.2666; the irradiance is kept)")->capture_default_str();
-  k->add_option("--ground-albedo", sky.ground_albedo, "below the horizon: a grey Lambertian ground of this albedo lit by the sky and sun")->capture_default_str();
+  k->add_option("--sun-azimuth", sky.sun_azimuth_deg,
+                "degrees from -z towards +x (135: behind a camera at +z, to its right)")
+      ->capture_default_str();
+  k->add_option("--sun-radius", sky.sun_radius_deg,
+                "angular radius of the sun disk, degrees (real: 0.2666; the irradiance is kept)")
+      ->capture_default_str();
+  k->add_option("--ground-albedo", sky.ground_albedo,
+                "below the horizon: a grey Lambertian ground of this albedo lit by the sky and sun")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -115,7 +128,9 @@ int main(int argc, char** argv) {
             }
             numbers = numbers && used > 0 && used == f.size();
           }
-          if (!numbers || v.size() != 6) throw std::invalid_argument("--box '" + b + "': expected six numbers azimuth,elevation,width,height,kelvin,luminance");
+          if (!numbers || v.size() != 6)
+            throw std::invalid_argument("--box '" + b +
+                                        "': expected six numbers azimuth,elevation,width,height,kelvin,luminance");
           studio.boxes.push_back({v[0], v[1], v[2], v[3], v[4], v[5]});
         }
       }
@@ -123,22 +138,29 @@ int main(int argc, char** argv) {
       std::string list;
       for (const auto& b : studio.boxes) {
         char buf[128];
-        std::snprintf(buf, sizeof buf, "%s%g,%g,%g,%g,%g K,%g", list.empty() ? "" : "; ", b.azimuth_deg, b.elevation_deg, b.width_deg, b.height_deg, b.kelvin, b.luminance);
+        std::snprintf(buf, sizeof buf, "%s%g,%g,%g,%g,%g K,%g", list.empty() ? "" : "; ", b.azimuth_deg,
+                      b.elevation_deg, b.width_deg, b.height_deg, b.kelvin, b.luminance);
         list += buf;
       }
-      write(studio_out, img, "studio", joined(argc, argv), obs.name, {{"boxes", list}, {"colour", "blackbody through the observer, XYZ -> linear sRGB, no white balance"}}, png);
-      std::printf("nkenv: studio %dx%d, %zu soft boxes -> %s\n", img.width, img.height, studio.boxes.size(), studio_out.c_str());
+      write(studio_out, img, "studio", joined(argc, argv), obs.name,
+            {{"boxes", list}, {"colour", "blackbody through the observer, XYZ -> linear sRGB, no white balance"}}, png);
+      std::printf("nkenv: studio %dx%d, %zu soft boxes -> %s\n", img.width, img.height, studio.boxes.size(),
+                  studio_out.c_str());
     } else {
       nkr::SkyInfo info;
       const nkr::LatLongImage img = nkr::make_sky(sky, obs, grid, &info);
       char buf[256];
       std::snprintf(buf, sizeof buf, "%.6g", info.kcd_per_unit);
       std::vector<std::pair<std::string, std::string>> extra = {
-          {"model", "Preetham, Shirley & Smits 1999 sky; sun 5778 K blackbody, 128 klx, Rayleigh + aerosol transmittance"}, {"kcd_per_unit", buf}};
+          {"model",
+           "Preetham, Shirley & Smits 1999 sky; sun 5778 K blackbody, 128 klx, Rayleigh + aerosol transmittance"},
+          {"kcd_per_unit", buf}};
       write(sky_out, img, "sky", joined(argc, argv), obs.name, extra, png);
-      std::printf("nkenv: sky %dx%d, T %g, sun at %g deg elevation, %g azimuth: sun %.1f klx + sky %.1f klx on the ground (1 unit = %.4g kcd/m2) -> %s\n",
-                  img.width, img.height, sky.turbidity, sky.sun_elevation_deg, sky.sun_azimuth_deg, info.sun_illuminance_klx,
-                  info.sky_illuminance_klx, info.kcd_per_unit, sky_out.c_str());
+      std::printf(
+          "nkenv: sky %dx%d, T %g, sun at %g deg elevation, %g azimuth: sun %.1f klx + sky %.1f klx on the ground (1 "
+          "unit = %.4g kcd/m2) -> %s\n",
+          img.width, img.height, sky.turbidity, sky.sun_elevation_deg, sky.sun_azimuth_deg, info.sun_illuminance_klx,
+          info.sky_illuminance_klx, info.kcd_per_unit, sky_out.c_str());
     }
     return 0;
   } catch (const std::exception& e) {

@@ -40,8 +40,11 @@ std::vector<Integrand> integrands() {
   // Under cos θ / π, E[z^k] = 2/(k + 2). The cosine-weighted hemisphere projects to the uniform disk, so
   // E[x > 0.3] is the disk segment's area over π: (acos 0.3 − 0.3 √(1 − 0.09)) / π.
   return {{"polynomial z^3 + z/2", [](V3 w) { return double(w.z) * w.z * w.z + 0.5 * w.z; }, 2.0 / 5 + 1.0 / 3},
-          cap(30, 45), cap(10, 30), cap(5, 80),
-          {"half-space x > 0.3", [](V3 w) { return w.x > 0.3f ? 1.0 : 0.0; }, (std::acos(0.3) - 0.3 * std::sqrt(0.91)) / M_PI}};
+          cap(30, 45),
+          cap(10, 30),
+          cap(5, 80),
+          {"half-space x > 0.3", [](V3 w) { return w.x > 0.3f ? 1.0 : 0.0; },
+           (std::acos(0.3) - 0.3 * std::sqrt(0.91)) / M_PI}};
 }
 
 struct Variant {
@@ -116,7 +119,8 @@ int main(int argc, char** argv) {
   csv.close();
 
   // Progressive use: the first m of an n-point set, against a set built for m.
-  std::printf("\nPrefixes (n = 256 built, first m used), %s and %s: RMSE / bias\n", gs[0].name.c_str(), gs[1].name.c_str());
+  std::printf("\nPrefixes (n = 256 built, first m used), %s and %s: RMSE / bias\n", gs[0].name.c_str(),
+              gs[1].name.c_str());
   nkr::SamplerOptions natural, reversed;
   natural.pad = false, reversed.pad = false, reversed.order = nkr::VisitOrder::bit_reversed;
   const std::vector<std::pair<std::string, Variant>> prefix{{"capitulum natural", {"", "capitulum", natural}},
@@ -135,8 +139,10 @@ int main(int argc, char** argv) {
   }
 
   // The plot: one panel per integrand, RMSE against N, log-log.
-  std::string script = "set terminal pngcairo size 1500,900 font ',10'\nset output '" + out + "/error_vs_n.png'\nset multiplot layout 2,3\n"
-                       "set logscale xy\nset xrange [12:1400]\nset xlabel 'N (points)'\nset ylabel 'RMSE'\nset key bottom left font ',8'\nset grid\n";
+  std::string script = "set terminal pngcairo size 1500,900 font ',10'\nset output '" + out +
+                       "/error_vs_n.png'\nset multiplot layout 2,3\n"
+                       "set logscale xy\nset xrange [12:1400]\nset xlabel 'N (points)'\nset ylabel 'RMSE'\nset key "
+                       "bottom left font ',8'\nset grid\n";
   for (const auto& g : gs) {
     script += "set title '" + g.name + "'\nplot ";
     int k = 0;
@@ -146,7 +152,8 @@ int main(int argc, char** argv) {
     }
     script += "\n";
     for (const auto& v : vs) {
-      for (size_t i = 0; i < ns.size(); ++i) script += std::to_string(ns[i]) + " " + std::to_string(table[g.name][v.label][i]) + "\n";
+      for (size_t i = 0; i < ns.size(); ++i)
+        script += std::to_string(ns[i]) + " " + std::to_string(table[g.name][v.label][i]) + "\n";
       script += "e\n";
     }
   }

@@ -27,11 +27,13 @@ void write_pair(const std::string& base, const nkr::Image& img) {
 nkr::Image reference(const CompareOptions& o, const nkr::Scene& scene) {
   const nkr::RenderSettings defaults;
   std::string key = o.scene_file.empty() ? "default-scene" : nk::sha256_file(o.scene_file);
-  key += ":" + std::to_string(o.width) + "x" + std::to_string(o.height) + ":spp " + std::to_string(o.reference_spp) + ":seed " +
-         std::to_string(o.seed + 7919) + ":depth " + std::to_string(defaults.integrator.max_depth) + ":rr " +
-         std::to_string(defaults.integrator.rr_depth) + ":ms " + nkr::to_string(scene.metals.multiscatter) + (scene.metals.spectral ? ":spectral" : ":lut");
+  key += ":" + std::to_string(o.width) + "x" + std::to_string(o.height) + ":spp " + std::to_string(o.reference_spp) +
+         ":seed " + std::to_string(o.seed + 7919) + ":depth " + std::to_string(defaults.integrator.max_depth) + ":rr " +
+         std::to_string(defaults.integrator.rr_depth) + ":ms " + nkr::to_string(scene.metals.multiscatter) +
+         (scene.metals.spectral ? ":spectral" : ":lut");
   for (const auto& l : scene.metals.luts)
-    key += std::string(":") + l.meta.name + " " + l.meta.sha256 + " " + std::to_string(l.meta.size) + " " + l.meta.illuminant + " " + l.meta.color_space;
+    key += std::string(":") + l.meta.name + " " + l.meta.sha256 + " " + std::to_string(l.meta.size) + " " +
+           l.meta.illuminant + " " + l.meta.color_space;
   const std::string path = o.out + "/reference_" + nk::sha256_text(key).substr(0, 16) + ".exr";
   if (std::filesystem::exists(path)) {
     nkr::Image img;
@@ -41,7 +43,8 @@ nkr::Image reference(const CompareOptions& o, const nkr::Scene& scene) {
       return img;
     }
   }
-  std::fprintf(stderr, "compare: rendering the reference, %d spp (cached afterwards as %s)\n", o.reference_spp, path.c_str());
+  std::fprintf(stderr, "compare: rendering the reference, %d spp (cached afterwards as %s)\n", o.reference_spp,
+               path.c_str());
   nkr::RenderSettings rs;
   rs.width = o.width, rs.height = o.height, rs.spp = o.reference_spp, rs.threads = o.threads, rs.seed = o.seed + 7919;
   nkr::RenderStats stats;
@@ -66,7 +69,8 @@ int run_compare(const CompareOptions& o, const nkr::Scene& scene) {
     double random_rmse = 0;
     for (const auto& name : nkr::sampler_names()) {
       nkr::RenderSettings rs;
-      rs.width = o.width, rs.height = o.height, rs.spp = spp, rs.threads = o.threads, rs.seed = o.seed, rs.sampler = name;
+      rs.width = o.width, rs.height = o.height, rs.spp = spp, rs.threads = o.threads, rs.seed = o.seed,
+      rs.sampler = name;
       rs.sampler_options = o.sampler_options;
       rs.integrator.method = o.integrator;
       nkr::RenderStats stats;
@@ -74,9 +78,13 @@ int run_compare(const CompareOptions& o, const nkr::Scene& scene) {
       const double e = nkr::rmse(img, ref), rel = nkr::relative_mse(img, ref);
       if (name == "random") random_rmse = e;
       rmse_by_spp[name].push_back(e);
-      results[std::to_string(spp)][name] = {{"rmse", e}, {"relmse", rel}, {"seconds", stats.seconds}, {"cpu_seconds", stats.cpu_seconds},
+      results[std::to_string(spp)][name] = {{"rmse", e},
+                                            {"relmse", rel},
+                                            {"seconds", stats.seconds},
+                                            {"cpu_seconds", stats.cpu_seconds},
                                             {"rmse_ratio_to_random", e / random_rmse}};
-      std::printf("%-11s %5d %12.6f %12.6f %9.2f %9.2f %10.3f\n", name.c_str(), spp, e, rel, stats.seconds, stats.cpu_seconds, e / random_rmse);
+      std::printf("%-11s %5d %12.6f %12.6f %9.2f %9.2f %10.3f\n", name.c_str(), spp, e, rel, stats.seconds,
+                  stats.cpu_seconds, e / random_rmse);
       write_pair(o.out + "/" + name + "_" + std::to_string(spp) + "spp", img);
       if (spp == o.grid_spp) {
         grid_images.push_back(img);
@@ -91,13 +99,15 @@ int run_compare(const CompareOptions& o, const nkr::Scene& scene) {
   // reference's is random's at the lowest spp scaled by spp / reference_spp. Subtracting it gives the
   // corrected RMSE, from which the slopes are fitted.
   const int s0 = *std::min_element(o.spp.begin(), o.spp.end());
-  const double mse_ref = std::pow(results[std::to_string(s0)]["random"]["rmse"].get<double>(), 2) * s0 / o.reference_spp;
+  const double mse_ref =
+      std::pow(results[std::to_string(s0)]["random"]["rmse"].get<double>(), 2) * s0 / o.reference_spp;
   nlohmann::json slopes;
   std::vector<double> spps;
   std::map<std::string, std::vector<double>> corrected;
   for (int spp : o.spp) {
     spps.push_back(spp);
-    const double random_c = std::sqrt(std::max(1e-30, std::pow(results[std::to_string(spp)]["random"]["rmse"].get<double>(), 2) - mse_ref));
+    const double random_c =
+        std::sqrt(std::max(1e-30, std::pow(results[std::to_string(spp)]["random"]["rmse"].get<double>(), 2) - mse_ref));
     for (const auto& name : nkr::sampler_names()) {
       auto& r = results[std::to_string(spp)][name];
       const double c = std::sqrt(std::max(1e-30, r["rmse"].get<double>() * r["rmse"].get<double>() - mse_ref));
@@ -110,7 +120,9 @@ int run_compare(const CompareOptions& o, const nkr::Scene& scene) {
     for (const auto& [name, errors] : corrected) slopes[name] = nkr::loglog_slope(spps, errors);
   // Equal-time efficiency against random at each spp, timed by the render threads' CPU seconds (the wall
   // time on a shared machine measures the other processes too).
-  std::string md = "Equal-time efficiency 1 / (MSE × CPU time) relative to random (MSE corrected for the reference's noise)\n\n| spp |";
+  std::string md =
+      "Equal-time efficiency 1 / (MSE × CPU time) relative to random (MSE corrected for the reference's noise)\n\n| "
+      "spp |";
   for (const auto& name : nkr::sampler_names()) md += " " + name + " |";
   md += "\n|---|";
   for (size_t k = 0; k < nkr::sampler_names().size(); ++k) md += "---|";
@@ -123,11 +135,13 @@ int run_compare(const CompareOptions& o, const nkr::Scene& scene) {
     std::printf("  %4d spp:", spp);
     for (const auto& name : nkr::sampler_names()) {
       auto& r = at[name];
-      const double eff = relative_efficiency(r["rmse"].get<double>(), r["cpu_seconds"].get<double>(), r_rmse, r_cpu, mse_ref);
+      const double eff =
+          relative_efficiency(r["rmse"].get<double>(), r["cpu_seconds"].get<double>(), r_rmse, r_cpu, mse_ref);
       r["efficiency_ratio_to_random"] = eff;
       r["cpu_time_ratio_to_random"] = r["cpu_seconds"].get<double>() / r_cpu;
       char cell[96];
-      std::snprintf(cell, sizeof cell, " %.2f (MSE %.3f, time %.2f) |", eff, std::pow(r["rmse_corrected_ratio_to_random"].get<double>(), 2),
+      std::snprintf(cell, sizeof cell, " %.2f (MSE %.3f, time %.2f) |", eff,
+                    std::pow(r["rmse_corrected_ratio_to_random"].get<double>(), 2),
                     r["cpu_time_ratio_to_random"].get<double>());
       md += cell;
       std::printf(" %s %.2f", name.c_str(), eff);
@@ -135,9 +149,9 @@ int run_compare(const CompareOptions& o, const nkr::Scene& scene) {
     md += "\n";
     std::printf("\n");
   }
-  md += "\nEach cell: efficiency (MSE ratio, CPU-time ratio), both relative to random; " + std::to_string(o.width) + " × " +
-        std::to_string(o.height) + ", reference " + std::to_string(o.reference_spp) + " spp; scene: " +
-        (o.scene_file.empty() ? std::string("built-in Cornell box") : o.scene_file) + ".\n";
+  md += "\nEach cell: efficiency (MSE ratio, CPU-time ratio), both relative to random; " + std::to_string(o.width) +
+        " × " + std::to_string(o.height) + ", reference " + std::to_string(o.reference_spp) +
+        " spp; scene: " + (o.scene_file.empty() ? std::string("built-in Cornell box") : o.scene_file) + ".\n";
   nk::write_text_atomically(o.out + "/efficiency.md", md);
   std::printf("reference noise (estimated RMSE): %.6f; corrected RMSE (RMSE² − reference MSE):\n", std::sqrt(mse_ref));
   for (int spp : o.spp) {
@@ -157,23 +171,31 @@ int run_compare(const CompareOptions& o, const nkr::Scene& scene) {
     const std::string raw = o.out + "/grid_" + std::to_string(o.grid_spp) + "spp_unlabelled.png";
     nk::write_png_srgb(raw, grid.width, grid.height, grid.rgb);
     try {
-      nkr::label_image(raw, o.out + "/grid_" + std::to_string(o.grid_spp) + "spp.png", grid.width, grid.height, 44, static_cast<int>(row.size()), labels);
+      nkr::label_image(raw, o.out + "/grid_" + std::to_string(o.grid_spp) + "spp.png", grid.width, grid.height, 44,
+                       static_cast<int>(row.size()), labels);
       std::filesystem::remove(raw);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "compare: grid left unlabelled (%s): %s\n", raw.c_str(), e.what());
     }
   }
-  const nlohmann::json doc = {{"scene", o.scene_file.empty() ? "built-in Cornell box" : o.scene_file},
-                              {"width", o.width}, {"height", o.height}, {"reference_spp", o.reference_spp}, {"seed", o.seed},
-                              {"crop", {o.crop.x, o.crop.y, o.crop.w, o.crop.h}}, {"results", results},
-                              {"reference_rmse_estimate", std::sqrt(mse_ref)},
-                              {"rmse_slope_vs_spp", slopes},
-                              {"structured_dimensions", {{"2d", o.sampler_options.structured_2d}, {"1d", o.sampler_options.structured_1d}}},
-                              {"efficiency", "efficiency_ratio_to_random = (MSE_random × CPU s_random) / (MSE × CPU s), MSE corrected for the reference's noise"}};
+  const nlohmann::json doc = {
+      {"scene", o.scene_file.empty() ? "built-in Cornell box" : o.scene_file},
+      {"width", o.width},
+      {"height", o.height},
+      {"reference_spp", o.reference_spp},
+      {"seed", o.seed},
+      {"crop", {o.crop.x, o.crop.y, o.crop.w, o.crop.h}},
+      {"results", results},
+      {"reference_rmse_estimate", std::sqrt(mse_ref)},
+      {"rmse_slope_vs_spp", slopes},
+      {"structured_dimensions", {{"2d", o.sampler_options.structured_2d}, {"1d", o.sampler_options.structured_1d}}},
+      {"efficiency",
+       "efficiency_ratio_to_random = (MSE_random × CPU s_random) / (MSE × CPU s), MSE corrected for the reference's "
+       "noise"}};
   nk::write_text_atomically(o.out + "/results.json", doc.dump(2) + "\n");
   std::printf("RMSE slope against spp (log-log; -0.5 is plain Monte Carlo):");
   for (const auto& [name, s] : slopes.items()) std::printf(" %s %.3f", name.c_str(), s.get<double>());
-  std::printf("\ncompare: wrote %s/results.json, %s/efficiency.md, %s/grid_%dspp.png and the full images\n", o.out.c_str(), o.out.c_str(),
-              o.out.c_str(), o.grid_spp);
+  std::printf("\ncompare: wrote %s/results.json, %s/efficiency.md, %s/grid_%dspp.png and the full images\n",
+              o.out.c_str(), o.out.c_str(), o.out.c_str(), o.grid_spp);
   return 0;
 }

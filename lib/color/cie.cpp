@@ -8,7 +8,8 @@
 
 namespace nk {
 
-std::vector<std::vector<double>> read_spectral_csv(const std::string& path, const WavelengthGrid& grid, size_t columns) {
+std::vector<std::vector<double>> read_spectral_csv(const std::string& path, const WavelengthGrid& grid,
+                                                   size_t columns) {
   const auto lines = read_text_lines(path);
   std::vector<double> wl;
   std::vector<std::vector<double>> col(columns);
@@ -16,7 +17,8 @@ std::vector<std::vector<double>> read_spectral_csv(const std::string& path, cons
     const int ln = static_cast<int>(i) + 1;
     auto f = split_fields(lines[i]);
     if (f.empty()) continue;
-    if (f.size() != columns + 1) throw InputError(path, ln, "expected " + std::to_string(columns + 1) + " comma-separated numbers");
+    if (f.size() != columns + 1)
+      throw InputError(path, ln, "expected " + std::to_string(columns + 1) + " comma-separated numbers");
     std::vector<double> v;
     for (auto& s : f) {
       auto x = parse_number(s);
@@ -28,7 +30,9 @@ std::vector<std::vector<double>> read_spectral_csv(const std::string& path, cons
     for (size_t c = 0; c < columns; ++c) col[c].push_back(v[c + 1]);
   }
   if (wl.size() < 2 || wl.front() > grid.start_nm || wl.back() < grid.end_nm)
-    throw InputError(path, 0, "expected a table covering " + std::to_string(grid.start_nm) + "-" + std::to_string(grid.end_nm) + " nm");
+    throw InputError(
+        path, 0,
+        "expected a table covering " + std::to_string(grid.start_nm) + "-" + std::to_string(grid.end_nm) + " nm");
   std::vector<std::vector<double>> out(columns, std::vector<double>(grid.size()));
   for (int i = 0; i < grid.size(); ++i) {
     const Bracket b = bracket(wl, grid.at(i));

@@ -24,8 +24,8 @@ struct Illuminant {
 // linear interpolation; the table must cover the grid.
 std::vector<std::vector<double>> read_spectral_csv(const std::string& path, const WavelengthGrid& grid, size_t columns);
 
-// CIE A: Planck's law at 2856 K in the CIE's own form, S(λ) = 100 (560/λ)^5 (e^(c2/(2848·560)) − 1)/(e^(c2/(2848 λ)) − 1),
-// c2 = 1.435e7 nm·K (CIE 15:2004, eq. 2.1).
+// CIE A: Planck's law at 2856 K in the CIE's own form, S(λ) = 100 (560/λ)^5 (e^(c2/(2848·560)) − 1)/(e^(c2/(2848 λ)) −
+// 1), c2 = 1.435e7 nm·K (CIE 15:2004, eq. 2.1).
 double cie_a(double lambda_nm);
 
 // Perfect-reflector tristimulus weights: X = Σ R wx, with wx = S x̄ / Σ S ȳ (so a perfect reflector has Y = 1).

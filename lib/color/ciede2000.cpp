@@ -26,18 +26,22 @@ double ciede2000(const Lab& p, const Lab& q) {
   double dh = 0;
   if (cp1 * cp2 != 0) {
     dh = h2 - h1;
-    if (dh > 180) dh -= 360;
-    else if (dh < -180) dh += 360;
+    if (dh > 180)
+      dh -= 360;
+    else if (dh < -180)
+      dh += 360;
   }
   const double dH = 2 * std::sqrt(cp1 * cp2) * std::sin(dh / 2 * deg);
   const double lm = (p.l + q.l) / 2, cpm = (cp1 + cp2) / 2;
   double hm = h1 + h2;
   if (cp1 * cp2 != 0) {
-    if (std::abs(h1 - h2) <= 180) hm = (h1 + h2) / 2;
-    else hm = h1 + h2 < 360 ? (h1 + h2 + 360) / 2 : (h1 + h2 - 360) / 2;
+    if (std::abs(h1 - h2) <= 180)
+      hm = (h1 + h2) / 2;
+    else
+      hm = h1 + h2 < 360 ? (h1 + h2 + 360) / 2 : (h1 + h2 - 360) / 2;
   }
-  const double t = 1 - 0.17 * std::cos((hm - 30) * deg) + 0.24 * std::cos(2 * hm * deg) + 0.32 * std::cos((3 * hm + 6) * deg) -
-                   0.20 * std::cos((4 * hm - 63) * deg);
+  const double t = 1 - 0.17 * std::cos((hm - 30) * deg) + 0.24 * std::cos(2 * hm * deg) +
+                   0.32 * std::cos((3 * hm + 6) * deg) - 0.20 * std::cos((4 * hm - 63) * deg);
   const double dtheta = 30 * std::exp(-std::pow((hm - 275) / 25, 2));
   const double cpm7 = std::pow(cpm, 7), rc = 2 * std::sqrt(cpm7 / (cpm7 + std::pow(25.0, 7)));
   const double sl = 1 + 0.015 * (lm - 50) * (lm - 50) / std::sqrt(20 + (lm - 50) * (lm - 50));

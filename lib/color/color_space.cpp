@@ -18,7 +18,8 @@ Mat3 mul(const Mat3& a, const Mat3& b) {
 }
 
 Mat3 inverse(const Mat3& m) {
-  const double det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+  const double det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
+                     m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
                      m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
   Mat3 r{};
   for (int i = 0; i < 3; ++i)
@@ -33,7 +34,8 @@ ColorSpace color_space(const std::string& name) {
   const Chromaticity d65{0.3127, 0.3290};
   if (name == "srgb") return {"srgb", {0.64, 0.33}, {0.30, 0.60}, {0.15, 0.06}, d65};  // IEC 61966-2-1 / ITU-R BT.709
   if (name == "rec2020") return {"rec2020", {0.708, 0.292}, {0.170, 0.797}, {0.131, 0.046}, d65};  // ITU-R BT.2020
-  if (name == "acescg") return {"acescg", {0.713, 0.293}, {0.165, 0.830}, {0.128, 0.044}, {0.32168, 0.33767}};  // SMPTE ST 2065-1 AP1
+  if (name == "acescg")
+    return {"acescg", {0.713, 0.293}, {0.165, 0.830}, {0.128, 0.044}, {0.32168, 0.33767}};  // SMPTE ST 2065-1 AP1
   throw std::invalid_argument("unknown colour space '" + name + "': expected srgb, rec2020 or acescg");
 }
 

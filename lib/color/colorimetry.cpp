@@ -23,7 +23,8 @@ Colorimetry make_colorimetry(Observer obs, Illuminant ill, const ColorSpace& spa
 Colorimetry load_colorimetry(const std::string& path, const std::vector<std::string>& roots, const WavelengthGrid& grid,
                              const std::string& name, const ColorSpace& space) {
   const json j = read_json_file(path);
-  if (!j.contains("observer") || !j["observer"].is_object()) throw InputError(path, 0, "observer: missing, expected an object");
+  if (!j.contains("observer") || !j["observer"].is_object())
+    throw InputError(path, 0, "observer: missing, expected an object");
   const json& o = j["observer"];
   Observer obs;
   obs.name = string_at(path, o, "observer", "name");
@@ -48,11 +49,13 @@ Colorimetry load_colorimetry(const std::string& path, const std::vector<std::str
     ill.definition = "tabulated " + file;
   } else {
     const std::string builtin = string_at(path, e, where, "builtin");
-    for (int i = 0; i < grid.size(); ++i)
-      ill.s.push_back(builtin == "equal-energy" ? 1.0 : cie_a(grid.at(i)));
-    if (builtin == "equal-energy") ill.definition = "equal-energy (S = 1)";
-    else if (builtin == "cie-a") ill.definition = "CIE A: Planck at 2856 K (CIE 15:2004 eq. 2.1)";
-    else throw InputError(path, 0, where + ".builtin: '" + builtin + "', expected equal-energy or cie-a");
+    for (int i = 0; i < grid.size(); ++i) ill.s.push_back(builtin == "equal-energy" ? 1.0 : cie_a(grid.at(i)));
+    if (builtin == "equal-energy")
+      ill.definition = "equal-energy (S = 1)";
+    else if (builtin == "cie-a")
+      ill.definition = "CIE A: Planck at 2856 K (CIE 15:2004 eq. 2.1)";
+    else
+      throw InputError(path, 0, where + ".builtin: '" + builtin + "', expected equal-energy or cie-a");
   }
   Colorimetry c = make_colorimetry(std::move(obs), std::move(ill), space);
   c.files = {path, observer_file};

@@ -15,14 +15,14 @@ struct Colorimetry {
   Illuminant illuminant;
   ColorSpace space;
   TristimulusWeights weights;
-  Vec3 white_xyz;   // the perfect reflector under the illuminant, integrated from the tables
-  Mat3 xyz_to_rgb;  // Bradford from white_xyz to the space's white, then the space's XYZ → RGB
+  Vec3 white_xyz;                  // the perfect reflector under the illuminant, integrated from the tables
+  Mat3 xyz_to_rgb;                 // Bradford from white_xyz to the space's white, then the space's XYZ → RGB
   std::vector<std::string> files;  // the tables it was read from (for build-system dependency files)
 };
 Colorimetry make_colorimetry(Observer obs, Illuminant ill, const ColorSpace& space);
 
 // The observer and the named illuminant (D65, E, A, or any the catalog adds) on the grid.
-Colorimetry load_colorimetry(const std::string& cie_catalog, const std::vector<std::string>& roots, const WavelengthGrid& grid,
-                             const std::string& illuminant, const ColorSpace& space);
+Colorimetry load_colorimetry(const std::string& cie_catalog, const std::vector<std::string>& roots,
+                             const WavelengthGrid& grid, const std::string& illuminant, const ColorSpace& space);
 
 }  // namespace nk

@@ -47,7 +47,8 @@ AtMu at_mu(const CompensationMetal& m, double mu, double r) {
 }
 
 Vec3 turquin(const AtMu& a, const Vec3& f0) {
-  return {a.e_f[0] * turquin_factor(f0[0], a.e), a.e_f[1] * turquin_factor(f0[1], a.e), a.e_f[2] * turquin_factor(f0[2], a.e)};
+  return {a.e_f[0] * turquin_factor(f0[0], a.e), a.e_f[1] * turquin_factor(f0[1], a.e),
+          a.e_f[2] * turquin_factor(f0[2], a.e)};
 }
 
 // Mean and standard error of an RGB estimator.
@@ -95,20 +96,22 @@ Vec3 f_avg_rgb(const CompensationMetal& m) {
 }
 
 const std::vector<std::string>& compensation_methods() {
-  static const std::vector<std::string> m{"walk (truth)", "none",        "turquin_f0",  "kc_favg_f0",
+  static const std::vector<std::string> m{"walk (truth)",    "none",        "turquin_f0",  "kc_favg_f0",
                                           "kc_favg_schlick", "kc_favg_f82", "kc_favg_rgb", "kc_fms_spectral"};
   return m;
 }
 
-CompensationMetal compensation_metal(const Recipe& recipe, const std::string& dataset, const std::vector<std::string>& roots,
-                                     const Vec3& f0, const Vec3& f82_a, int table_entries) {
+CompensationMetal compensation_metal(const Recipe& recipe, const std::string& dataset,
+                                     const std::vector<std::string>& roots, const Vec3& f0, const Vec3& f82_a,
+                                     int table_entries) {
   if (table_entries < 2) throw std::invalid_argument("compensation_metal: table_entries must be >= 2");
   const SpectralFresnel f = spectral_fresnel(recipe, dataset, roots);
   CompensationMetal m;
   auto table = std::make_shared<std::vector<Vec3>>(static_cast<size_t>(table_entries));
   for (int i = 0; i < table_entries; ++i) (*table)[i] = f.rgb(lut_cos_theta(AngleParam::cos_theta, i, table_entries));
   for (int i = 0; i + 1 < table_entries; ++i) {
-    const double c = 0.5 * (lut_cos_theta(AngleParam::cos_theta, i, table_entries) + lut_cos_theta(AngleParam::cos_theta, i + 1, table_entries));
+    const double c = 0.5 * (lut_cos_theta(AngleParam::cos_theta, i, table_entries) +
+                            lut_cos_theta(AngleParam::cos_theta, i + 1, table_entries));
     const Vec3 exact = f.rgb(c), lerp = lut_at(*table, AngleParam::cos_theta, c);
     for (int ch = 0; ch < 3; ++ch) m.rgb_error = std::max(m.rgb_error, std::abs(exact[ch] - lerp[ch]));
   }
@@ -116,26 +119,31 @@ CompensationMetal compensation_metal(const Recipe& recipe, const std::string& da
   m.walk_rgb = [f](const float* cos_h, int bounces) { return f.walk_rgb(cos_h, bounces); };
 
   // The same media and colorimetry as spectral_fresnel() builds, for the per-wavelength F_avg(λ).
-  auto c = std::make_shared<const Colorimetry>(load_colorimetry(recipe.cie_catalog, roots, recipe.grid, recipe.illuminant, color_space(recipe.space)));
-  auto media = std::make_shared<const std::vector<FresnelMedium>>(media_on_grid(
-      resample(load_dataset(resolve_catalog_file(recipe.catalog, dataset, roots)), recipe.grid, recipe.interpolation, recipe.extrapolation),
-      recipe.ambient_ior));
+  auto c = std::make_shared<const Colorimetry>(
+      load_colorimetry(recipe.cie_catalog, roots, recipe.grid, recipe.illuminant, color_space(recipe.space)));
+  auto media = std::make_shared<const std::vector<FresnelMedium>>(
+      media_on_grid(resample(load_dataset(resolve_catalog_file(recipe.catalog, dataset, roots)), recipe.grid,
+                             recipe.interpolation, recipe.extrapolation),
+                    recipe.ambient_ior));
   m.wavelengths = media->size();
   m.reflectance = [media](size_t l, double cos) { return (*media)[l].reflectance(std::clamp(cos, 0.0, 1.0)); };
   m.spectrum_rgb = [c](const std::vector<double>& s) {
     Vec3 xyz{0, 0, 0};
-    for (size_t l = 0; l < s.size(); ++l) xyz[0] += s[l] * c->weights.x[l], xyz[1] += s[l] * c->weights.y[l], xyz[2] += s[l] * c->weights.z[l];
+    for (size_t l = 0; l < s.size(); ++l)
+      xyz[0] += s[l] * c->weights.x[l], xyz[1] += s[l] * c->weights.y[l], xyz[2] += s[l] * c->weights.z[l];
     return mul(c->xyz_to_rgb, xyz);
   };
   const Vec3 mine = spectral_rgb(*media, *c, 1.0), theirs = f.rgb(1.0);
   for (int ch = 0; ch < 3; ++ch)
-    if (std::abs(mine[ch] - theirs[ch]) > 1e-12) throw std::logic_error("compensation_metal: rebuilt media disagree with spectral_fresnel for " + dataset);
+    if (std::abs(mine[ch] - theirs[ch]) > 1e-12)
+      throw std::logic_error("compensation_metal: rebuilt media disagree with spectral_fresnel for " + dataset);
   m.f0 = f0, m.f82_a = f82_a;
   return m;
 }
 
 CompensationMetal spectral_metal(size_t wavelengths, std::function<double(size_t, double)> reflectance,
-                                 std::function<Vec3(const std::vector<double>&)> spectrum_rgb, const Vec3& f0, const Vec3& f82_a) {
+                                 std::function<Vec3(const std::vector<double>&)> spectrum_rgb, const Vec3& f0,
+                                 const Vec3& f82_a) {
   CompensationMetal m;
   m.wavelengths = wavelengths;
   m.reflectance = std::move(reflectance);
@@ -155,7 +163,8 @@ CompensationMetal spectral_metal(size_t wavelengths, std::function<double(size_t
   return m;
 }
 
-CompensationResult compare_compensation(const CompensationMetal& m, double r, const ColorSpace& space, const CompensationOptions& o) {
+CompensationResult compare_compensation(const CompensationMetal& m, double r, const ColorSpace& space,
+                                        const CompensationOptions& o) {
   if (!(r >= 0 && r <= 1)) throw std::invalid_argument("compare_compensation: roughness must be in [0, 1]");
   if (o.walks < 2) throw std::invalid_argument("compare_compensation: need at least 2 walks");
   CompensationResult res;
@@ -208,7 +217,8 @@ CompensationResult compare_compensation(const CompensationMetal& m, double r, co
   // F_avg(λ) per wavelength, for the spectral F_ms; the RGB F_avg from the RGB Fresnel, as an engine has it.
   std::vector<double> fms_l(m.wavelengths);
   for (size_t l = 0; l < m.wavelengths; ++l)
-    fms_l[l] = kulla_conty_fms(hemispherical_average([&](double mu) { return m.reflectance(l, mu); }, kOrder), res.e_avg);
+    fms_l[l] =
+        kulla_conty_fms(hemispherical_average([&](double mu) { return m.reflectance(l, mu); }, kOrder), res.e_avg);
   const Vec3 f_avg = f_avg_rgb(m);
 
   auto row = [&](const std::string& method, const Vec3& n, const Vec3& h) {
@@ -220,7 +230,8 @@ CompensationResult compare_compensation(const CompensationMetal& m, double r, co
   // Kulla-Conty: A(μ) = E_F(μ) + (1 − E(μ)) F_ms; its hemispherical average is E_F,avg + (1 − E_avg) F_ms.
   auto kulla_conty = [&](const std::string& method, const Vec3& f_ms) {
     Vec3 n{}, h{};
-    for (int ch = 0; ch < 3; ++ch) n[ch] = one.e_f[ch] + (1 - one.e) * f_ms[ch], h[ch] = e_f_avg[ch] + (1 - res.e_avg) * f_ms[ch];
+    for (int ch = 0; ch < 3; ++ch)
+      n[ch] = one.e_f[ch] + (1 - one.e) * f_ms[ch], h[ch] = e_f_avg[ch] + (1 - res.e_avg) * f_ms[ch];
     row(method, n, h);
   };
   kulla_conty("kc_favg_f0", fms_rgb(m.f0, res.e_avg));

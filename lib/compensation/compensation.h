@@ -34,10 +34,10 @@ struct CompensationMetal {
   std::function<Vec3(double cos_theta)> rgb;                      // RGB Fresnel at an angle
   std::function<Vec3(const float* cos_h, int bounces)> walk_rgb;  // RGB of Π_b R(λ, cos_h[b]), per wavelength
   size_t wavelengths = 0;
-  std::function<double(size_t l, double cos_theta)> reflectance;   // R(λ_l, cos θ)
+  std::function<double(size_t l, double cos_theta)> reflectance;          // R(λ_l, cos θ)
   std::function<Vec3(const std::vector<double>& spectrum)> spectrum_rgb;  // linear: a reflectance spectrum → RGB
-  Vec3 f0{};     // RGB F0 as engines are given it (the exact integral at normal incidence)
-  Vec3 f82_a{};  // the F82-tint model's a (manifest models.f82_tint.a)
+  Vec3 f0{};             // RGB F0 as engines are given it (the exact integral at normal incidence)
+  Vec3 f82_a{};          // the F82-tint model's a (manifest models.f82_tint.a)
   double rgb_error = 0;  // largest |rgb − exact integral| measured (0 when rgb is the exact integral)
 };
 
@@ -47,13 +47,15 @@ struct CompensationMetal {
 // evaluations a node. rgb_error is the table's largest deviation at its midpoints. `walk_rgb` is
 // SpectralFresnel::walk_rgb itself. The per-wavelength media and colorimetry (which SpectralFresnel keeps
 // private) are rebuilt from the same recipe by the same calls, and checked against it at normal incidence.
-CompensationMetal compensation_metal(const Recipe& recipe, const std::string& dataset, const std::vector<std::string>& roots,
-                                     const Vec3& f0, const Vec3& f82_a, int table_entries = 4096);
+CompensationMetal compensation_metal(const Recipe& recipe, const std::string& dataset,
+                                     const std::vector<std::string>& roots, const Vec3& f0, const Vec3& f82_a,
+                                     int table_entries = 4096);
 
 // From any per-wavelength reflectance and linear colour map; rgb and walk_rgb are derived from them
 // exactly (slowly). For tests and for metals without a dataset.
 CompensationMetal spectral_metal(size_t wavelengths, std::function<double(size_t l, double cos_theta)> reflectance,
-                                 std::function<Vec3(const std::vector<double>& spectrum)> spectrum_rgb, const Vec3& f0, const Vec3& f82_a);
+                                 std::function<Vec3(const std::vector<double>& spectrum)> spectrum_rgb, const Vec3& f0,
+                                 const Vec3& f82_a);
 
 // The exact RGB F_avg = 2∫F_rgb(μ) μ dμ of metal.rgb (Gauss-Legendre, order 64).
 Vec3 f_avg_rgb(const CompensationMetal& metal);
@@ -68,15 +70,15 @@ struct CompensationRow {
 };
 
 struct CompensationOptions {
-  int walks = 20000;   // per estimate: N from μ = 1 and N cosine-distributed for the hemispherical value
-  uint64_t seed = 1;   // the walks depend on (seed, r) only, never on the metal: every metal sees the same walks
+  int walks = 20000;  // per estimate: N from μ = 1 and N cosine-distributed for the hemispherical value
+  uint64_t seed = 1;  // the walks depend on (seed, r) only, never on the metal: every metal sees the same walks
 };
 
 struct CompensationResult {
   double r = 0;
-  double e_normal = 0, e_avg = 0;  // E(1, r) and E_avg(r) for F = 1
-  std::vector<CompensationRow> rows;  // one per compensation_methods(), in that order
-  Vec3 walk_se_normal{}, walk_se_hemispherical{};     // standard errors of the walk's two means
+  double e_normal = 0, e_avg = 0;                              // E(1, r) and E_avg(r) for F = 1
+  std::vector<CompensationRow> rows;                           // one per compensation_methods(), in that order
+  Vec3 walk_se_normal{}, walk_se_hemispherical{};              // standard errors of the walk's two means
   double walk_de_se_normal = 0, walk_de_se_hemispherical = 0;  // ΔE00 of a one-standard-error shift: the noise floor
   int walks_absorbed = 0;  // walks that reached the bounce cap (counted as zero), of 2 N
 };

@@ -29,15 +29,18 @@ struct MetalResult {
   std::string error;  // non-empty: this metal failed
 };
 
-// One metal's comparisons at every r; the F_avg check against the manifest says the rebuilt integral is the compiled one.
-void compare_metal(const nlohmann::json& j, const Recipe& recipe, const std::vector<std::string>& roots, const ColorSpace& space,
-                   const std::vector<double>& roughness, const CompensationOptions& co, MetalResult& res) {
-  const CompensationMetal metal =
-      compensation_metal(recipe, j.at("source").get<std::string>(), roots, vec3(j.at("f0")), vec3(j.at("models").at("f82_tint").at("a")));
+// One metal's comparisons at every r; the F_avg check against the manifest says the rebuilt integral is the compiled
+// one.
+void compare_metal(const nlohmann::json& j, const Recipe& recipe, const std::vector<std::string>& roots,
+                   const ColorSpace& space, const std::vector<double>& roughness, const CompensationOptions& co,
+                   MetalResult& res) {
+  const CompensationMetal metal = compensation_metal(recipe, j.at("source").get<std::string>(), roots, vec3(j.at("f0")),
+                                                     vec3(j.at("models").at("f82_tint").at("a")));
   res.rgb_error = metal.rgb_error;
   if (j.contains("rough") && j["rough"].contains("f_avg")) {
     const Vec3 want = vec3(j["rough"]["f_avg"]), got = f_avg_rgb(metal);
-    for (int ch = 0; ch < 3; ++ch) res.f_avg_vs_manifest = std::max(res.f_avg_vs_manifest, std::abs(got[ch] - want[ch]));
+    for (int ch = 0; ch < 3; ++ch)
+      res.f_avg_vs_manifest = std::max(res.f_avg_vs_manifest, std::abs(got[ch] - want[ch]));
   }
   for (double r : roughness) {
     std::fprintf(stderr, "nkc compensation: %s r=%g\n", res.name.c_str(), r);
@@ -54,10 +57,12 @@ std::string csv(const std::vector<MetalResult>& metals) {
       for (size_t k = 0; k < c.rows.size(); ++k) {
         const CompensationRow& w = c.rows[k];
         const Vec3 zero{0, 0, 0}, &sn = k == 0 ? c.walk_se_normal : zero, &sh = k == 0 ? c.walk_se_hemispherical : zero;
-        s += fmt::format("{},{:.9g},{:.9g},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.3g},{:.3g},{:.3g},{:.3g},{:.3g},{:.3g}\n",
-                         m.name, c.r, c.r * c.r, w.method, w.albedo_normal[0], w.albedo_normal[1], w.albedo_normal[2], w.albedo_hemispherical[0],
-                         w.albedo_hemispherical[1], w.albedo_hemispherical[2], w.de_normal, w.de_hemispherical, sn[0], sn[1], sn[2], sh[0], sh[1],
-                         sh[2]);
+        s += fmt::format(
+            "{},{:.9g},{:.9g},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.3g},{:.3g},{:.3g},{:.3g},{:"
+            ".3g},{:.3g}\n",
+            m.name, c.r, c.r * c.r, w.method, w.albedo_normal[0], w.albedo_normal[1], w.albedo_normal[2],
+            w.albedo_hemispherical[0], w.albedo_hemispherical[1], w.albedo_hemispherical[2], w.de_normal,
+            w.de_hemispherical, sn[0], sn[1], sn[2], sh[0], sh[1], sh[2]);
       }
   return s;
 }
@@ -99,26 +104,30 @@ Stats walk_noise(const std::vector<MetalResult>& metals) {
 std::string summary_text(const std::vector<MetalResult>& metals) {
   const auto st = summarise(metals);
   const Stats noise = walk_noise(metals);
-  std::string s = fmt::format("{:<22} {:>8} {:>8}  {:<18} {:>8} {:>8}  {}\n", "method", "mean", "worst", "(mu = 1, at)", "mean", "worst",
-                              "(hemispherical, at)");
+  std::string s = fmt::format("{:<22} {:>8} {:>8}  {:<18} {:>8} {:>8}  {}\n", "method", "mean", "worst", "(mu = 1, at)",
+                              "mean", "worst", "(hemispherical, at)");
   auto line = [&](const std::string& name, const Stats& x) {
-    s += fmt::format("{:<22} {:>8.3f} {:>8.3f}  {:<18} {:>8.3f} {:>8.3f}  {}\n", name, x.sum_n / x.count, x.worst_n, x.where_n, x.sum_h / x.count,
-                     x.worst_h, x.where_h);
+    s += fmt::format("{:<22} {:>8.3f} {:>8.3f}  {:<18} {:>8.3f} {:>8.3f}  {}\n", name, x.sum_n / x.count, x.worst_n,
+                     x.where_n, x.sum_h / x.count, x.worst_h, x.where_h);
   };
   line("walk: 1 s.e. (noise)", noise);
   for (size_t k = 1; k < st.size(); ++k) line(compensation_methods()[k], st[k]);
   return s;
 }
 
-std::string markdown(const std::vector<MetalResult>& metals, const std::vector<std::string>& skipped, const CompensationReportOptions& o,
-                     const std::string& space, double rgb_error) {
+std::string markdown(const std::vector<MetalResult>& metals, const std::vector<std::string>& skipped,
+                     const CompensationReportOptions& o, const std::string& space, double rgb_error) {
   const auto& methods = compensation_methods();
   std::string s = "# What each multiple-scattering shortcut costs (CIEDE2000)\n\n";
   s += fmt::format(
-      "Rough GGX conductor (height-correlated Smith, alpha = r^2). Albedo at normal incidence (mu = 1) and hemispherical albedo "
-      "2 int A(mu) mu dmu, each method against the spectral random walk of Heitz et al. 2016 ({} walks per estimate, seed {}; the same "
-      "walks for every metal), as CIEDE2000 through CIELAB in linear {} (the LUTs' space). Single scattering E_F sums the metal's Fresnel at "
-      "each quadrature node, from a 4096-entry table of the exact spectral integral (largest deviation {:.1e}); hemispherical integrals "
+      "Rough GGX conductor (height-correlated Smith, alpha = r^2). Albedo at normal incidence (mu = 1) and "
+      "hemispherical albedo "
+      "2 int A(mu) mu dmu, each method against the spectral random walk of Heitz et al. 2016 ({} walks per estimate, "
+      "seed {}; the same "
+      "walks for every metal), as CIEDE2000 through CIELAB in linear {} (the LUTs' space). Single scattering E_F sums "
+      "the metal's Fresnel at "
+      "each quadrature node, from a 4096-entry table of the exact spectral integral (largest deviation {:.1e}); "
+      "hemispherical integrals "
       "by Gauss-Legendre, order 64. Manifest: {}. Written by `nkc compensation`; the methods are described in "
       "lib/compensation/compensation.h.\n\n",
       o.walks, CompensationOptions{}.seed, space, rgb_error, std::filesystem::path(o.manifest).filename().string());
@@ -137,7 +146,8 @@ std::string markdown(const std::vector<MetalResult>& metals, const std::vector<s
   for (const auto& m : metals)
     for (const auto& c : m.per_r) {
       s += fmt::format("| {} | {:g} | {:.2f} / {:.2f} |", m.name, c.r, c.walk_de_se_normal, c.walk_de_se_hemispherical);
-      for (size_t k = 1; k < c.rows.size(); ++k) s += fmt::format(" {:.2f} / {:.2f} |", c.rows[k].de_normal, c.rows[k].de_hemispherical);
+      for (size_t k = 1; k < c.rows.size(); ++k)
+        s += fmt::format(" {:.2f} / {:.2f} |", c.rows[k].de_normal, c.rows[k].de_hemispherical);
       s += "\n";
     }
   s += "\nAlbedo values (RGB) and the walk's standard errors: compensation.csv.\n";
@@ -150,7 +160,8 @@ int run_compensation(const CompensationReportOptions& o) {
   if (o.walks < 2) throw std::invalid_argument("nkc compensation: --walks must be at least 2");
   if (o.roughness.empty()) throw std::invalid_argument("nkc compensation: --roughness needs at least one value");
   for (double r : o.roughness)
-    if (!(r >= 0 && r <= 1)) throw std::invalid_argument(fmt::format("nkc compensation: roughness {} is outside [0, 1]", r));
+    if (!(r >= 0 && r <= 1))
+      throw std::invalid_argument(fmt::format("nkc compensation: roughness {} is outside [0, 1]", r));
   const auto start = std::chrono::steady_clock::now();
   const nlohmann::json manifest = read_json_file(o.manifest);
   const nlohmann::json& settings = manifest.at("settings");
@@ -165,7 +176,8 @@ int run_compensation(const CompensationReportOptions& o) {
     const std::string name = j.at("name").get<std::string>();
     if (j.contains("film") && !j["film"].is_null()) {
       skipped.push_back(name);
-      std::fprintf(stderr, "nkc compensation: skipping %s (a thin-film material; this comparison is for bare metals)\n", name.c_str());
+      std::fprintf(stderr, "nkc compensation: skipping %s (a thin-film material; this comparison is for bare metals)\n",
+                   name.c_str());
     } else {
       materials.push_back(&j);
     }
@@ -186,7 +198,8 @@ int run_compensation(const CompensationReportOptions& o) {
   });
   int failures = 0;
   for (const auto& m : results)
-    if (!m.error.empty()) std::fprintf(stderr, "nkc compensation: error: %s: %s\n", m.name.c_str(), m.error.c_str()), ++failures;
+    if (!m.error.empty())
+      std::fprintf(stderr, "nkc compensation: error: %s: %s\n", m.name.c_str(), m.error.c_str()), ++failures;
   if (failures) {
     std::fprintf(stderr, "nkc compensation: %d of %zu metals failed; nothing was written\n", failures, results.size());
     return 1;
@@ -197,10 +210,14 @@ int run_compensation(const CompensationReportOptions& o) {
     rgb_error = std::max(rgb_error, m.rgb_error);
     // The manifest stores float32: agreement to ~1e-6 says the rebuilt integral is the compiled one.
     if (m.f_avg_vs_manifest > 1e-4)
-      std::fprintf(stderr, "nkc compensation: warning: %s: F_avg differs from the manifest's by %.2g (a different dataset or recipe?)\n",
-                   m.name.c_str(), m.f_avg_vs_manifest);
+      std::fprintf(
+          stderr,
+          "nkc compensation: warning: %s: F_avg differs from the manifest's by %.2g (a different dataset or recipe?)\n",
+          m.name.c_str(), m.f_avg_vs_manifest);
     for (const auto& c : m.per_r)
-      if (c.walks_absorbed > 0) std::fprintf(stderr, "nkc compensation: note: %s r=%g: %d walks reached the bounce cap\n", m.name.c_str(), c.r, c.walks_absorbed);
+      if (c.walks_absorbed > 0)
+        std::fprintf(stderr, "nkc compensation: note: %s r=%g: %d walks reached the bounce cap\n", m.name.c_str(), c.r,
+                     c.walks_absorbed);
   }
   std::filesystem::create_directories(o.out);
   StagedWrites out;
@@ -208,8 +225,9 @@ int run_compensation(const CompensationReportOptions& o) {
   out.write_text(o.out + "/compensation.md", markdown(results, skipped, o, recipe.space, rgb_error));
   out.commit();
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("CIEDE2000 against the spectral random walk, %zu metals x %zu roughness values, %d walks per estimate\n%s", results.size(),
-              o.roughness.size(), o.walks, summary_text(results).c_str());
+  std::printf(
+      "CIEDE2000 against the spectral random walk, %zu metals x %zu roughness values, %d walks per estimate\n%s",
+      results.size(), o.roughness.size(), o.walks, summary_text(results).c_str());
   std::printf("nkc compensation: %s/compensation.csv, %s/compensation.md in %.1f s\n", o.out.c_str(), o.out.c_str(), s);
   return 0;
 }

@@ -9,11 +9,11 @@ namespace nk {
 
 struct CompensationReportOptions {
   std::string manifest = "generated/manifest.json";
-  std::string data_dir;                         // first root of the data search path
+  std::string data_dir;  // first root of the data search path
   std::vector<double> roughness{0.25, 0.5, 0.75, 1.0};
   int walks = 20000;
   std::string out = "out/compensation";
-  int threads = 0;                              // 0: all cores
+  int threads = 0;  // 0: all cores
 };
 
 // Returns the process exit code; throws on unreadable inputs.

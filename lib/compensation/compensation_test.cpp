@@ -121,9 +121,11 @@ TEST(Compensation, GreyConstantSpectralFmsEqualsRgbFavg) {
 TEST(Compensation, MixedSpectrumSpectralFmsExceedsRgbFms) {
   const CompensationMetal mixed = constant_metal({0.95, 0.3});
   const CompensationResult res = compare_compensation(mixed, 1, srgb(), {200, 1});
-  const double spectral = row(res, "kc_fms_spectral").albedo_hemispherical[0], rgb = row(res, "kc_favg_rgb").albedo_hemispherical[0];
+  const double spectral = row(res, "kc_fms_spectral").albedo_hemispherical[0],
+               rgb = row(res, "kc_favg_rgb").albedo_hemispherical[0];
   const double e_avg = res.e_avg;
-  const double want = (1 - e_avg) * (0.5 * (kulla_conty_fms(0.95, e_avg) + kulla_conty_fms(0.3, e_avg)) - kulla_conty_fms(0.625, e_avg));
+  const double want = (1 - e_avg) * (0.5 * (kulla_conty_fms(0.95, e_avg) + kulla_conty_fms(0.3, e_avg)) -
+                                     kulla_conty_fms(0.625, e_avg));
   EXPECT_GT(spectral, rgb);
   EXPECT_NEAR(spectral - rgb, want, 1e-12);
 }
@@ -138,12 +140,15 @@ TEST(Compensation, WalkAgainstKullaContyConstantGreyAtRoughnessOne) {
   const CompensationMetal grey = constant_metal({0.8});
   const CompensationResult res = compare_compensation(grey, 1, srgb(), {200000, 11});
   const CompensationRow &walk = res.rows[0], &kc = row(res, "kc_fms_spectral"), &turquin = row(res, "turquin_f0");
-  std::printf("F = 0.8, r = 1: walk %.4f +- %.4f (mu = 1), %.4f +- %.4f (hemispherical); Kulla-Conty %.4f, %.4f; Turquin %.4f, %.4f\n",
-              walk.albedo_normal[0], res.walk_se_normal[0], walk.albedo_hemispherical[0], res.walk_se_hemispherical[0], kc.albedo_normal[0],
-              kc.albedo_hemispherical[0], turquin.albedo_normal[0], turquin.albedo_hemispherical[0]);
+  std::printf(
+      "F = 0.8, r = 1: walk %.4f +- %.4f (mu = 1), %.4f +- %.4f (hemispherical); Kulla-Conty %.4f, %.4f; Turquin %.4f, "
+      "%.4f\n",
+      walk.albedo_normal[0], res.walk_se_normal[0], walk.albedo_hemispherical[0], res.walk_se_hemispherical[0],
+      kc.albedo_normal[0], kc.albedo_hemispherical[0], turquin.albedo_normal[0], turquin.albedo_hemispherical[0]);
   EXPECT_LT(res.walk_se_normal[0], 1e-3);
   EXPECT_LT(res.walk_se_hemispherical[0], 1e-3);
-  for (double diff : {walk.albedo_normal[0] - kc.albedo_normal[0], walk.albedo_hemispherical[0] - kc.albedo_hemispherical[0]}) {
+  for (double diff :
+       {walk.albedo_normal[0] - kc.albedo_normal[0], walk.albedo_hemispherical[0] - kc.albedo_hemispherical[0]}) {
     EXPECT_GT(diff, 0.015);
     EXPECT_LT(diff, 0.05);
   }

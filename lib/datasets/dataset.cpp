@@ -13,7 +13,8 @@ NkTable load_dataset(const std::string& path) {
   };
   if (ends_with(".nk")) return parse_freesnell(path);
   if (ends_with(".yml") || ends_with(".yaml")) return parse_refractiveindex_yaml(path);
-  throw InputError(path, 0, "unknown dataset format: expected a .nk (FreeSnell/SOPRA) or .yml (refractiveindex.info) file");
+  throw InputError(path, 0,
+                   "unknown dataset format: expected a .nk (FreeSnell/SOPRA) or .yml (refractiveindex.info) file");
 }
 
 }  // namespace nk

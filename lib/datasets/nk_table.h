@@ -14,12 +14,12 @@ struct NkRow {
 };
 
 struct NkTable {
-  std::string source;       // path as the user gave it
-  std::string format;       // "freesnell", "sopra", "refractiveindex-yaml"
-  std::string unit;         // spectral unit of the file: eV, um, nm, 1/cm
-  std::string citation;     // literature source
-  std::string description;  // the material, as the file describes it
-  std::vector<NkRow> rows;  // ascending in wavelength
+  std::string source;                 // path as the user gave it
+  std::string format;                 // "freesnell", "sopra", "refractiveindex-yaml"
+  std::string unit;                   // spectral unit of the file: eV, um, nm, 1/cm
+  std::string citation;               // literature source
+  std::string description;            // the material, as the file describes it
+  std::vector<NkRow> rows;            // ascending in wavelength
   std::vector<std::string> warnings;  // rows dropped or repaired while reading, each naming its line
 
   double min_nm() const { return rows.front().wavelength_nm; }

@@ -21,7 +21,8 @@ struct Tabulation {
   std::vector<int> lines;  // of each row
 };
 
-Tabulation read_tabulation(const std::string& path, const YAML::Node& entry, size_t columns, std::vector<std::string>& warnings) {
+Tabulation read_tabulation(const std::string& path, const YAML::Node& entry, size_t columns,
+                           std::vector<std::string>& warnings) {
   const YAML::Node data = entry["data"];
   if (!data || !data.IsScalar()) throw InputError(path, entry.Mark().line + 1, "expected a 'data' block of rows");
   Tabulation t;
@@ -36,7 +37,8 @@ Tabulation read_tabulation(const std::string& path, const YAML::Node& entry, siz
     auto f = split_fields(line);
     if (f.empty()) continue;
     if (f.size() != columns + 1)
-      throw InputError(path, ln, "expected " + std::to_string(columns + 1) + " numbers per row, got " + std::to_string(f.size()));
+      throw InputError(path, ln,
+                       "expected " + std::to_string(columns + 1) + " numbers per row, got " + std::to_string(f.size()));
     std::vector<double> row;
     for (auto& field : f) {
       auto v = parse_number(field);
@@ -65,14 +67,17 @@ Tabulation read_tabulation(const std::string& path, const YAML::Node& entry, siz
   return sorted;
 }
 
-double lerp_at(const std::vector<double>& x, const std::vector<double>& y, double at) { return lerp(y, bracket(x, at)); }
+double lerp_at(const std::vector<double>& x, const std::vector<double>& y, double at) {
+  return lerp(y, bracket(x, at));
+}
 
 std::vector<double> numbers(const std::string& path, const YAML::Node& node, const char* what) {
   if (!node || !node.IsScalar()) throw InputError(path, 0, std::string("expected '") + what + "'");
   std::vector<double> out;
   for (auto& f : split_fields(node.as<std::string>())) {
     auto v = parse_number(f);
-    if (!v) throw InputError(path, node.Mark().line + 1, std::string("expected numbers in '") + what + "', got '" + f + "'");
+    if (!v)
+      throw InputError(path, node.Mark().line + 1, std::string("expected numbers in '") + what + "', got '" + f + "'");
     out.push_back(*v);
   }
   return out;
@@ -83,10 +88,13 @@ std::string plain_text(const std::string& html) {
   std::string out;
   bool in_tag = false, space = false;
   for (char c : html) {
-    if (c == '<') in_tag = true;
-    else if (c == '>') in_tag = false;
+    if (c == '<')
+      in_tag = true;
+    else if (c == '>')
+      in_tag = false;
     else if (!in_tag) {
-      if (c == '\n' || c == ' ' || c == '\t') space = !out.empty();
+      if (c == '\n' || c == ' ' || c == '\t')
+        space = !out.empty();
       else {
         if (space) out += ' ';
         out += c, space = false;
@@ -117,7 +125,8 @@ double dispersion_formula(int formula, const std::vector<double>& c, double l) {
       for (size_t i = 2; i + 1 <= c.size(); i += 2) s += C(i) * std::pow(l, C(i + 1));
       return std::sqrt(s);
     case 4:  // RefractiveIndex.INFO: n² = C1 + C2 λ^C3/(λ² − C4^C5) + C6 λ^C7/(λ² − C8^C9) + Σ C(i) λ^C(i+1)
-      s = C(1) + C(2) * std::pow(l, C(3)) / (l2 - std::pow(C(4), C(5))) + C(6) * std::pow(l, C(7)) / (l2 - std::pow(C(8), C(9)));
+      s = C(1) + C(2) * std::pow(l, C(3)) / (l2 - std::pow(C(4), C(5))) +
+          C(6) * std::pow(l, C(7)) / (l2 - std::pow(C(8), C(9)));
       for (size_t i = 10; i + 1 <= c.size(); i += 2) s += C(i) * std::pow(l, C(i + 1));
       return std::sqrt(s);
     case 5:  // Cauchy: n = C1 + Σ C(2i) λ^C(2i+1)
@@ -142,7 +151,9 @@ double dispersion_formula(int formula, const std::vector<double>& c, double l) {
   return NAN;
 }
 
-NkTable parse_refractiveindex_yaml(const std::string& path) { return parse_refractiveindex_yaml_text(path, read_file_text(path)); }
+NkTable parse_refractiveindex_yaml(const std::string& path) {
+  return parse_refractiveindex_yaml_text(path, read_file_text(path));
+}
 
 NkTable parse_refractiveindex_yaml_text(const std::string& path, const std::string& text) {
   split_text_lines(path, text);  // rejects binary files with a clear message before yaml-cpp sees them
@@ -170,9 +181,12 @@ NkTable parse_refractiveindex_yaml_text(const std::string& path, const std::stri
       const int ln = entry.Mark().line + 1;
       if (!entry.IsMap() || !entry["type"]) throw InputError(path, ln, "expected a DATA entry with a 'type'");
       const std::string type = entry["type"].as<std::string>();
-      if (type == "tabulated nk") nk = read_tabulation(path, entry, 2, t.warnings);
-      else if (type == "tabulated n") n_tab = read_tabulation(path, entry, 1, t.warnings);
-      else if (type == "tabulated k") k_tab = read_tabulation(path, entry, 1, t.warnings);
+      if (type == "tabulated nk")
+        nk = read_tabulation(path, entry, 2, t.warnings);
+      else if (type == "tabulated n")
+        n_tab = read_tabulation(path, entry, 1, t.warnings);
+      else if (type == "tabulated k")
+        k_tab = read_tabulation(path, entry, 1, t.warnings);
       else if (type.rfind("formula ", 0) == 0 && type.size() == 9 && type[8] >= '1' && type[8] <= '9') {
         formula = type[8] - '0';
         coefficients = numbers(path, entry["coefficients"], "coefficients");
@@ -180,12 +194,17 @@ NkTable parse_refractiveindex_yaml_text(const std::string& path, const std::stri
         if (range.size() != 2 || !(range[0] > 0) || !(range[1] > range[0]))
           throw InputError(path, ln, "expected 'wavelength_range: min max' in µm with 0 < min < max");
       } else {
-        throw InputError(path, ln, "unknown DATA type '" + type + "': expected 'tabulated nk', 'tabulated n', 'tabulated k' or 'formula 1'..'formula 9'");
+        throw InputError(path, ln,
+                         "unknown DATA type '" + type +
+                             "': expected 'tabulated nk', 'tabulated n', 'tabulated k' or 'formula 1'..'formula 9'");
       }
     }
 
     auto add = [&](double um, double n, double k, int line) {
-      if (!(n > 0) || !std::isfinite(n)) throw InputError(path, line, "n evaluates to " + std::to_string(n) + " at " + std::to_string(um) + " µm; expected a positive number");
+      if (!(n > 0) || !std::isfinite(n))
+        throw InputError(
+            path, line,
+            "n evaluates to " + std::to_string(n) + " at " + std::to_string(um) + " µm; expected a positive number");
       t.rows.push_back({um * 1e3, n, k, std::nullopt, line});
     };
     if (nk) {
@@ -204,14 +223,17 @@ NkTable parse_refractiveindex_yaml_text(const std::string& path, const std::stri
       } else {
         // Every 1 nm, but never more than a million rows however wide the formula's stated range.
         const long steps = static_cast<long>(std::ceil(std::min((hi - lo) / 1e-3, 1e6)));
-        for (long i = 0; i <= steps; ++i) grid.push_back(i == steps ? hi : lo + (hi - lo) * static_cast<double>(i) / steps);
+        for (long i = 0; i <= steps; ++i)
+          grid.push_back(i == steps ? hi : lo + (hi - lo) * static_cast<double>(i) / steps);
       }
       for (double um : grid) {
-        const double n = n_tab ? lerp_at(n_tab->um, n_tab->values[0], um) : dispersion_formula(formula, coefficients, um);
+        const double n =
+            n_tab ? lerp_at(n_tab->um, n_tab->values[0], um) : dispersion_formula(formula, coefficients, um);
         const double k = k_tab ? lerp_at(k_tab->um, k_tab->values[0], um) : 0.0;
         add(um, n, k, n_tab ? n_tab->line : 0);
       }
-      if (formula) t.description += (t.description.empty() ? "" : "; ") + std::string("n from formula ") + std::to_string(formula);
+      if (formula)
+        t.description += (t.description.empty() ? "" : "; ") + std::string("n from formula ") + std::to_string(formula);
     } else {
       throw InputError(path, 0, "DATA has no n: expected 'tabulated nk', 'tabulated n' or a formula");
     }

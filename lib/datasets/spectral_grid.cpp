@@ -13,7 +13,8 @@ Resampled resample(const NkTable& t, const WavelengthGrid& grid, Interpolation i
   const double eps = 1e-9;
   if ((lo > grid.start_nm + eps || hi < grid.end_nm - eps) && extrap == Extrapolation::error) {
     char msg[256];
-    std::snprintf(msg, sizeof msg, "covers %.2f-%.2f nm but %.0f-%.0f nm is needed (pass --extrapolate clamp to hold the end values)",
+    std::snprintf(msg, sizeof msg,
+                  "covers %.2f-%.2f nm but %.0f-%.0f nm is needed (pass --extrapolate clamp to hold the end values)",
                   lo, hi, grid.start_nm, grid.end_nm);
     throw InputError(t.source, 0, msg);
   }

@@ -14,7 +14,7 @@ struct WavelengthGrid {
 };
 
 enum class Interpolation { wavelength, energy };  // linear in λ, or linear in photon energy hc/λ
-enum class Extrapolation { error, clamp };          // clamp: hold the first/last row's n, k
+enum class Extrapolation { error, clamp };        // clamp: hold the first/last row's n, k
 
 struct Resampled {
   std::vector<double> n, k;  // one per grid point

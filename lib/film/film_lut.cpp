@@ -39,7 +39,8 @@ Vec3 xyz_sum(const Terms& terms, const Colorimetry& c, double d) {
 // The d-independent terms of every column of `axes`, one column per work item.
 std::vector<Terms> column_terms(const FilmSpectrum& sp, const FilmAxes& axes, int threads) {
   std::vector<Terms> t(static_cast<size_t>(axes.mu_count));
-  parallel_for(t.size(), threads, [&](size_t i) { t[i] = film_angle_terms(sp, film_axis_mu(axes, static_cast<int>(i))); });
+  parallel_for(t.size(), threads,
+               [&](size_t i) { t[i] = film_angle_terms(sp, film_axis_mu(axes, static_cast<int>(i))); });
   return t;
 }
 
@@ -68,7 +69,8 @@ struct FineGrid {
 FineGrid make_fine(const FilmSpectrum& sp, const Colorimetry& c, const FilmAxes& axes, int threads) {
   const FilmAxes f = fine_axes(axes);
   FineGrid g{axes, column_terms(sp, f, threads), std::vector<Row>(static_cast<size_t>(f.d_count))};
-  parallel_for(g.rows.size(), threads, [&](size_t J) { g.rows[J] = exact_row(g.columns, c, film_axis_d(f, static_cast<int>(J))); });
+  parallel_for(g.rows.size(), threads,
+               [&](size_t J) { g.rows[J] = exact_row(g.columns, c, film_axis_d(f, static_cast<int>(J))); });
   return g;
 }
 
@@ -78,7 +80,9 @@ void refine_thickness(FineGrid& g, const Colorimetry& c, int threads) {
   const FilmAxes f = fine_axes(g.axes);
   std::vector<Row> rows(static_cast<size_t>(f.d_count));
   for (size_t J = 0; J < g.rows.size(); ++J) rows[2 * J] = std::move(g.rows[J]);
-  parallel_for(g.rows.size() - 1, threads, [&](size_t k) { rows[2 * k + 1] = exact_row(g.columns, c, film_axis_d(f, static_cast<int>(2 * k + 1))); });
+  parallel_for(g.rows.size() - 1, threads, [&](size_t k) {
+    rows[2 * k + 1] = exact_row(g.columns, c, film_axis_d(f, static_cast<int>(2 * k + 1)));
+  });
   g.rows = std::move(rows);
 }
 
@@ -88,12 +92,15 @@ void refine_angle(FineGrid& g, const FilmSpectrum& sp, const Colorimetry& c, int
   const FilmAxes f = fine_axes(g.axes);
   std::vector<Terms> columns(static_cast<size_t>(f.mu_count));
   for (size_t I = 0; I < g.columns.size(); ++I) columns[2 * I] = std::move(g.columns[I]);
-  parallel_for(g.columns.size() - 1, threads, [&](size_t k) { columns[2 * k + 1] = film_angle_terms(sp, film_axis_mu(f, static_cast<int>(2 * k + 1))); });
+  parallel_for(g.columns.size() - 1, threads, [&](size_t k) {
+    columns[2 * k + 1] = film_angle_terms(sp, film_axis_mu(f, static_cast<int>(2 * k + 1)));
+  });
   g.columns = std::move(columns);
   parallel_for(g.rows.size(), threads, [&](size_t J) {
     const double d = film_axis_d(f, static_cast<int>(J));
     Row row(g.columns.size());
-    for (size_t I = 0; I < row.size(); ++I) row[I] = I % 2 == 0 ? g.rows[J][I / 2] : mul(c.xyz_to_rgb, xyz_sum(g.columns[I], c, d));
+    for (size_t I = 0; I < row.size(); ++I)
+      row[I] = I % 2 == 0 ? g.rows[J][I / 2] : mul(c.xyz_to_rgb, xyz_sum(g.columns[I], c, d));
     g.rows[J] = std::move(row);
   });
 }
@@ -130,8 +137,10 @@ FilmLutError midpoint_error(const std::vector<Vec3>& table, const FineGrid& g, c
       const double mu = film_axis_mu(f, static_cast<int>(I));
       const double e = delta_e_rgb(film_lookup_bilinear(table, g.axes, mu, d), g.rows[J][I], space);
       all[J].take(e, mu, d);
-      if (grid_row) angle[J].take(e, mu, d);
-      else if (I % 2 == 0) thickness[J].take(e, mu, d);
+      if (grid_row)
+        angle[J].take(e, mu, d);
+      else if (I % 2 == 0)
+        thickness[J].take(e, mu, d);
     }
   });
   Worst w, a, t;
@@ -189,11 +198,13 @@ void cell(double x, int n, int& i0, double& t) {
 }  // namespace
 
 void validate(const FilmAxes& a) {
-  if (a.mu_count < 2) throw std::invalid_argument("film LUT: mu_count must be at least 2, got " + std::to_string(a.mu_count));
-  if (a.d_count < 2) throw std::invalid_argument("film LUT: d_count must be at least 2, got " + std::to_string(a.d_count));
+  if (a.mu_count < 2)
+    throw std::invalid_argument("film LUT: mu_count must be at least 2, got " + std::to_string(a.mu_count));
+  if (a.d_count < 2)
+    throw std::invalid_argument("film LUT: d_count must be at least 2, got " + std::to_string(a.d_count));
   if (!(std::isfinite(a.d_min_nm) && std::isfinite(a.d_max_nm) && a.d_min_nm >= 0 && a.d_max_nm > a.d_min_nm))
-    throw std::invalid_argument("film LUT: thickness range must satisfy 0 <= d_min < d_max, got " + std::to_string(a.d_min_nm) +
-                                " to " + std::to_string(a.d_max_nm) + " nm");
+    throw std::invalid_argument("film LUT: thickness range must satisfy 0 <= d_min < d_max, got " +
+                                std::to_string(a.d_min_nm) + " to " + std::to_string(a.d_max_nm) + " nm");
 }
 
 // Uniform in sqrt(μ): near grazing a film is a sharp resonant cavity (its top surface reflects almost all)
@@ -209,11 +220,12 @@ double film_axis_d(const FilmAxes& a, int j) {
   return a.d_min_nm + (a.d_max_nm - a.d_min_nm) * (static_cast<double>(j) / (a.d_count - 1));
 }
 
-FilmSpectrum film_spectrum(const Resampled& substrate, const Resampled& film, const WavelengthGrid& grid, double ambient_ior) {
+FilmSpectrum film_spectrum(const Resampled& substrate, const Resampled& film, const WavelengthGrid& grid,
+                           double ambient_ior) {
   const size_t n = static_cast<size_t>(grid.size());
   if (substrate.n.size() != n || substrate.k.size() != n || film.n.size() != n || film.k.size() != n)
-    throw std::invalid_argument("film_spectrum: substrate and film must be resampled onto the grid (" + std::to_string(n) +
-                                " wavelengths)");
+    throw std::invalid_argument("film_spectrum: substrate and film must be resampled onto the grid (" +
+                                std::to_string(n) + " wavelengths)");
   FilmSpectrum sp;
   sp.n0 = ambient_ior;
   for (size_t l = 0; l < n; ++l) {
@@ -263,14 +275,15 @@ Vec3 film_lookup_bilinear(const std::vector<Vec3>& table, const FilmAxes& a, dou
   return v;
 }
 
-FilmLutError film_lut_error(const FilmSpectrum& sp, const Colorimetry& c, const FilmAxes& axes, const std::vector<Vec3>& table,
-                            int threads, int random_points, uint64_t seed) {
+FilmLutError film_lut_error(const FilmSpectrum& sp, const Colorimetry& c, const FilmAxes& axes,
+                            const std::vector<Vec3>& table, int threads, int random_points, uint64_t seed) {
   validate(axes);
   check_lengths(sp, c);
   if (table.size() != static_cast<size_t>(axes.mu_count) * axes.d_count)
     throw std::invalid_argument("film_lut_error: the table's size is not mu_count x d_count");
   const FineGrid g = make_fine(sp, c, axes, threads);
-  return with_random(midpoint_error(table, g, c.space, threads), random_error(table, sp, c, axes, random_points, seed, threads));
+  return with_random(midpoint_error(table, g, c.space, threads),
+                     random_error(table, sp, c, axes, random_points, seed, threads));
 }
 
 FilmThicknessChoice film_thickness_count(const FilmSpectrum& sp, const Colorimetry& c, FilmAxes axes, int threads,
@@ -287,7 +300,8 @@ FilmThicknessChoice film_thickness_count(const FilmSpectrum& sp, const Colorimet
     choice.table = table_from_fine(g);
     choice.error = midpoint_error(choice.table, g, c.space, threads);
     if (choice.error.worst <= target)  // random points only once the midpoints pass: they need fresh Airy terms
-      choice.error = with_random(choice.error, random_error(choice.table, sp, c, g.axes, search.random_points, search.seed, threads));
+      choice.error = with_random(choice.error,
+                                 random_error(choice.table, sp, c, g.axes, search.random_points, search.seed, threads));
     choice.met = choice.error.worst <= target;
     if (choice.met) return choice;
     // The error at a point is about the sum of the two axes' own linear errors, so refine the axis whose own

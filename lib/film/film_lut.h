@@ -22,9 +22,9 @@
 namespace nk {
 
 struct FilmAxes {
-  int mu_count = 64;                      // angle entries, ≥ 2
-  double d_min_nm = 0, d_max_nm = 1000;   // 0 ≤ d_min < d_max
-  int d_count = 0;                        // thickness entries, ≥ 2: choose it with film_thickness_count
+  int mu_count = 64;                     // angle entries, ≥ 2
+  double d_min_nm = 0, d_max_nm = 1000;  // 0 ≤ d_min < d_max
+  int d_count = 0;                       // thickness entries, ≥ 2: choose it with film_thickness_count
 };
 
 // Throws std::invalid_argument for axes no table can have (counts < 2, d_min < 0, d_max ≤ d_min, non-finite).
@@ -38,7 +38,8 @@ double film_axis_d(const FilmAxes&, int j);
 
 // Film and substrate n, k (each resampled onto `grid`, as the bare LUT resamples its metal) and the ambient
 // index, ready for the Airy sum. Throws std::invalid_argument when a table's length is not the grid's.
-FilmSpectrum film_spectrum(const Resampled& substrate, const Resampled& film, const WavelengthGrid& grid, double ambient_ior);
+FilmSpectrum film_spectrum(const Resampled& substrate, const Resampled& film, const WavelengthGrid& grid,
+                           double ambient_ior);
 
 // The exact integral at one (μ, d): the renderer's spectral mode and the tests' reference. A table's
 // value at (film_axis_mu(i), film_axis_d(j)) is this function's value there, bit for bit.
@@ -60,19 +61,19 @@ Vec3 film_lookup_bilinear(const std::vector<Vec3>& table, const FilmAxes&, doubl
 // peak, at the midpoints of every cell: in d at every grid μ, in μ at every grid d, and at the cell centres;
 // and at `random_points` random (μ, d) (a fixed seed: the same points on every run and machine).
 struct FilmLutError {
-  double worst = 0;                  // the largest ΔE00 over all the points checked
+  double worst = 0;  // the largest ΔE00 over all the points checked
   double worst_mu = 1, worst_d_nm = 0;
-  double angle_only = 0;             // the largest at μ-midpoints on grid rows: what mu_count alone costs
-  double thickness_only = 0;         // the largest at d-midpoints on grid columns: what d_count alone costs
-  long points = 0;                   // how many points were checked
+  double angle_only = 0;      // the largest at μ-midpoints on grid rows: what mu_count alone costs
+  double thickness_only = 0;  // the largest at d-midpoints on grid columns: what d_count alone costs
+  long points = 0;            // how many points were checked
 };
 FilmLutError film_lut_error(const FilmSpectrum&, const Colorimetry&, const FilmAxes&, const std::vector<Vec3>& table,
                             int threads, int random_points = 2048, uint64_t seed = 0x5eed);
 
 struct FilmSearch {
-  double max_delta_e = 0.5;   // the target, ΔE00, at every check point
-  int max_d_count = 4097;     // the cap on thickness entries (4096 cells)
-  int max_mu_count = 0;       // above the given mu_count: the angle axis may grow too (n → 2n − 1), up to this
+  double max_delta_e = 0.5;  // the target, ΔE00, at every check point
+  int max_d_count = 4097;    // the cap on thickness entries (4096 cells)
+  int max_mu_count = 0;      // above the given mu_count: the angle axis may grow too (n → 2n − 1), up to this
   int random_points = 2048;
   uint64_t seed = 0x5eed;
 };

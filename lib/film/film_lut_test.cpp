@@ -26,8 +26,8 @@ Resampled on_grid(const std::string& dataset) {
 }
 
 const Colorimetry& srgb_d65() {
-  static const Colorimetry c =
-      load_colorimetry(std::string(NKC_SOURCE_DIR) + "/cie/catalog.json", data_search_path(""), kGrid, "D65", color_space("srgb"));
+  static const Colorimetry c = load_colorimetry(std::string(NKC_SOURCE_DIR) + "/cie/catalog.json", data_search_path(""),
+                                                kGrid, "D65", color_space("srgb"));
   return c;
 }
 
@@ -57,7 +57,8 @@ double worst_against_bare(const std::vector<Vec3>& table, const FilmAxes& axes, 
   double worst = 0;
   for (int i = 0; i < axes.mu_count; ++i) {
     const Vec3 bare = spectral_rgb(media, srgb_d65(), film_axis_mu(axes, i));
-    for (int j = 0; j < rows; ++j) worst = std::max(worst, max_abs_diff(table[static_cast<size_t>(j) * axes.mu_count + i], bare));
+    for (int j = 0; j < rows; ++j)
+      worst = std::max(worst, max_abs_diff(table[static_cast<size_t>(j) * axes.mu_count + i], bare));
   }
   return worst;
 }
@@ -70,7 +71,10 @@ constexpr double kBareTolerance = 1e-12;
 
 TEST(FilmLut, ZeroThicknessRowIsBareLut) {
   REQUIRE_DATA();
-  struct Case { const char *substrate, *film; double n0; };
+  struct Case {
+    const char *substrate, *film;
+    double n0;
+  };
   const Case cases[] = {{"nk/freesnell/ti.nk", "nk/refractiveindex/TiO2-Sarkar.yml", 1.0},
                         {"nk/freesnell/ag.nk", "nk/refractiveindex/SiO2-Malitson.yml", 1.0},
                         {"nk/freesnell/au.nk", "nk/refractiveindex/Fe2O3-Querry-o.yml", 1.33}};
@@ -92,7 +96,8 @@ TEST(FilmLut, FilmOfAmbientIndexIsBareAtEveryThickness) {
   for (double n0 : {1.0, 1.33}) {
     const Resampled sub = on_grid("nk/freesnell/ti.nk");
     const FilmAxes axes{64, 0, 1000, 17};
-    const std::vector<Vec3> t = compile_film_lut(film_spectrum(sub, constant_index(n0), kGrid, n0), srgb_d65(), axes, 0);
+    const std::vector<Vec3> t =
+        compile_film_lut(film_spectrum(sub, constant_index(n0), kGrid, n0), srgb_d65(), axes, 0);
     worst = std::max(worst, worst_against_bare(t, axes, sub, n0, axes.d_count));
   }
   EXPECT_LT(worst, kBareTolerance);  // 1.3e-15 measured
@@ -104,7 +109,8 @@ TEST(FilmLut, LosslessFilmOnSilverHasLuminanceAtMostOne) {
   // RGB components may exceed 1 (saturated colours outside sRGB), so the bound is checked on Y.
   REQUIRE_DATA();
   const FilmAxes axes{64, 0, 1000, 129};
-  const FilmSpectrum sp = film_spectrum(on_grid("nk/freesnell/ag.nk"), on_grid("nk/refractiveindex/SiO2-Malitson.yml"), kGrid, 1.0);
+  const FilmSpectrum sp =
+      film_spectrum(on_grid("nk/freesnell/ag.nk"), on_grid("nk/refractiveindex/SiO2-Malitson.yml"), kGrid, 1.0);
   const std::vector<Vec3> t = compile_film_lut(sp, srgb_d65(), axes, 0);
   const Mat3 to_xyz = inverse(srgb_d65().xyz_to_rgb);
   double max_y = 0, min_y = 1;
@@ -113,15 +119,16 @@ TEST(FilmLut, LosslessFilmOnSilverHasLuminanceAtMostOne) {
     max_y = std::max(max_y, y), min_y = std::min(min_y, y);
   }
   EXPECT_LE(max_y, 1 + 1e-12);  // 1 + 6.7e-16 measured, at grazing (R = 1; Σ w_y = 1 within rounding)
-  EXPECT_GT(max_y, 0.999);  // grazing rows reach R = 1: the bound is approached, not trivially met
-  EXPECT_GT(min_y, 0.5);    // silver stays bright under silica
+  EXPECT_GT(max_y, 0.999);      // grazing rows reach R = 1: the bound is approached, not trivially met
+  EXPECT_GT(min_y, 0.5);        // silver stays bright under silica
   RecordProperty("max_y_minus_1", sci(max_y - 1));
 }
 
 TEST(FilmLut, TableValuesAreTheExactIntegral) {
   REQUIRE_DATA();
   const FilmAxes axes{16, 20, 320, 11};
-  const FilmSpectrum sp = film_spectrum(on_grid("nk/freesnell/ti.nk"), on_grid("nk/refractiveindex/TiO2-Sarkar.yml"), kGrid, 1.0);
+  const FilmSpectrum sp =
+      film_spectrum(on_grid("nk/freesnell/ti.nk"), on_grid("nk/refractiveindex/TiO2-Sarkar.yml"), kGrid, 1.0);
   const std::vector<Vec3> t = compile_film_lut(sp, srgb_d65(), axes, 0);
   EXPECT_EQ(film_axis_mu(axes, 0), 1.0);
   EXPECT_EQ(film_axis_mu(axes, axes.mu_count - 1), 0.0);
@@ -168,8 +175,11 @@ const Coarse& tantalum_5nm() {
   static const Coarse k = [] {
     Coarse r;
     r.grid.step_nm = 5;
-    r.c = load_colorimetry(std::string(NKC_SOURCE_DIR) + "/cie/catalog.json", data_search_path(""), r.grid, "D65", color_space("srgb"));
-    auto rs = [&](const char* f) { return resample(load_dataset(test::data(f)), r.grid, Interpolation::wavelength, Extrapolation::error); };
+    r.c = load_colorimetry(std::string(NKC_SOURCE_DIR) + "/cie/catalog.json", data_search_path(""), r.grid, "D65",
+                           color_space("srgb"));
+    auto rs = [&](const char* f) {
+      return resample(load_dataset(test::data(f)), r.grid, Interpolation::wavelength, Extrapolation::error);
+    };
     r.sp = film_spectrum(rs("nk/freesnell/ta.nk"), rs("nk/refractiveindex/Ta2O5-Cheikh-amorphous.yml"), r.grid, 1.0);
     return r;
   }();
@@ -181,7 +191,8 @@ TEST(FilmLut, ChosenSizeHoldsDeltaE00AtRandomPoints) {
   // grazing the film's top interface reflects almost fully and the film becomes a sharp cavity: 64 uniform-cos
   // entries miss ΔE00 0.5 there (0.66), so the angle axis may grow.
   REQUIRE_DATA();
-  const FilmSpectrum sp = film_spectrum(on_grid("nk/freesnell/ti.nk"), on_grid("nk/refractiveindex/TiO2-Sarkar.yml"), kGrid, 1.0);
+  const FilmSpectrum sp =
+      film_spectrum(on_grid("nk/freesnell/ti.nk"), on_grid("nk/refractiveindex/TiO2-Sarkar.yml"), kGrid, 1.0);
   FilmSearch search;
   search.max_mu_count = 1024;
   const FilmThicknessChoice choice = film_thickness_count(sp, srgb_d65(), FilmAxes{64, 0, 300, 0}, 0, search);
@@ -194,7 +205,8 @@ TEST(FilmLut, ChosenSizeHoldsDeltaE00AtRandomPoints) {
   double worst = 0;
   for (int k = 0; k < 1000; ++k) {
     const double mu = u(rng), d = 300 * u(rng);
-    worst = std::max(worst, delta_e_rgb(film_lookup_bilinear(choice.table, axes, mu, d), film_rgb(sp, srgb_d65(), mu, d), color_space("srgb")));
+    worst = std::max(worst, delta_e_rgb(film_lookup_bilinear(choice.table, axes, mu, d),
+                                        film_rgb(sp, srgb_d65(), mu, d), color_space("srgb")));
   }
   EXPECT_LE(worst, 0.5);
   // The size is needed: one step back along d fails, already between rows at normal incidence (where the
@@ -205,13 +217,15 @@ TEST(FilmLut, ChosenSizeHoldsDeltaE00AtRandomPoints) {
   double coarse_worst = 0;
   for (int j = 0; j + 1 < coarser.d_count; ++j) {
     const double d = 0.5 * (film_axis_d(coarser, j) + film_axis_d(coarser, j + 1));
-    coarse_worst = std::max(coarse_worst, delta_e_rgb(film_lookup_bilinear(coarse, coarser, 1, d), film_rgb(sp, srgb_d65(), 1, d), color_space("srgb")));
+    coarse_worst = std::max(coarse_worst, delta_e_rgb(film_lookup_bilinear(coarse, coarser, 1, d),
+                                                      film_rgb(sp, srgb_d65(), 1, d), color_space("srgb")));
   }
   EXPECT_GT(coarse_worst, 0.5);
   // And the table is not trivially smooth: the film's colour runs through its sequence along d.
   double span = 0;
   for (int j = 0; j < axes.d_count; ++j)
-    span = std::max(span, delta_e_rgb(choice.table[0], choice.table[static_cast<size_t>(j) * axes.mu_count], color_space("srgb")));
+    span = std::max(
+        span, delta_e_rgb(choice.table[0], choice.table[static_cast<size_t>(j) * axes.mu_count], color_space("srgb")));
   EXPECT_GT(span, 30);
   RecordProperty("mu_count", axes.mu_count);
   RecordProperty("d_count", axes.d_count);
@@ -268,7 +282,8 @@ TEST(FilmLut, SearchStopsWhenTheAngleAxisAloneMissesTheTarget) {
   // Rows stay rows at every finer count, so an error between angle entries cannot be cured by thickness entries:
   // with a fixed angle axis of only 9 entries, titanium's film between them makes the search give up at once.
   REQUIRE_DATA();
-  const FilmSpectrum sp = film_spectrum(on_grid("nk/freesnell/ti.nk"), on_grid("nk/refractiveindex/TiO2-Sarkar.yml"), kGrid, 1.0);
+  const FilmSpectrum sp =
+      film_spectrum(on_grid("nk/freesnell/ti.nk"), on_grid("nk/refractiveindex/TiO2-Sarkar.yml"), kGrid, 1.0);
   const FilmThicknessChoice c = film_thickness_count(sp, srgb_d65(), FilmAxes{9, 0, 300, 0}, 0);
   EXPECT_FALSE(c.met);
   EXPECT_EQ(c.axes.mu_count, 9);

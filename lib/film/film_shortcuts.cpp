@@ -42,7 +42,8 @@ double lobe_spectral(const Lobe& g, double lambda_m) {
 C at_wavelength(const std::vector<double>& lambda, const std::vector<C>& v, double l) {
   if (lambda.size() < 2 || !(l >= lambda.front() && l <= lambda.back()))
     throw std::invalid_argument("sample_film: " + std::to_string(l) + " nm is outside the spectrum's grid");
-  const size_t i = std::min<size_t>(lambda.size() - 2, static_cast<size_t>(std::upper_bound(lambda.begin(), lambda.end(), l) - lambda.begin()) - 1);
+  const size_t i = std::min<size_t>(
+      lambda.size() - 2, static_cast<size_t>(std::upper_bound(lambda.begin(), lambda.end(), l) - lambda.begin()) - 1);
   const double u = (l - lambda[i]) / (lambda[i + 1] - lambda[i]);
   return v[i] + u * (v[i + 1] - v[i]);
 }
@@ -70,7 +71,8 @@ RgbFilm sample_film(const FilmSpectrum& sp, const std::array<double, 3>& lambda_
 
 Vec3 three_wavelength_rgb(const RgbFilm& f, double mu, double d_nm) {
   Vec3 v;
-  for (int c = 0; c < 3; ++c) v[c] = reflectance_at(film_angle_terms(f.n0, f.film[c], f.substrate[c], f.lambda_nm[c], mu), d_nm);
+  for (int c = 0; c < 3; ++c)
+    v[c] = reflectance_at(film_angle_terms(f.n0, f.film[c], f.substrate[c], f.lambda_nm[c], mu), d_nm);
   return v;
 }
 
@@ -127,7 +129,8 @@ Vec3 film_f82_tint(const FilmSpectrum& sp, const Colorimetry& c, double mu, doub
 }
 
 CurveSummary summarise_curve(const std::vector<double>& d, const std::vector<double>& de, double threshold) {
-  if (d.empty() || d.size() != de.size()) throw std::invalid_argument("summarise_curve: thickness and ΔE00 samples differ in number or are empty");
+  if (d.empty() || d.size() != de.size())
+    throw std::invalid_argument("summarise_curve: thickness and ΔE00 samples differ in number or are empty");
   if (!std::is_sorted(d.begin(), d.end())) throw std::invalid_argument("summarise_curve: thicknesses must ascend");
   CurveSummary s;
   s.max = de[0], s.d_of_max_nm = d[0];

@@ -38,10 +38,10 @@ Vec3 three_wavelength_rgb(const RgbFilm&, double mu, double d_nm);
 // with OPD = 2 n_f d cosθ_f and φ = arg r10 + arg r12. Exact (all orders) for a lossless film below its
 // critical angle, where r10 = −r01 is real and t01 t10 = T01.
 struct FourierTerms {
-  double c0, c1;     // C0 and C_1 (C_m = C_1 ρ^{m−1})
-  double rho;        // ρ
-  double phase;      // φ, radians
-  double opd_per_nm; // OPD / d = 2 n_f cosθ_f (dimensionless)
+  double c0, c1;      // C0 and C_1 (C_m = C_1 ρ^{m−1})
+  double rho;         // ρ
+  double phase;       // φ, radians
+  double opd_per_nm;  // OPD / d = 2 n_f cosθ_f (dimensionless)
 };
 struct FourierTermsSP {
   FourierTerms s, p;
@@ -85,7 +85,7 @@ struct CurveSummary {
   bool exceeds = false;
   double first_exceeds_nm = 0;  // meaningful when exceeds
   double mean = 0, max = 0, d_of_max_nm = 0;
-  double fraction_above = 0;    // the share of the samples above threshold
+  double fraction_above = 0;  // the share of the samples above threshold
 };
 // d ascending, the same length as de (≥ 1), else std::invalid_argument.
 CurveSummary summarise_curve(const std::vector<double>& d_nm, const std::vector<double>& de, double threshold = 1);

@@ -61,7 +61,8 @@ TEST(ThreeWavelength, AtZeroThicknessIsTheBareMetalAtThoseWavelengths) {
   const RgbFilm f = made_up(1.0, {C(2.3, 0.01), C(2.45, 0.02), C(2.6, 0.05)});
   for (double mu : {1.0, 0.8, 0.5, 0.1}) {
     const Vec3 v = three_wavelength_rgb(f, mu, 0);
-    for (int c = 0; c < 3; ++c) EXPECT_NEAR(v[c], bare(f.substrate[c], 1.0, mu), 1e-14) << "mu " << mu << " channel " << c;
+    for (int c = 0; c < 3; ++c)
+      EXPECT_NEAR(v[c], bare(f.substrate[c], 1.0, mu), 1e-14) << "mu " << mu << " channel " << c;
   }
 }
 
@@ -70,7 +71,9 @@ TEST(ThreeWavelength, AtZeroThicknessIsTheBareMetalAtThoseWavelengths) {
 TEST(ThreeWavelength, AtZeroThicknessIsTheBareThreeWavelengthModel) {
   REQUIRE_DATA();
   const WavelengthGrid grid;
-  auto on_grid = [&](const std::string& d) { return resample(load_dataset(test::data(d)), grid, Interpolation::wavelength, Extrapolation::error); };
+  auto on_grid = [&](const std::string& d) {
+    return resample(load_dataset(test::data(d)), grid, Interpolation::wavelength, Extrapolation::error);
+  };
   const Resampled ti = on_grid("nk/freesnell/ti.nk");
   const RgbFilm f = sample_film(film_spectrum(ti, on_grid("nk/refractiveindex/TiO2-Sarkar.yml"), grid, 1.0));
   for (double mu : {1.0, 0.5, 0.05}) {
@@ -101,7 +104,8 @@ TEST(BelcourBarla, FourierSeriesToAllOrdersIsTheMonochromaticAirySum) {
       for (double d : {0.0, 37.0, 180.0, 655.0}) {
         const double lambda = 532;
         const FourierTermsSP t = fourier_terms(1.0, nf, metal, lambda, mu);
-        const double series = 0.5 * (fourier_reflectance(t.s, lambda, d, 400) + fourier_reflectance(t.p, lambda, d, 400));
+        const double series =
+            0.5 * (fourier_reflectance(t.s, lambda, d, 400) + fourier_reflectance(t.p, lambda, d, 400));
         EXPECT_NEAR(series, film_reflectance({1.0, nf, d, metal}, lambda, mu), 1e-12) << nf << " " << mu << " " << d;
       }
 }
@@ -114,7 +118,8 @@ TEST(BelcourBarla, AFilmOfTheAmbientsIndexVanishes) {
       for (double d : {0.0, 120.0, 900.0})
         for (int orders : {2, 3}) {
           const Vec3 v = belcour_barla_rgb(f, m, mu, d, orders);
-          for (int c = 0; c < 3; ++c) EXPECT_NEAR(v[c], bare(f.substrate[c], n0, mu), 1e-12) << n0 << " " << mu << " " << d;
+          for (int c = 0; c < 3; ++c)
+            EXPECT_NEAR(v[c], bare(f.substrate[c], n0, mu), 1e-12) << n0 << " " << mu << " " << d;
         }
   }
 }
@@ -126,7 +131,8 @@ TEST(BelcourBarla, ThickFilmTendsToTheIncoherentSum) {
   const Mat3 m = bb_xyz_to_rgb(color_space("rec2020"));
   for (double mu : {1.0, 0.5, 0.15}) {
     const Vec3 v = belcour_barla_rgb(f, m, mu, 1e5, 3);
-    for (int c = 0; c < 3; ++c) EXPECT_NEAR(v[c], incoherent(1.0, f.film[c].real(), f.substrate[c], mu), 1e-12) << mu << " " << c;
+    for (int c = 0; c < 3; ++c)
+      EXPECT_NEAR(v[c], incoherent(1.0, f.film[c].real(), f.substrate[c], mu), 1e-12) << mu << " " << c;
   }
   // ... and at 1 µm it is not yet (the fringes are still visible): the test above is not vacuous.
   const Vec3 near = belcour_barla_rgb(f, m, 1.0, 300, 3);
@@ -154,18 +160,21 @@ TEST(BelcourBarla, SensitivityIsTheFourierTransformOfTheFits) {
         for (int c = 0; c < 3; ++c) sum[c] += w * s[c] * std::cos(2 * kPi * x / l + psi);
       }
       const Vec3 s = bb_sensitivity(x, psi);
-      for (int c = 0; c < 3; ++c) EXPECT_NEAR(sum[c] * h / 3 * 1e-9 / 1.0685e-7, s[c], 1e-9) << "x " << x << " psi " << psi << " c " << c;
+      for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(sum[c] * h / 3 * 1e-9 / 1.0685e-7, s[c], 1e-9) << "x " << x << " psi " << psi << " c " << c;
     }
 }
 
 // Belcour & Barla publish no accuracy figure for their fits. What they achieve against the CIE 1931 tables nkc
 // integrates with, measured over 360-830 nm: within 0.014 at each function's peak (ȳ(555 nm) = 1.0135), and at
 // worst 0.123 (x̄, at 576 nm), 0.084 (ȳ, 502 nm), 0.199 (z̄, 432 nm), about 12% of each peak: one symmetric Gaussian
-// (in 1/λ) per lobe cannot follow the functions' asymmetric shoulders. The bounds below are those, rounded up, so a wrong constant or lobe fails.
+// (in 1/λ) per lobe cannot follow the functions' asymmetric shoulders. The bounds below are those, rounded up, so a
+// wrong constant or lobe fails.
 TEST(BelcourBarla, GaussianFitsFollowTheCie1931Tables) {
   REQUIRE_DATA();
   const WavelengthGrid grid;
-  const Colorimetry c = load_colorimetry(std::string(NKC_SOURCE_DIR) + "/cie/catalog.json", data_search_path(""), grid, "D65", color_space("srgb"));
+  const Colorimetry c = load_colorimetry(std::string(NKC_SOURCE_DIR) + "/cie/catalog.json", data_search_path(""), grid,
+                                         "D65", color_space("srgb"));
   const Observer& o = c.observer;
   auto at = [&](double l) { return static_cast<size_t>(l - grid.start_nm); };
   EXPECT_NEAR(bb_cmf_fit(600)[0], o.x[at(600)], 0.02);
@@ -175,7 +184,8 @@ TEST(BelcourBarla, GaussianFitsFollowTheCie1931Tables) {
   Vec3 worst{0, 0, 0};
   for (int i = 0; i < grid.size(); ++i) {
     const Vec3 f = bb_cmf_fit(grid.at(i));
-    worst = {std::max(worst[0], std::abs(f[0] - o.x[i])), std::max(worst[1], std::abs(f[1] - o.y[i])), std::max(worst[2], std::abs(f[2] - o.z[i]))};
+    worst = {std::max(worst[0], std::abs(f[0] - o.x[i])), std::max(worst[1], std::abs(f[1] - o.y[i])),
+             std::max(worst[2], std::abs(f[2] - o.z[i]))};
   }
   EXPECT_LT(worst[0], 0.13);
   EXPECT_LT(worst[1], 0.09);
@@ -189,9 +199,11 @@ TEST(BelcourBarla, GaussianFitsFollowTheCie1931Tables) {
 TEST(BelcourBarla, FollowsTheExactIntegralForADispersionFreeFilm) {
   REQUIRE_DATA();
   const WavelengthGrid grid;
-  const Colorimetry c = load_colorimetry(std::string(NKC_SOURCE_DIR) + "/cie/catalog.json", data_search_path(""), grid, "D65", color_space("srgb"));
+  const Colorimetry c = load_colorimetry(std::string(NKC_SOURCE_DIR) + "/cie/catalog.json", data_search_path(""), grid,
+                                         "D65", color_space("srgb"));
   FilmSpectrum sp;
-  for (int i = 0; i < grid.size(); ++i) sp.lambda_nm.push_back(grid.at(i)), sp.film.emplace_back(1.8, 0), sp.substrate.emplace_back(1.5, 3.5);
+  for (int i = 0; i < grid.size(); ++i)
+    sp.lambda_nm.push_back(grid.at(i)), sp.film.emplace_back(1.8, 0), sp.substrate.emplace_back(1.5, 3.5);
   const RgbFilm f = sample_film(sp);
   const Mat3 m = bb_xyz_to_rgb(c.space);
   for (double mu : {1.0, 0.5}) {
@@ -199,7 +211,8 @@ TEST(BelcourBarla, FollowsTheExactIntegralForADispersionFreeFilm) {
     for (int d = 0; d <= 1000; d += 5) {
       const Vec3 exact = film_rgb(sp, c, mu, d);
       const double e = delta_e_rgb(belcour_barla_rgb(f, m, mu, d, 3), exact, c.space);
-      bb_worst = std::max(bb_worst, e), bb_mean += e / 201, naive_mean += delta_e_rgb(three_wavelength_rgb(f, mu, d), exact, c.space) / 201;
+      bb_worst = std::max(bb_worst, e), bb_mean += e / 201,
+      naive_mean += delta_e_rgb(three_wavelength_rgb(f, mu, d), exact, c.space) / 201;
     }
     // Measured: worst 3.41 / 3.33, mean 1.28 / 1.21 (μ = 1 / 0.5); three wavelengths mean 7.95 / 6.77.
     EXPECT_LT(bb_worst, 3.6) << mu;
@@ -211,9 +224,13 @@ TEST(BelcourBarla, FollowsTheExactIntegralForADispersionFreeFilm) {
 TEST(F82Tint, ExactAtNormalIncidenceAndAtItsFitAngle) {
   REQUIRE_DATA();
   const WavelengthGrid grid;
-  const Colorimetry c = load_colorimetry(std::string(NKC_SOURCE_DIR) + "/cie/catalog.json", data_search_path(""), grid, "D65", color_space("srgb"));
-  auto on_grid = [&](const std::string& d) { return resample(load_dataset(test::data(d)), grid, Interpolation::wavelength, Extrapolation::error); };
-  const FilmSpectrum sp = film_spectrum(on_grid("nk/freesnell/ti.nk"), on_grid("nk/refractiveindex/TiO2-Sarkar.yml"), grid, 1.0);
+  const Colorimetry c = load_colorimetry(std::string(NKC_SOURCE_DIR) + "/cie/catalog.json", data_search_path(""), grid,
+                                         "D65", color_space("srgb"));
+  auto on_grid = [&](const std::string& d) {
+    return resample(load_dataset(test::data(d)), grid, Interpolation::wavelength, Extrapolation::error);
+  };
+  const FilmSpectrum sp =
+      film_spectrum(on_grid("nk/freesnell/ti.nk"), on_grid("nk/refractiveindex/TiO2-Sarkar.yml"), grid, 1.0);
   for (double d : {0.0, 80.0, 250.0}) {
     const Vec3 f0 = film_rgb(sp, c, 1, d), f82 = film_rgb(sp, c, kF82Mu, d), mid = film_rgb(sp, c, 0.5, d);
     const Vec3 a = film_f82_tint(sp, c, 1, d), b = film_f82_tint(sp, c, kF82Mu, d), m = film_f82_tint(sp, c, 0.5, d);
@@ -221,7 +238,8 @@ TEST(F82Tint, ExactAtNormalIncidenceAndAtItsFitAngle) {
       EXPECT_EQ(a[k], f0[k]) << d;
       EXPECT_NEAR(b[k], f82[k], 1e-12) << d;
     }
-    EXPECT_GT(std::abs(m[0] - mid[0]) + std::abs(m[1] - mid[1]) + std::abs(m[2] - mid[2]), 1e-4) << "60 degrees is a prediction, not a fit point";
+    EXPECT_GT(std::abs(m[0] - mid[0]) + std::abs(m[1] - mid[1]) + std::abs(m[2] - mid[2]), 1e-4)
+        << "60 degrees is a prediction, not a fit point";
   }
 }
 

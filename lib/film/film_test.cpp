@@ -62,7 +62,9 @@ std::string sci(double x) {
   return buf;
 }
 
-double bare(C substrate, double n0, double cos_i) { return fresnel_reference(substrate.real(), substrate.imag(), n0, cos_i); }
+double bare(C substrate, double n0, double cos_i) {
+  return fresnel_reference(substrate.real(), substrate.imag(), n0, cos_i);
+}
 
 TEST(Film, ZeroThicknessIsBareInterface) {
   // At d = 0 the Airy form (r01 + r12)/(1 + r01 r12) equals r02 algebraically; only rounding separates them.
@@ -93,11 +95,15 @@ TEST(Film, MatchingAmbientIsBareInterface) {
 }
 
 TEST(Film, LosslessStackConservesEnergy) {
-  struct Case { double n0; C film, sub; };
-  const Case cases[] = {
-      {1.0, kMgF2, kGlass}, {1.0, C(2.35, 0), kGlass}, {1.33, kSiO2, kSilicon.real()},
-      {1.5, C(1.0, 0), C(1.5, 0)},   // air gap between glasses: frustrated total reflection past 41.8°
-      {1.5, C(1.6, 0), C(1.0, 0)}};  // total reflection at the substrate past 41.8°: T = 0, R = 1
+  struct Case {
+    double n0;
+    C film, sub;
+  };
+  const Case cases[] = {{1.0, kMgF2, kGlass},
+                        {1.0, C(2.35, 0), kGlass},
+                        {1.33, kSiO2, kSilicon.real()},
+                        {1.5, C(1.0, 0), C(1.5, 0)},  // air gap between glasses: frustrated total reflection past 41.8°
+                        {1.5, C(1.6, 0), C(1.0, 0)}};  // total reflection at the substrate past 41.8°: T = 0, R = 1
   double worst = 0, max_t = 0;
   for (const Case& k : cases)
     for (double d : {0.0, 50.0, 123.4, 800.0})
@@ -142,9 +148,12 @@ TEST(Film, HalfWaveFilmIsAbsentee) {
 }
 
 TEST(Film, MatchesCharacteristicMatrix) {
-  struct Case { double n0; C film, sub; };
+  struct Case {
+    double n0;
+    C film, sub;
+  };
   const Case cases[] = {{1.0, kTiO2, kTitanium}, {1.0, kSiO2, kSilver}, {1.33, kTitanium, kGold},
-                        {1.0, kGold, kSilicon},  {1.0, kMgF2, kGlass},   {1.5, C(1.0, 0), kSilver}};
+                        {1.0, kGold, kSilicon},  {1.0, kMgF2, kGlass},  {1.5, C(1.0, 0), kSilver}};
   double worst = 0;
   for (const Case& k : cases)
     for (double d : {1.0, 35.0, 120.0, 333.3, 1500.0})
@@ -191,8 +200,7 @@ TEST(Film, NegativeZeroAbsorptionIsLossless) {
 
 TEST(Film, GrazingIncidenceReflectsFully) {
   for (C film : {kTiO2, C(1.0, 0)})  // C(1, 0) = ambient: q_0 = q_f = 0, the degenerate corner
-    for (C sub : {kSilver, kGlass, C(1.0, 0)})
-      EXPECT_EQ(film_reflectance({1.0, film, 100, sub}, 550, 0), 1.0);
+    for (C sub : {kSilver, kGlass, C(1.0, 0)}) EXPECT_EQ(film_reflectance({1.0, film, 100, sub}, 550, 0), 1.0);
 }
 
 TEST(Film, ReflectanceIsBounded) {

@@ -128,7 +128,8 @@ std::vector<FilmAngleTerms> film_angle_terms(const FilmSpectrum& sp, double cos_
   if (sp.film.size() != n || sp.substrate.size() != n)
     throw std::invalid_argument("FilmSpectrum: film, substrate and lambda_nm differ in length");
   std::vector<FilmAngleTerms> terms(n);
-  for (size_t i = 0; i < n; ++i) terms[i] = film_angle_terms(sp.n0, sp.film[i], sp.substrate[i], sp.lambda_nm[i], cos_i);
+  for (size_t i = 0; i < n; ++i)
+    terms[i] = film_angle_terms(sp.n0, sp.film[i], sp.substrate[i], sp.lambda_nm[i], cos_i);
   return terms;
 }
 

@@ -23,14 +23,14 @@
 namespace nk {
 
 struct FilmStack {
-  double n0;                         // ambient, real
-  std::complex<double> film;         // n_f + i k_f
-  double thickness_nm;               // d ≥ 0
-  std::complex<double> substrate;    // n + i k
+  double n0;                       // ambient, real
+  std::complex<double> film;       // n_f + i k_f
+  double thickness_nm;             // d ≥ 0
+  std::complex<double> substrate;  // n + i k
 };
 
 struct Amplitudes {
-  std::complex<double> rs, rp;       // complex reflection amplitudes, p in Born & Wolf's convention
+  std::complex<double> rs, rp;  // complex reflection amplitudes, p in Born & Wolf's convention
 };
 
 // Everything about one (wavelength, angle) that does not depend on d: the two interfaces' Fresnel amplitudes
@@ -42,8 +42,8 @@ struct FilmAngleTerms {
 };
 
 // The d-independent terms for one wavelength and angle.
-FilmAngleTerms film_angle_terms(double n0, std::complex<double> film, std::complex<double> substrate,
-                                double lambda_nm, double cos_i);
+FilmAngleTerms film_angle_terms(double n0, std::complex<double> film, std::complex<double> substrate, double lambda_nm,
+                                double cos_i);
 
 // Unpolarised R = (|r_s|² + |r_p|²)/2 from precomputed terms, in real arithmetic (the LUT hot path).
 double reflectance_at(const FilmAngleTerms& terms, double thickness_nm);

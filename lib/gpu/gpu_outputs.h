@@ -20,7 +20,7 @@ struct Texture {
   std::string name;  // file stem, e.g. "metals_lut_half"
   Image image;
   std::vector<std::pair<std::string, std::string>> attributes;  // in order; written into the EXR and the KTX2
-  std::string rows_key;           // the attribute listing what each row or block is ("nkc_materials", "nkc_blocks"), if any
+  std::string rows_key;  // the attribute listing what each row or block is ("nkc_materials", "nkc_blocks"), if any
   std::vector<std::string> rows;
 };
 

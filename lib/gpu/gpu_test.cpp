@@ -29,8 +29,8 @@ namespace {
 const std::string kGenerated = std::string(NKC_SOURCE_DIR) + "/generated/";
 
 // Half precision: a value rounds to within 2^-11 relative (4.88e-4: 11 significant bits), and a bilinear blend of two
-// rounded values of one sign stays within that of the blend; 5e-6 absolute covers the float arithmetic of the texture coordinate
-// (an entry index near 1000 carries ~6e-5 of rounding, times the step between entries).
+// rounded values of one sign stays within that of the blend; 5e-6 absolute covers the float arithmetic of the texture
+// coordinate (an entry index near 1000 carries ~6e-5 of rounding, times the step between entries).
 constexpr double kHalfRelative = 4.9e-4, kAbsolute = 5e-6;
 
 Image load_exr(const std::string& name) {
@@ -92,7 +92,8 @@ TEST(GpuTextures, LutRowsSampledBilinearlyAreTheLookup) {
       float gpu[3];
       im.sample(u, v, gpu);
       const nklut::Rgb ref = nklut::lookup(lut, c);
-      for (int ch = 0; ch < 3; ++ch) worst.check(gpu[ch], (&ref.r)[ch], std::string(lut.meta.name) + " at cos " + std::to_string(c));
+      for (int ch = 0; ch < 3; ++ch)
+        worst.check(gpu[ch], (&ref.r)[ch], std::string(lut.meta.name) + " at cos " + std::to_string(c));
     }
   }
   std::printf("bare LUTs: worst relative difference %.2e (half rounding bound 4.88e-4)\n", worst.rel);
@@ -110,10 +111,12 @@ TEST(GpuTextures, RoughBlocksSampledBilinearlyAreTheLookup) {
     const int channels = block == 0 ? 1 : 3;
     for (int i = 0; i <= 120; ++i)
       for (int j = 0; j <= 120; ++j) {
-        const float mu = static_cast<float>(j) / 120 * 1.02f - 0.01f, r = static_cast<float>(i) / 120 * 1.02f - 0.01f;  // a little beyond [0, 1]
+        const float mu = static_cast<float>(j) / 120 * 1.02f - 0.01f,
+                    r = static_cast<float>(i) / 120 * 1.02f - 0.01f;  // a little beyond [0, 1]
         // nk_lut.glsl's nk_rough_uv.
         const float u = texel_coord(nk::gpu::uniform_index(mu, a.mu_count), a.mu_count);
-        const float v = texel_coord(static_cast<float>(block * a.r_count) + nk::gpu::uniform_index(r, a.r_count), a.r_count * blocks);
+        const float v = texel_coord(static_cast<float>(block * a.r_count) + nk::gpu::uniform_index(r, a.r_count),
+                                    a.r_count * blocks);
         float gpu[3];
         im.sample(u, v, gpu);
         for (int ch = 0; ch < 3; ++ch)
@@ -137,16 +140,21 @@ TEST(GpuTextures, FilmTablesSampledBilinearlyAreTheLookup) {
     for (int i = 0; i <= 150; ++i)
       for (int j = 0; j <= 150; ++j) {
         const float c = static_cast<float>(i) / 150;
-        const float d = static_cast<float>(f.d_min_nm + (f.d_max_nm - f.d_min_nm) * (static_cast<double>(j) / 150 * 1.04 - 0.02));
+        const float d =
+            static_cast<float>(f.d_min_nm + (f.d_max_nm - f.d_min_nm) * (static_cast<double>(j) / 150 * 1.04 - 0.02));
         // nk_lut.glsl's nk_film_uv.
-        const float dd = d > f.d_min_nm ? (d < f.d_max_nm ? d : static_cast<float>(f.d_max_nm)) : static_cast<float>(f.d_min_nm);
+        const float dd =
+            d > f.d_min_nm ? (d < f.d_max_nm ? d : static_cast<float>(f.d_max_nm)) : static_cast<float>(f.d_min_nm);
         const float u = texel_coord(nk::gpu::film_mu_index(c, f.mu_count), f.mu_count);
-        const float v = texel_coord(static_cast<float>((dd - f.d_min_nm) / (f.d_max_nm - f.d_min_nm)) * static_cast<float>(f.d_count - 1), f.d_count);
+        const float v = texel_coord(
+            static_cast<float>((dd - f.d_min_nm) / (f.d_max_nm - f.d_min_nm)) * static_cast<float>(f.d_count - 1),
+            f.d_count);
         float gpu[3];
         im.sample(u, v, gpu);
         const nklut::Rgb ref = nklut::lookup_film(f, c, d);
         for (int ch = 0; ch < 3; ++ch)
-          worst.check(gpu[ch], (&ref.r)[ch], std::string(lut->meta.name) + " at cos " + std::to_string(c) + ", d " + std::to_string(d));
+          worst.check(gpu[ch], (&ref.r)[ch],
+                      std::string(lut->meta.name) + " at cos " + std::to_string(c) + ", d " + std::to_string(d));
       }
   }
   EXPECT_GT(coated, 0);
@@ -159,7 +167,8 @@ TEST(GpuTextures, AttributesNameTheMapping) {
   EXPECT_NE(exr_attribute("metals_rough_half.exr", "nkc_axes").find("alpha = r^2"), std::string::npos);
   for (const nklut::Lut* lut : nklut::catalog) {
     if (!lut->film) continue;
-    EXPECT_NE(exr_attribute(std::string(lut->meta.name) + "_film_half.exr", "nkc_mapping").find("sqrt"), std::string::npos);
+    EXPECT_NE(exr_attribute(std::string(lut->meta.name) + "_film_half.exr", "nkc_mapping").find("sqrt"),
+              std::string::npos);
   }
 }
 
@@ -177,7 +186,9 @@ TEST(GpuTextures, Ktx2FilesMatchTheExrTextures) {
     EXPECT_EQ(k.transfer, 1) << "KHR_DF_TRANSFER_LINEAR: never sRGB-decoded";
     EXPECT_EQ(k.primaries, 1) << "the compile is linear sRGB: BT.709 primaries";
     ASSERT_EQ(k.sample_words.size(), 16u);
-    for (int s = 0; s < 4; ++s) EXPECT_EQ(k.sample_words[4 * s] >> 24, 0xC0u | (s == 3 ? 15u : static_cast<uint32_t>(s))) << "signed float R, G, B, A";
+    for (int s = 0; s < 4; ++s)
+      EXPECT_EQ(k.sample_words[4 * s] >> 24, 0xC0u | (s == 3 ? 15u : static_cast<uint32_t>(s)))
+          << "signed float R, G, B, A";
     for (size_t i = 0; i < im.rgb.size() / 3; ++i) {
       for (int c = 0; c < 3; ++c) ASSERT_EQ(k.rgba[4 * i + c], im.rgb[3 * i + c]) << name << " texel " << i;
       ASSERT_EQ(k.rgba[4 * i + 3], 1.0f);
@@ -203,7 +214,8 @@ TEST(Ktx2, RoundTripsAndRejectsDamage) {
   EXPECT_EQ(k.kv[0].first, "KTXorientation");  // sorted by byte, as the format requires
   EXPECT_EQ(k.kv[2].first, "a");
   for (size_t i = 0; i < 6; ++i)
-    for (int c = 0; c < 3; ++c) EXPECT_NEAR(k.rgba[4 * i + c], t.image.rgb[3 * i + c], 1e-3 * std::abs(t.image.rgb[3 * i + c]));
+    for (int c = 0; c < 3; ++c)
+      EXPECT_NEAR(k.rgba[4 * i + c], t.image.rgb[3 * i + c], 1e-3 * std::abs(t.image.rgb[3 * i + c]));
   std::string bad = bytes;
   bad[0] = 'X';
   EXPECT_THROW(nk::gpu::read_ktx2(bad, "bad"), std::runtime_error);
@@ -216,11 +228,13 @@ TEST(ShaderIncludes, ConstantsMatchTheTextures) {
     const Image lut = load_exr("metals_lut_half.exr"), rough = load_exr("metals_rough_half.exr");
     EXPECT_EQ(define(text, "NK_LUT_ENTRIES"), lut.width) << file;
     EXPECT_EQ(define(text, "NK_LUT_ROWS"), lut.height) << file;
-    EXPECT_EQ(define(text, "NK_ROUGH_MU") , rough.width) << file;
+    EXPECT_EQ(define(text, "NK_ROUGH_MU"), rough.width) << file;
     EXPECT_EQ(define(text, "NK_ROUGH_R") * define(text, "NK_ROUGH_BLOCKS"), rough.height) << file;
     for (size_t i = 0; i < std::size(nklut::catalog); ++i) {
-      EXPECT_EQ(define(text, "NK_ROW_" + nk::gpu::macro_name(nklut::catalog[i]->meta.name)), static_cast<int>(i)) << file;
-      EXPECT_EQ(define(text, "NK_BLOCK_" + nk::gpu::macro_name(nklut::catalog[i]->meta.name)), static_cast<int>(i) + 1) << file;
+      EXPECT_EQ(define(text, "NK_ROW_" + nk::gpu::macro_name(nklut::catalog[i]->meta.name)), static_cast<int>(i))
+          << file;
+      EXPECT_EQ(define(text, "NK_BLOCK_" + nk::gpu::macro_name(nklut::catalog[i]->meta.name)), static_cast<int>(i) + 1)
+          << file;
     }
   }
 }
@@ -234,9 +248,10 @@ std::string compile(const std::string& file, const std::string& source, const st
   fs::create_directories(dir);
   std::ofstream(dir / file) << source;
   const std::string log = (dir / (file + ".log")).string();
-  const std::string cmd = std::string(GLSLANG_VALIDATOR) + " " + args + " -I" + kGenerated +
-                          (args.find("-V") != std::string::npos ? " -o " + (dir / (file + ".spv")).string() : std::string()) + " " +
-                          (dir / file).string() + " > " + log + " 2>&1";
+  const std::string cmd =
+      std::string(GLSLANG_VALIDATOR) + " " + args + " -I" + kGenerated +
+      (args.find("-V") != std::string::npos ? " -o " + (dir / (file + ".spv")).string() : std::string()) + " " +
+      (dir / file).string() + " > " + log + " 2>&1";
   const int rc = std::system(cmd.c_str());
   const std::string out = read_bytes(log);
   fs::remove_all(dir);
@@ -244,14 +259,17 @@ std::string compile(const std::string& file, const std::string& source, const st
 }
 
 // A tiny fragment shader using every lookup, for the first material, block and coated material of this compile.
-std::string uses(const std::string& include, const char* vec4, const char* arg_lut, const char* arg_rough, const char* arg_film) {
+std::string uses(const std::string& include, const char* vec4, const char* arg_lut, const char* arg_rough,
+                 const char* arg_film) {
   std::smatch row, film;
   std::regex_search(include, row, std::regex("#define NK_ROW_(\\w+) 0"));
   const bool has_film = std::regex_search(include, film, std::regex("#define NK_FILM_SIZE_(\\w+) "));
-  std::string body = std::string("  ") + vec4 + " c = " + vec4 + "(nk_lut(" + arg_lut + ", NK_ROW_" + row[1].str() + ", v.x)" + " + nk_rough_ef(" + arg_rough +
-                     ", NK_BLOCK_" + row[1].str() + ", v.x, v.y) + nk_ggx_albedo(" + arg_rough + ", v.x, v.y)";
+  std::string body = std::string("  ") + vec4 + " c = " + vec4 + "(nk_lut(" + arg_lut + ", NK_ROW_" + row[1].str() +
+                     ", v.x)" + " + nk_rough_ef(" + arg_rough + ", NK_BLOCK_" + row[1].str() +
+                     ", v.x, v.y) + nk_ggx_albedo(" + arg_rough + ", v.x, v.y)";
   if (has_film)
-    body += " + nk_film(" + std::string(arg_film) + ", v.x, 300.0 * v.y, NK_FILM_SIZE_" + film[1].str() + ", NK_FILM_RANGE_NM_" + film[1].str() + ")";
+    body += " + nk_film(" + std::string(arg_film) + ", v.x, 300.0 * v.y, NK_FILM_SIZE_" + film[1].str() +
+            ", NK_FILM_RANGE_NM_" + film[1].str() + ")";
   return body + ", 1.0);\n";
 }
 
@@ -259,28 +277,37 @@ std::string uses(const std::string& include, const char* vec4, const char* arg_l
 
 TEST(ShaderIncludes, GlslCompilesForVulkan) {
   const std::string inc = read_bytes(kGenerated + "nk_lut.glsl");
-  const std::string src = "#version 450\n#extension GL_GOOGLE_include_directive : require\n#include \"nk_lut.glsl\"\n"
-                          "layout(set = 0, binding = 0) uniform sampler2D lut_tex;\nlayout(set = 0, binding = 1) uniform sampler2D rough_tex;\n"
-                          "layout(set = 0, binding = 2) uniform sampler2D film_tex;\nlayout(location = 0) in vec2 v;\nlayout(location = 0) out vec4 color;\n"
-                          "void main() {\n" + uses(inc, "vec4", "lut_tex", "rough_tex", "film_tex") + "  color = c;\n}\n";
+  const std::string src =
+      "#version 450\n#extension GL_GOOGLE_include_directive : require\n#include \"nk_lut.glsl\"\n"
+      "layout(set = 0, binding = 0) uniform sampler2D lut_tex;\nlayout(set = 0, binding = 1) uniform sampler2D "
+      "rough_tex;\n"
+      "layout(set = 0, binding = 2) uniform sampler2D film_tex;\nlayout(location = 0) in vec2 v;\nlayout(location = 0) "
+      "out vec4 color;\n"
+      "void main() {\n" +
+      uses(inc, "vec4", "lut_tex", "rough_tex", "film_tex") + "  color = c;\n}\n";
   EXPECT_EQ(compile("lookup.frag", src, "-V --target-env vulkan1.0"), "");
 }
 
 TEST(ShaderIncludes, GlslCompilesForOpenGlEs3) {
   const std::string inc = read_bytes(kGenerated + "nk_lut.glsl");
   const std::string src = "#version 300 es\nprecision highp float;\nprecision highp int;\n" + inc +
-                          "uniform highp sampler2D lut_tex;\nuniform highp sampler2D rough_tex;\nuniform highp sampler2D film_tex;\nin vec2 v;\nout vec4 color;\n"
-                          "void main() {\n" + uses(inc, "vec4", "lut_tex", "rough_tex", "film_tex") + "  color = c;\n}\n";
+                          "uniform highp sampler2D lut_tex;\nuniform highp sampler2D rough_tex;\nuniform highp "
+                          "sampler2D film_tex;\nin vec2 v;\nout vec4 color;\n"
+                          "void main() {\n" +
+                          uses(inc, "vec4", "lut_tex", "rough_tex", "film_tex") + "  color = c;\n}\n";
   EXPECT_EQ(compile("lookup_es.frag", src, ""), "");
 }
 
 TEST(ShaderIncludes, HlslCompiles) {
   const std::string inc = read_bytes(kGenerated + "nk_lut.hlsl");
-  const std::string src = "#include \"nk_lut.hlsl\"\nTexture2D<float4> lut_tex : register(t0);\nSamplerState lut_tex_sampler : register(s0);\n"
-                          "Texture2D<float4> rough_tex : register(t1);\nSamplerState rough_tex_sampler : register(s1);\n"
-                          "Texture2D<float4> film_tex : register(t2);\nSamplerState film_tex_sampler : register(s2);\n"
-                          "float4 main(float2 v : TEXCOORD0) : SV_Target {\n" +
-                          uses(inc, "float4", "lut_tex, lut_tex_sampler", "rough_tex, rough_tex_sampler", "film_tex, film_tex_sampler") + "  return c;\n}\n";
+  const std::string src =
+      "#include \"nk_lut.hlsl\"\nTexture2D<float4> lut_tex : register(t0);\nSamplerState lut_tex_sampler : "
+      "register(s0);\n"
+      "Texture2D<float4> rough_tex : register(t1);\nSamplerState rough_tex_sampler : register(s1);\n"
+      "Texture2D<float4> film_tex : register(t2);\nSamplerState film_tex_sampler : register(s2);\n"
+      "float4 main(float2 v : TEXCOORD0) : SV_Target {\n" +
+      uses(inc, "float4", "lut_tex, lut_tex_sampler", "rough_tex, rough_tex_sampler", "film_tex, film_tex_sampler") +
+      "  return c;\n}\n";
   EXPECT_EQ(compile("lookup.hlsl", src, "-D -V -e main -S frag"), "");
 }
 #endif

@@ -19,11 +19,14 @@ namespace nk::gpu {
 namespace {
 
 constexpr const char* kSampling =
-    "bilinear filtering (GL_LINEAR / D3D FILTER_MIN_MAG_LINEAR_MIP_POINT), CLAMP_TO_EDGE on both axes, one level (no mipmaps); "
+    "bilinear filtering (GL_LINEAR / D3D FILTER_MIN_MAG_LINEAR_MIP_POINT), CLAMP_TO_EDGE on both axes, one level (no "
+    "mipmaps); "
     "linear values: upload as a float format (RGBA16F), never as sRGB; row 0 is texture coordinate v = 0 (no flip)";
 
 std::vector<std::pair<std::string, std::string>> common(const CompileResult& r) {
-  return {{"nkc_sampling", kSampling}, {"nkc_color_space", r.recipe.space + " (linear)"}, {"nkc_illuminant", r.recipe.illuminant},
+  return {{"nkc_sampling", kSampling},
+          {"nkc_color_space", r.recipe.space + " (linear)"},
+          {"nkc_illuminant", r.recipe.illuminant},
           {"nkc_observer", r.recipe.observer}};
 }
 
@@ -37,11 +40,13 @@ Texture lut_texture(const CompileResult& r) {
   }
   const bool theta = s.param == AngleParam::theta;
   t.attributes = {
-      {"nkc_layout", "row y = material nkc_materials[y] (a coated material's row is its bare substrate); column x = LUT entry x, "
-                     "0 normal incidence to width-1 grazing; the texel centre of entry x is u = (x + 0.5)/width"},
+      {"nkc_layout",
+       "row y = material nkc_materials[y] (a coated material's row is its bare substrate); column x = LUT entry x, "
+       "0 normal incidence to width-1 grazing; the texel centre of entry x is u = (x + 0.5)/width"},
       {"nkc_parametrisation", to_string(s.param)},
       {"nkc_axes", theta ? "entry x at theta = 90 deg x/(width-1)" : "entry x at cos theta = 1 - x/(width-1)"},
-      {"nkc_mapping", std::string(theta ? "t = acos(clamp(cos_theta, 0, 1)) (2/pi) (width-1)" : "t = (1 - clamp(cos_theta, 0, 1)) (width-1)") +
+      {"nkc_mapping", std::string(theta ? "t = acos(clamp(cos_theta, 0, 1)) (2/pi) (width-1)"
+                                        : "t = (1 - clamp(cos_theta, 0, 1)) (width-1)") +
                           "; u = (t + 0.5)/width; v = (row + 0.5)/height (nk_lut.glsl: nk_lut_uv)"}};
   for (auto& a : common(r)) t.attributes.push_back(a);
   return t;
@@ -59,13 +64,19 @@ Texture rough_texture(const CompileResult& r) {
       for (double x : v) t.image.rgb.push_back(static_cast<float>(x));
   }
   t.attributes = {
-      {"nkc_layout", fmt::format("{} blocks of r_count = {} rows: block 0 = ggx_albedo E(mu, r) for F = 1 (R = G = B), block m+1 = material "
-                                 "nkc_blocks[m+1]'s E_F(mu, r), its single-scatter GGX albedo with its Fresnel (height-correlated Smith)",
-                                 blocks, a.r_count)},
-      {"nkc_axes", fmt::format("in a block, row i = roughness r_i = i/(r_count-1) (alpha = r^2), column j = mu_j = j/(mu_count-1), mu = cos theta "
-                               "of the view direction: column 0 grazing, row 0 the mirror; mu_count = {}", a.mu_count)},
-      {"nkc_mapping", "u = (clamp(mu, 0, 1) (mu_count-1) + 0.5)/mu_count; v = (b r_count + clamp(r, 0, 1) (r_count-1) + 0.5)/height, b the block "
-                      "(nk_lut.glsl: nk_rough_uv); v stays within the block's texel centres, so blocks never bleed"}};
+      {"nkc_layout",
+       fmt::format(
+           "{} blocks of r_count = {} rows: block 0 = ggx_albedo E(mu, r) for F = 1 (R = G = B), block m+1 = material "
+           "nkc_blocks[m+1]'s E_F(mu, r), its single-scatter GGX albedo with its Fresnel (height-correlated Smith)",
+           blocks, a.r_count)},
+      {"nkc_axes", fmt::format("in a block, row i = roughness r_i = i/(r_count-1) (alpha = r^2), column j = mu_j = "
+                               "j/(mu_count-1), mu = cos theta "
+                               "of the view direction: column 0 grazing, row 0 the mirror; mu_count = {}",
+                               a.mu_count)},
+      {"nkc_mapping",
+       "u = (clamp(mu, 0, 1) (mu_count-1) + 0.5)/mu_count; v = (b r_count + clamp(r, 0, 1) (r_count-1) + 0.5)/height, "
+       "b the block "
+       "(nk_lut.glsl: nk_rough_uv); v stays within the block's texel centres, so blocks never bleed"}};
   for (auto& c : common(r)) t.attributes.push_back(c);
   return t;
 }
@@ -76,13 +87,19 @@ Texture film_texture(const MaterialLut& m, const CompileResult& r) {
   for (const Vec3& v : f.rgb)
     for (double x : v) t.image.rgb.push_back(static_cast<float>(x));
   t.attributes = {
-      {"nkc_material", m.entry.name}, {"nkc_substrate", m.table.source}, {"nkc_film", f.table.source},
+      {"nkc_material", m.entry.name},
+      {"nkc_substrate", m.table.source},
+      {"nkc_film", f.table.source},
       {"nkc_layout", "row y = film thickness entry, column x = angle entry; d-major as in <name>_film.exr"},
-      {"nkc_axes", fmt::format("column x: cos theta = (1 - x/(width-1))^2 (uniform in sqrt(cos theta): x = 0 normal incidence, width-1 grazing); "
-                               "row y: d = d_min + (d_max - d_min) y/(height-1) nm, d_min = {} nm, d_max = {} nm", f.axes.d_min_nm, f.axes.d_max_nm)},
+      {"nkc_axes", fmt::format("column x: cos theta = (1 - x/(width-1))^2 (uniform in sqrt(cos theta): x = 0 normal "
+                               "incidence, width-1 grazing); "
+                               "row y: d = d_min + (d_max - d_min) y/(height-1) nm, d_min = {} nm, d_max = {} nm",
+                               f.axes.d_min_nm, f.axes.d_max_nm)},
       {"nkc_thickness_range_nm", fmt::format("{} {}", f.axes.d_min_nm, f.axes.d_max_nm)},
-      {"nkc_mapping", "u = ((1 - sqrt(clamp(cos_theta, 0, 1))) (width-1) + 0.5)/width; v = ((clamp(d, d_min, d_max) - d_min)/(d_max - d_min) "
-                      "(height-1) + 0.5)/height (nk_lut.glsl: nk_film_uv)"}};
+      {"nkc_mapping",
+       "u = ((1 - sqrt(clamp(cos_theta, 0, 1))) (width-1) + 0.5)/width; v = ((clamp(d, d_min, d_max) - d_min)/(d_max - "
+       "d_min) "
+       "(height-1) + 0.5)/height (nk_lut.glsl: nk_film_uv)"}};
   for (auto& c : common(r)) t.attributes.push_back(c);
   return t;
 }
@@ -111,7 +128,10 @@ void write_half_exr(const std::string& file, const std::string& path, const Text
     const size_t stride = 3 * sizeof(Imath::half);
     char* base = reinterpret_cast<char*>(px.data());
     for (int c = 0; c < 3; ++c)
-      fb.insert(c == 0 ? "R" : c == 1 ? "G" : "B", Imf::Slice(Imf::HALF, base + c * sizeof(Imath::half), stride, stride * w));
+      fb.insert(c == 0   ? "R"
+                : c == 1 ? "G"
+                         : "B",
+                Imf::Slice(Imf::HALF, base + c * sizeof(Imath::half), stride, stride * w));
     out.setFrameBuffer(fb);
     out.writePixels(h);
   } catch (const std::exception& e) {
@@ -134,7 +154,9 @@ std::string ktx2_bytes(const Texture& t, const std::string& space) {
     for (const std::string& n : t.rows) rows += (rows.empty() ? "" : ",") + n;
     kv.emplace_back(t.rows_key, rows);
   }
-  const Ktx2Primaries primaries = space == "rec2020" ? Ktx2Primaries::bt2020 : space == "acescg" ? Ktx2Primaries::acescg : Ktx2Primaries::bt709;
+  const Ktx2Primaries primaries = space == "rec2020"  ? Ktx2Primaries::bt2020
+                                  : space == "acescg" ? Ktx2Primaries::acescg
+                                                      : Ktx2Primaries::bt709;
   return ktx2_rgba16f(t.image.width, t.image.height, rgba, kv, primaries);
 }
 

@@ -13,12 +13,23 @@ std::string xml_escape(const std::string& s) {
   std::string o;
   for (char c : s) {
     switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      case '\'': o += "&apos;"; break;
-      default: o += c;
+      case '&':
+        o += "&amp;";
+        break;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      case '\'':
+        o += "&apos;";
+        break;
+      default:
+        o += c;
     }
   }
   return o;
@@ -70,9 +81,11 @@ std::string mtlx_preset(const MaterialLut& m, const Recipe& s) {
   </surfacematerial>
 </materialx>
 )",
-      id, comment_safe(m.entry.display_name), comment_safe(m.table.source), s.space, s.illuminant, comment_safe(s.observer), e.max_de,
-      e.angle_of_max_deg, e.mean_de,
-      outside ? "\n  Some components lie outside [0, 1]: the metal is outside this space's gamut (values kept, not clamped)." : "",
+      id, comment_safe(m.entry.display_name), comment_safe(m.table.source), s.space, s.illuminant,
+      comment_safe(s.observer), e.max_de, e.angle_of_max_deg, e.mean_de,
+      outside ? "\n  Some components lie outside [0, 1]: the metal is outside this space's gamut (values kept, not "
+                "clamped)."
+              : "",
       mtlx_colorspace(s.space), color3(f.f0), color3(f.tint),
       xml_escape(m.entry.display_name + " (" + m.table.source + "): " + m.table.citation + "; F0 and F82 tint by nkc"));
 }

@@ -11,7 +11,9 @@ namespace nk::gpu {
 
 std::string macro_name(const std::string& material) {
   std::string s;
-  for (char c : material) s += std::isalnum(static_cast<unsigned char>(c)) ? static_cast<char>(std::toupper(static_cast<unsigned char>(c))) : '_';
+  for (char c : material)
+    s += std::isalnum(static_cast<unsigned char>(c)) ? static_cast<char>(std::toupper(static_cast<unsigned char>(c)))
+                                                     : '_';
   return s;
 }
 
@@ -23,7 +25,9 @@ struct Dialect {
 };
 
 std::string glsl_sample(const char* tex, const char* uv) { return fmt::format("textureLod({}, {}, 0.0)", tex, uv); }
-std::string hlsl_sample(const char* tex, const char* uv) { return fmt::format("{}.SampleLevel({}_sampler, {}, 0.0)", tex, tex, uv); }
+std::string hlsl_sample(const char* tex, const char* uv) {
+  return fmt::format("{}.SampleLevel({}_sampler, {}, 0.0)", tex, tex, uv);
+}
 
 std::string include_text(const CompileResult& r, const Dialect& d) {
   const Recipe& s = r.recipe;
@@ -33,34 +37,46 @@ std::string include_text(const CompileResult& r, const Dialect& d) {
   auto param = [&](const char* name) { return fmt::format(fmt::runtime(tex), name); };
   std::string o;
   o += fmt::format(
-      "// {}: look up the metals nkc compiled, on the GPU. Written by nkc beside metals_lut_half.exr/.ktx2, metals_rough_half.exr/.ktx2\n"
+      "// {}: look up the metals nkc compiled, on the GPU. Written by nkc beside metals_lut_half.exr/.ktx2, "
+      "metals_rough_half.exr/.ktx2\n"
       "// and <name>_film_half.exr/.ktx2; include it after your #version (GLSL) or at the top (HLSL).\n"
-      "// Bind each texture as it was written: a float format (RGBA16F; never an sRGB format, the values are linear {}),\n"
-      "// linear (bilinear) filtering, CLAMP_TO_EDGE, one level. Texel centres sit on the table's entries: entry i of an\n"
-      "// n-texel axis is at (i + 0.5)/n, so a fractional entry index t maps to (t + 0.5)/n and the hardware interpolates\n"
+      "// Bind each texture as it was written: a float format (RGBA16F; never an sRGB format, the values are linear "
+      "{}),\n"
+      "// linear (bilinear) filtering, CLAMP_TO_EDGE, one level. Texel centres sit on the table's entries: entry i of "
+      "an\n"
+      "// n-texel axis is at (i + 0.5)/n, so a fractional entry index t maps to (t + 0.5)/n and the hardware "
+      "interpolates\n"
       "// entries floor(t) and floor(t) + 1 exactly as nk_lut.h's lookups do; the edges are never sampled beyond.\n"
       "// Compile: illuminant {}, {}, {} entries {}.\n"
       "#ifndef {}\n#define {}\n\n",
       d.file, s.space, s.illuminant, s.observer, s.angles, to_string(s.param), d.guard, d.guard);
 
-  o += fmt::format("// metals_lut_half: NK_LUT_ENTRIES x NK_LUT_ROWS, row = material, entry 0 normal incidence, entry NK_LUT_ENTRIES-1 grazing.\n"
-                   "#define NK_LUT_ENTRIES {}\n#define NK_LUT_ROWS {}\n#define NK_LUT_UNIFORM_THETA {}\n",
-                   s.angles, r.materials.size(), s.param == AngleParam::theta ? 1 : 0);
-  for (size_t i = 0; i < r.materials.size(); ++i) o += fmt::format("#define NK_ROW_{} {}\n", macro_name(r.materials[i].entry.name), i);
+  o += fmt::format(
+      "// metals_lut_half: NK_LUT_ENTRIES x NK_LUT_ROWS, row = material, entry 0 normal incidence, entry "
+      "NK_LUT_ENTRIES-1 grazing.\n"
+      "#define NK_LUT_ENTRIES {}\n#define NK_LUT_ROWS {}\n#define NK_LUT_UNIFORM_THETA {}\n",
+      s.angles, r.materials.size(), s.param == AngleParam::theta ? 1 : 0);
+  for (size_t i = 0; i < r.materials.size(); ++i)
+    o += fmt::format("#define NK_ROW_{} {}\n", macro_name(r.materials[i].entry.name), i);
 
-  o += fmt::format("\n// metals_rough_half: NK_ROUGH_BLOCKS blocks of NK_ROUGH_R rows x NK_ROUGH_MU columns; mu_j = j/(NK_ROUGH_MU-1),\n"
-                   "// r_i = i/(NK_ROUGH_R-1) with GGX alpha = r^2. Block 0: E(mu, r) for F = 1; block NK_BLOCK_<NAME>: that metal's E_F(mu, r).\n"
-                   "#define NK_ROUGH_MU {}\n#define NK_ROUGH_R {}\n#define NK_ROUGH_BLOCKS {}\n#define NK_BLOCK_GGX_ALBEDO 0\n",
-                   a.mu_count, a.r_count, r.materials.size() + 1);
-  for (size_t i = 0; i < r.materials.size(); ++i) o += fmt::format("#define NK_BLOCK_{} {}\n", macro_name(r.materials[i].entry.name), i + 1);
+  o += fmt::format(
+      "\n// metals_rough_half: NK_ROUGH_BLOCKS blocks of NK_ROUGH_R rows x NK_ROUGH_MU columns; mu_j = "
+      "j/(NK_ROUGH_MU-1),\n"
+      "// r_i = i/(NK_ROUGH_R-1) with GGX alpha = r^2. Block 0: E(mu, r) for F = 1; block NK_BLOCK_<NAME>: that "
+      "metal's E_F(mu, r).\n"
+      "#define NK_ROUGH_MU {}\n#define NK_ROUGH_R {}\n#define NK_ROUGH_BLOCKS {}\n#define NK_BLOCK_GGX_ALBEDO 0\n",
+      a.mu_count, a.r_count, r.materials.size() + 1);
+  for (size_t i = 0; i < r.materials.size(); ++i)
+    o += fmt::format("#define NK_BLOCK_{} {}\n", macro_name(r.materials[i].entry.name), i + 1);
 
-  o += "\n// <name>_film_half: NK_FILM_SIZE_<NAME> = (angle entries, thickness entries); angle entry i at cos theta = (1 - i/(n-1))^2,\n"
+  o += "\n// <name>_film_half: NK_FILM_SIZE_<NAME> = (angle entries, thickness entries); angle entry i at cos theta = "
+       "(1 - i/(n-1))^2,\n"
        "// thickness entry j at d = NK_FILM_RANGE_NM_<NAME>.x + j/(m-1) (y - x) nm.\n";
   for (const MaterialLut& m : r.materials) {
     if (!m.film) continue;
     const FilmAxes& f = m.film->axes;
-    o += fmt::format("#define NK_FILM_SIZE_{0} {1}({2}, {3})\n#define NK_FILM_RANGE_NM_{0} {4}({5:.1f}, {6:.1f})\n", macro_name(m.entry.name), d.ivec2,
-                     f.mu_count, f.d_count, d.vec2, f.d_min_nm, f.d_max_nm);
+    o += fmt::format("#define NK_FILM_SIZE_{0} {1}({2}, {3})\n#define NK_FILM_RANGE_NM_{0} {4}({5:.1f}, {6:.1f})\n",
+                     macro_name(m.entry.name), d.ivec2, f.mu_count, f.d_count, d.vec2, f.d_min_nm, f.d_max_nm);
   }
 
   const char *v2 = d.vec2, *v3 = d.vec3, *iv2 = d.ivec2;
@@ -114,7 +130,8 @@ float nk_ggx_albedo({4}, float mu, float r) {{
 #endif
 )",
                    v2, v3, param("lut"), d.sample("lut", "nk_lut_uv(cos_theta, row)"), param("rough"),
-                   d.sample("rough", "nk_rough_uv(mu, r, NK_BLOCK_GGX_ALBEDO)"), d.sample("rough", "nk_rough_uv(mu, r, block)"), iv2, param("film"),
+                   d.sample("rough", "nk_rough_uv(mu, r, NK_BLOCK_GGX_ALBEDO)"),
+                   d.sample("rough", "nk_rough_uv(mu, r, block)"), iv2, param("film"),
                    d.sample("film", "nk_film_uv(cos_theta, d_nm, size, range_nm)"));
   return o;
 }

@@ -20,11 +20,14 @@ inline float clamp01(float x) { return x > 0 ? (x < 1 ? x : 1.0f) : 0.0f; }  // 
 // Bare LUT (n entries, entry 0 normal, n − 1 grazing): the entry index of cos θ.
 inline float lut_index(float cos_theta, int n, bool uniform_theta) {
   const float c = clamp01(cos_theta);
-  return uniform_theta ? std::acos(c) * (2 / 3.14159265358979f) * static_cast<float>(n - 1) : (1 - c) * static_cast<float>(n - 1);
+  return uniform_theta ? std::acos(c) * (2 / 3.14159265358979f) * static_cast<float>(n - 1)
+                       : (1 - c) * static_cast<float>(n - 1);
 }
 // Rough tables (μ_j = j/(n − 1), r_i = i/(n − 1)), and the film table's axes (μ = (1 − i/(n − 1))², d uniform).
 inline float uniform_index(float x, int n) { return clamp01(x) * static_cast<float>(n - 1); }
-inline float film_mu_index(float cos_theta, int n) { return (1 - std::sqrt(clamp01(cos_theta))) * static_cast<float>(n - 1); }
+inline float film_mu_index(float cos_theta, int n) {
+  return (1 - std::sqrt(clamp01(cos_theta))) * static_cast<float>(n - 1);
+}
 
 // An RGB float image as a GPU samples it: texel (x, y) at (x + 0.5, y + 0.5)/size, bilinear between the four
 // nearest texel centres, coordinates outside [0.5, size − 0.5] clamped to the edge texels (CLAMP_TO_EDGE).

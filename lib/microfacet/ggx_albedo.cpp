@@ -10,8 +10,8 @@ namespace nk {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr int kRays = 32;        // rays over the half disk p1 ≥ 0; the mirror half is the same by symmetry
-constexpr int kRadial = 32;      // Gauss-Legendre points on each ray
+constexpr int kRays = 32;    // rays over the half disk p1 ≥ 0; the mirror half is the same by symmetry
+constexpr int kRadial = 32;  // Gauss-Legendre points on each ray
 // ρ_cut to 6e-8. A misplaced cutoff costs at most the weight of the sliver it adds or drops (< 1.2e-7 of the
 // disk), and far less where the weight, which vanishes at ρ_cut, rises gently.
 constexpr int kBisections = 24;
@@ -86,8 +86,12 @@ struct VisibleNormals {
   double mu, sin_o, a, a2, s;
   V3 vh;
   VisibleNormals(double mu_, double a_)
-      : mu(mu_), sin_o(std::sqrt(std::max(0.0, 1 - mu_ * mu_))), a(a_), a2(a_ * a_),
-        s(0), vh(normalize({a_ * sin_o, 0, mu_})) {
+      : mu(mu_),
+        sin_o(std::sqrt(std::max(0.0, 1 - mu_ * mu_))),
+        a(a_),
+        a2(a_ * a_),
+        s(0),
+        vh(normalize({a_ * sin_o, 0, mu_})) {
     s = 0.5 * (1 + vh.z);
   }
   V3 h(double p1, double d2) const {  // d2: the disk's second coordinate, before the warp onto the projection

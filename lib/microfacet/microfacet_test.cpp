@@ -148,8 +148,8 @@ TEST(MicrofacetAlbedo, SmoothLimitIsTheFresnel) {
 TEST(MicrofacetAlbedo, MatchesBruteForce) {
   const FresnelMedium copper(0.2, 3.6, 1);
   const auto conductor = [&](double c) { return copper.reflectance(c); };
-  const double points[][2] = {{1, 1},      {0.5, 1},     {0.02, 1},   {0.7, 0.5},  {0.03, 0.5},  {0.9, 0.25},
-                              {0.05, 0.25}, {0.5, 0.1},  {0.01, 0.1}, {0.3, 0.05}, {0.002, 0.05}};
+  const double points[][2] = {{1, 1},       {0.5, 1},   {0.02, 1},   {0.7, 0.5},  {0.03, 0.5},  {0.9, 0.25},
+                              {0.05, 0.25}, {0.5, 0.1}, {0.01, 0.1}, {0.3, 0.05}, {0.002, 0.05}};
   for (const auto& p : points) {
     const double mu = p[0], r = p[1];
     const BruteForce expected = brute_force_albedo(mu, r, conductor);
@@ -263,8 +263,8 @@ TEST(MicrofacetTable, BilinearAccuracy) {
     if (mu >= 4.0 / 31) worst_above = std::max(worst_above, err);
     if (err > worst_all) worst_all = err, at_mu = mu, at_r = r;
   }
-  std::printf("bilinear 32x32: worst %.2e for mu >= 4/31; worst %.2e overall, at mu = %.4f, r = %.4f\n",
-              worst_above, worst_all, at_mu, at_r);
+  std::printf("bilinear 32x32: worst %.2e for mu >= 4/31; worst %.2e overall, at mu = %.4f, r = %.4f\n", worst_above,
+              worst_all, at_mu, at_r);
   EXPECT_LT(worst_above, 2e-3);
   EXPECT_LT(worst_all, 0.12);
 }

@@ -192,8 +192,10 @@ TEST(MultiscatterHeight, FollowsTheMaskingWeightedHeightCdf) {
     from_top.add(sample_height(down, 1, alpha, rng()));
     from_middle_down.add(sample_height(down, c0, alpha, rng()));
     const float c = sample_height(up, c0, alpha, rng());
-    if (c == kEscapedHeight) ++escaped;
-    else from_middle_up.add(c);
+    if (c == kEscapedHeight)
+      ++escaped;
+    else
+      from_middle_up.add(c);
   }
   EXPECT_NEAR(from_top.mean(), (1 + l) / (2 + l), 4 * from_top.stderr_());
   EXPECT_NEAR(from_middle_down.mean(), c0 * (1 + l) / (2 + l), 4 * from_middle_down.stderr_());
@@ -213,7 +215,7 @@ TEST(MultiscatterSingleScatter, MatchesHeightCorrelatedAlbedo) {
   struct Case {
     double alpha, mu, reference;
   };
-  const Case cases[] = {{1, 1, 0.307},     {1, 0.5, 0.451},     {1, 0.25, 0.598},
+  const Case cases[] = {{1, 1, 0.307},    {1, 0.5, 0.451},    {1, 0.25, 0.598},
                         {0.25, 1, 0.916}, {0.25, 0.5, 0.857}, {0.25, 0.25, 0.840}};
   const int n = 200000;
   Uniform rng = make_rng(13);

@@ -26,9 +26,9 @@ namespace nkr {
 constexpr int kMaxBounces = 64;  // a walk that would need more is ended and counted as absorbed
 
 struct Walk {
-  V3 wi;                                // exit direction, unit, wi.z > 0 (valid when escaped)
-  bool escaped = false;                 // false: the bounce cap was reached (absorbed)
-  int bounces = 0;                      // reflections made; cos_h[0 .. bounces) are valid
+  V3 wi;                                   // exit direction, unit, wi.z > 0 (valid when escaped)
+  bool escaped = false;                    // false: the bounce cap was reached (absorbed)
+  int bounces = 0;                         // reflections made; cos_h[0 .. bounces) are valid
   std::array<float, kMaxBounces> cos_h{};  // per bounce: cos between the ray's reverse and the microfacet normal
 };
 

@@ -20,7 +20,8 @@ bool valid_identifier(const std::string& s) {
 }
 
 FilmSpec film_at(const std::string& path, const json& f, const std::string& where) {
-  if (!f.is_object()) throw InputError(path, 0, where + ": expected an object {\"dataset\": ..., \"thickness_nm\": [min, max]}");
+  if (!f.is_object())
+    throw InputError(path, 0, where + ": expected an object {\"dataset\": ..., \"thickness_nm\": [min, max]}");
   for (auto it = f.begin(); it != f.end(); ++it)
     if (it.key() != "dataset" && it.key() != "thickness_nm" && it.key() != "why")
       throw InputError(path, 0, where + "." + it.key() + ": unknown field (expected dataset, thickness_nm, why)");
@@ -47,9 +48,13 @@ Catalog load_catalog(const std::string& path) {
     const json& m = j["materials"][i];
     const std::string where = "materials[" + std::to_string(i) + "]";
     if (!m.is_object()) throw InputError(path, 0, where + ": expected an object");
-    CatalogEntry e{string_at(path, m, where, "name"), string_at(path, m, where, "display_name", false),
-                   string_at(path, m, where, "dataset"), string_at(path, m, where, "why", false), {}};
-    if (!valid_identifier(e.name)) throw InputError(path, 0, where + ".name: '" + e.name + "' is not an identifier ([a-z][a-z0-9_]*)");
+    CatalogEntry e{string_at(path, m, where, "name"),
+                   string_at(path, m, where, "display_name", false),
+                   string_at(path, m, where, "dataset"),
+                   string_at(path, m, where, "why", false),
+                   {}};
+    if (!valid_identifier(e.name))
+      throw InputError(path, 0, where + ".name: '" + e.name + "' is not an identifier ([a-z][a-z0-9_]*)");
     for (const auto& other : c.materials)
       if (other.name == e.name) throw InputError(path, 0, where + ".name: '" + e.name + "' is listed twice");
     if (e.display_name.empty()) e.display_name = e.name;

@@ -13,15 +13,15 @@ namespace nk {
 // A coating: one film of a dataset's n + ik over the material's dataset (the substrate), compiled over a
 // range of thicknesses.
 struct FilmSpec {
-  std::string dataset;              // as written in the catalog
+  std::string dataset;  // as written in the catalog
   double d_min_nm = 0, d_max_nm = 1000;
 };
 
 struct CatalogEntry {
-  std::string name;          // identifier: [a-z][a-z0-9_]*, used for file and C++ names
+  std::string name;  // identifier: [a-z][a-z0-9_]*, used for file and C++ names
   std::string display_name;
-  std::string dataset;       // as written in the catalog
-  std::string why;           // why this dataset was chosen
+  std::string dataset;           // as written in the catalog
+  std::string why;               // why this dataset was chosen
   std::optional<FilmSpec> film;  // a coated material: "film": {"dataset": ..., "thickness_nm": [min, max]}
 };
 

@@ -50,7 +50,8 @@ RgbIor sample_ior(const Resampled& nk, const WavelengthGrid& grid) {
 Vec3 rgb_ior_fresnel(const RgbIor& ior, double n0, double mu) {
   Vec3 f{};
   // A projected n can fall below zero in a channel (a spectrum is not a colour); clamp to a physical index.
-  for (int c = 0; c < 3; ++c) f[c] = FresnelMedium(std::max(ior.n[c], 1e-3), std::max(ior.k[c], 0.0), n0).reflectance(mu);
+  for (int c = 0; c < 3; ++c)
+    f[c] = FresnelMedium(std::max(ior.n[c], 1e-3), std::max(ior.k[c], 0.0), n0).reflectance(mu);
   return f;
 }
 
@@ -59,7 +60,8 @@ namespace {
 constexpr int kErrorAngles = 181;
 double error_mu(int i) { return i == kErrorAngles - 1 ? 0.0 : std::cos(0.5 * i * M_PI / 180); }
 
-ModelError error_over_angle(const std::function<Vec3(double)>& model, const std::vector<Vec3>& exact, const ColorSpace& s) {
+ModelError error_over_angle(const std::function<Vec3(double)>& model, const std::vector<Vec3>& exact,
+                            const ColorSpace& s) {
   ModelError e;
   for (int i = 0; i < kErrorAngles; ++i) {
     const double deg = 0.5 * i, de = delta_e_rgb(model(error_mu(i)), exact[i], s);

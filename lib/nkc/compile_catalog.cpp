@@ -26,7 +26,8 @@ void relabel(NkTable& t, const std::string& path, const std::string& as) {
 }
 
 // The film over the substrate, on the recipe's grid, with entry counts searched for kFilmDeltaE.
-FilmTables compile_film(const FilmSpec& f, const std::string& path, const Resampled& substrate, const Colorimetry& c, const Recipe& s) {
+FilmTables compile_film(const FilmSpec& f, const std::string& path, const Resampled& substrate, const Colorimetry& c,
+                        const Recipe& s) {
   FilmTables t;
   t.table = load_dataset(path);
   t.sha256 = sha256_file(path);
@@ -34,14 +35,16 @@ FilmTables compile_film(const FilmSpec& f, const std::string& path, const Resamp
   relabel(t.table, path, f.dataset);
   FilmSearch search;
   search.max_delta_e = kFilmDeltaE, search.max_mu_count = kFilmMaxMu, search.max_d_count = kFilmMaxD;
-  FilmThicknessChoice choice = film_thickness_count(film_spectrum(substrate, film, s.grid, s.ambient_ior), c, FilmAxes{33, f.d_min_nm, f.d_max_nm, 0}, 1, search);
+  FilmThicknessChoice choice = film_thickness_count(film_spectrum(substrate, film, s.grid, s.ambient_ior), c,
+                                                    FilmAxes{33, f.d_min_nm, f.d_max_nm, 0}, 1, search);
   t.axes = choice.axes, t.rgb = std::move(choice.table), t.error = choice.error, t.met = choice.met;
   return t;
 }
 
 }  // namespace
 
-MaterialLut compile_material(const CatalogEntry& e, const std::string& path, const Colorimetry& c, const Recipe& s, int threads) {
+MaterialLut compile_material(const CatalogEntry& e, const std::string& path, const Colorimetry& c, const Recipe& s,
+                             int threads) {
   MaterialLut m;
   m.entry = e;
   m.table = load_dataset(path);
@@ -54,7 +57,7 @@ MaterialLut compile_material(const CatalogEntry& e, const std::string& path, con
   m.f82 = spectral_rgb(media, c, std::cos(82 * M_PI / 180));
   // 1e-6 of slack keeps the rounding of white at grazing incidence (1 ± 1e-16) from counting as out of gamut.
   for (const Vec3& v : m.rgb)
-    for (double x : v) m.negative += x < -1e-6, m.above_one += x > 1 + 1e-6;
+    for (double x : v) m.negative += x<-1e-6, m.above_one += x> 1 + 1e-6;
   m.r0 = validate_r0(m.table, s.grid);
   m.models = evaluate_cheap_models(media, m.nk, c, s.grid, s.ambient_ior);
   return m;
@@ -64,7 +67,8 @@ CompileResult compile_catalog(const CompileSettings& s, const std::function<void
   validate(s);
   const auto roots = data_search_path(s.data_dir);
   const Catalog catalog = load_catalog(s.catalog);
-  CompileResult r{s, load_colorimetry(s.cie_catalog, roots, s.grid, s.illuminant, color_space(s.space)), {}, {}, {}, {}, {}};
+  CompileResult r{s, load_colorimetry(s.cie_catalog, roots, s.grid, s.illuminant, color_space(s.space)), {}, {}, {}, {},
+                  {}};
   r.recipe.observer = r.colorimetry.observer.name;
   r.albedo = albedo_tables(s);
   const AlbedoGrid grid = make_albedo_grid(s.rough_mu, s.rough_r);  // the quadrature nodes, shared by every metal
@@ -82,7 +86,8 @@ CompileResult compile_catalog(const CompileSettings& s, const std::function<void
         film_paths[i] = resolve_catalog_file(s.catalog, e.film->dataset, roots);
         done[i]->film = compile_film(*e.film, film_paths[i], done[i]->nk, r.colorimetry, r.recipe);
       }
-      done[i]->rough = compile_rough(media_on_grid(done[i]->nk, s.ambient_ior), done[i]->rgb, r.recipe, r.colorimetry, grid, r.albedo);
+      done[i]->rough = compile_rough(media_on_grid(done[i]->nk, s.ambient_ior), done[i]->rgb, r.recipe, r.colorimetry,
+                                     grid, r.albedo);
     } catch (const std::exception& ex) {
       errors[i] = e.name + ": " + ex.what();
     }
@@ -103,19 +108,25 @@ CompileResult compile_catalog(const CompileSettings& s, const std::function<void
     MaterialLut& m = *done[i];
     for (const std::string& w : m.table.warnings) r.warnings.push_back(e.name + ": " + w);
     if (!m.r0.warned_lines.empty())
-      r.warnings.push_back(fmt::format("{}: {}: computed R(0) differs from the R(th=0) column by more than {:.3f} (max {:.4f} at line {}) on lines {}{}",
-                                       e.name, e.dataset, kR0WarnThreshold, m.r0.max_abs_dr, m.r0.max_line, join(m.r0.warned_lines),
-                                       m.r0.inconsistent ? "; most rows disagree: the file is INCONSISTENT (its n, k are not those of its R column)" : ""));
+      r.warnings.push_back(fmt::format(
+          "{}: {}: computed R(0) differs from the R(th=0) column by more than {:.3f} (max {:.4f} at line {}) on lines "
+          "{}{}",
+          e.name, e.dataset, kR0WarnThreshold, m.r0.max_abs_dr, m.r0.max_line, join(m.r0.warned_lines),
+          m.r0.inconsistent ? "; most rows disagree: the file is INCONSISTENT (its n, k are not those of its R column)"
+                            : ""));
     if (m.film) {
       for (const std::string& w : m.film->table.warnings) r.warnings.push_back(e.name + ": film: " + w);
       if (!m.film->met)
-        r.warnings.push_back(fmt::format("{}: film table {} x {} is within ΔE00 {:.2f} of the exact integral, above the target {} (worst at mu {:.3f}, d {:.1f} nm): "
-                                         "the entry caps ({} angles, {} thicknesses) were reached",
-                                         e.name, m.film->axes.mu_count, m.film->axes.d_count, m.film->error.worst, kFilmDeltaE,
-                                         m.film->error.worst_mu, m.film->error.worst_d_nm, kFilmMaxMu, kFilmMaxD));
+        r.warnings.push_back(
+            fmt::format("{}: film table {} x {} is within ΔE00 {:.2f} of the exact integral, above the target {} "
+                        "(worst at mu {:.3f}, d {:.1f} nm): "
+                        "the entry caps ({} angles, {} thicknesses) were reached",
+                        e.name, m.film->axes.mu_count, m.film->axes.d_count, m.film->error.worst, kFilmDeltaE,
+                        m.film->error.worst_mu, m.film->error.worst_d_nm, kFilmMaxMu, kFilmMaxD));
     }
     if (m.nk.clamped > 0)
-      r.warnings.push_back(e.name + ": " + std::to_string(m.nk.clamped) + " grid wavelengths outside " + e.dataset + " were filled by clamping");
+      r.warnings.push_back(e.name + ": " + std::to_string(m.nk.clamped) + " grid wavelengths outside " + e.dataset +
+                           " were filled by clamping");
     r.materials.push_back(std::move(m));
   }
   return r;
@@ -132,7 +143,8 @@ std::string depfile_text(const std::string& target, const std::vector<std::strin
     return out;
   };
   std::string text = escape(target) + ":";
-  for (const std::string& p : inputs) text += " \\\n  " + escape(std::filesystem::absolute(p).lexically_normal().string());
+  for (const std::string& p : inputs)
+    text += " \\\n  " + escape(std::filesystem::absolute(p).lexically_normal().string());
   return text + "\n";
 }
 
@@ -154,12 +166,15 @@ void write_outputs(const CompileResult& r, const CompileSettings& s) {
     files.write_text(out(m.entry.name + "_rough.csv"), rough_csv(m, r));
     if (!m.film) continue;
     files.write_text(out(m.entry.name + "_film.csv"), film_csv(m));
-    files.write(out(m.entry.name + "_film.exr"), [&](const std::string& tmp) { write_film_exr(tmp, out(m.entry.name + "_film.exr"), m, r); });
+    files.write(out(m.entry.name + "_film.exr"),
+                [&](const std::string& tmp) { write_film_exr(tmp, out(m.entry.name + "_film.exr"), m, r); });
   }
-  files.write(out("metals_rough.exr"), [&](const std::string& tmp) { write_rough_exr(tmp, out("metals_rough.exr"), r); });
+  files.write(out("metals_rough.exr"),
+              [&](const std::string& tmp) { write_rough_exr(tmp, out("metals_rough.exr"), r); });
   files.write_text(out("example_lookup.cpp"), example_program());
   files.write(out("metals.exr"), [&](const std::string& tmp) { write_exr_atlas(tmp, out("metals.exr"), r); });
-  gpu::write_gpu_outputs(files, s.out_dir, r);  // lib/gpu: half textures (EXR, KTX2), GLSL/HLSL includes, MaterialX presets
+  gpu::write_gpu_outputs(files, s.out_dir,
+                         r);  // lib/gpu: half textures (EXR, KTX2), GLSL/HLSL includes, MaterialX presets
   files.write_text(out("manifest.json"), manifest_json(r, s.out_dir));
   if (!s.depfile.empty()) files.write_text(s.depfile, depfile_text(out("manifest.json"), r.inputs));
   files.commit();

@@ -19,22 +19,22 @@ namespace nk {
 struct CompileSettings : Recipe {
   std::string data_dir;  // --data-dir; empty: the rest of the search path
   std::string out_dir = "generated";
-  int threads = 0;  // 0: all cores
+  int threads = 0;      // 0: all cores
   std::string depfile;  // --depfile: also write a Make/Ninja dependency file for the manifest
 };
 
 // The rough-metal tables of one metal (lib/microfacet; axes as in nklut::GgxAlbedo).
 struct RoughTables {
-  std::vector<Vec3> e_f;        // r_count × mu_count: single-scatter albedo with the metal's Fresnel
-  Vec3 f_avg;                   // 2 ∫ F μ dμ
-  std::vector<Vec3> f_ms;       // per r: Kulla-Conty colour computed per wavelength, then integrated (exact for the model)
+  std::vector<Vec3> e_f;   // r_count × mu_count: single-scatter albedo with the metal's Fresnel
+  Vec3 f_avg;              // 2 ∫ F μ dμ
+  std::vector<Vec3> f_ms;  // per r: Kulla-Conty colour computed per wavelength, then integrated (exact for the model)
   std::vector<Vec3> f_ms_rgb;   // per r: the same from the RGB F_avg, as engines compute it
   std::vector<double> f_ms_de;  // per r: CIEDE2000 between the two
 };
 
 // A coated material's film tables (lib/film/film_lut.h: axes, layout).
 struct FilmTables {
-  NkTable table;          // the film's dataset
+  NkTable table;  // the film's dataset
   std::string sha256;
   FilmAxes axes;          // chosen so that bilinear interpolation stays within kFilmDeltaE of the integral
   std::vector<Vec3> rgb;  // d-major: rgb[j * axes.mu_count + i]
@@ -49,8 +49,8 @@ struct MaterialLut {
   NkTable table;
   std::string sha256;
   Resampled nk;
-  std::vector<Vec3> rgb;  // the LUT
-  Vec3 f0, f82;           // exact integrals at 0° and 82°
+  std::vector<Vec3> rgb;            // the LUT
+  Vec3 f0, f82;                     // exact integrals at 0° and 82°
   int negative = 0, above_one = 0;  // LUT components below 0 or above 1 (beyond 1e-6): out of the space's gamut
   R0Validation r0;
   CheapModels models;  // Schlick, F82-tint and RGB-reduced n, k, and their ΔE00 against the exact values
@@ -78,7 +78,8 @@ struct CompileResult {
 std::string depfile_text(const std::string& target, const std::vector<std::string>& inputs);
 
 // One material from its dataset (exposed for the renderer's spectral mode and for tests).
-MaterialLut compile_material(const CatalogEntry& e, const std::string& dataset_path, const Colorimetry& c, const Recipe& r, int threads = 1);
+MaterialLut compile_material(const CatalogEntry& e, const std::string& dataset_path, const Colorimetry& c,
+                             const Recipe& r, int threads = 1);
 
 // Compiles every material of the catalog; `progress` is told each material's name as it finishes.
 CompileResult compile_catalog(const CompileSettings& s, const std::function<void(const std::string&)>& progress = {});

@@ -21,12 +21,15 @@ void write_exr_atlas(const std::string& file, const std::string& path, const Com
   for (int y = 0; y < h; ++y) {
     names.push_back(r.materials[y].entry.name);
     for (int x = 0; x < w; ++x)
-      for (int c = 0; c < 3; ++c) pixels[(static_cast<size_t>(y) * w + x) * 3 + c] = static_cast<float>(r.materials[y].rgb[x][c]);
+      for (int c = 0; c < 3; ++c)
+        pixels[(static_cast<size_t>(y) * w + x) * 3 + c] = static_cast<float>(r.materials[y].rgb[x][c]);
   }
   const ColorSpace& cs = r.colorimetry.space;
   Imf::Header header = exr_header(w, h, cs);
   header.insert("nkc_materials", Imf::StringVectorAttribute(names));
-  header.insert("nkc_layout", Imf::StringAttribute("row y = material nkc_materials[y]; column x = LUT entry x, 0 normal to N-1 grazing"));
+  header.insert(
+      "nkc_layout",
+      Imf::StringAttribute("row y = material nkc_materials[y]; column x = LUT entry x, 0 normal to N-1 grazing"));
   header.insert("nkc_parametrisation", Imf::StringAttribute(to_string(s.param)));
   header.insert("nkc_angles", Imf::IntAttribute(s.angles));
   header.insert("nkc_illuminant", Imf::StringAttribute(s.illuminant));
@@ -36,7 +39,8 @@ void write_exr_atlas(const std::string& file, const std::string& path, const Com
   header.insert("nkc_extrapolation", Imf::StringAttribute(to_string(s.extrapolation)));
   header.insert("nkc_observer", Imf::StringAttribute(s.observer));
   header.insert("nkc_wavelength_grid_nm",
-                Imf::StringAttribute(std::to_string(s.grid.start_nm) + " " + std::to_string(s.grid.end_nm) + " " + std::to_string(s.grid.step_nm)));
+                Imf::StringAttribute(std::to_string(s.grid.start_nm) + " " + std::to_string(s.grid.end_nm) + " " +
+                                     std::to_string(s.grid.step_nm)));
   write_exr_file(file, header, pixels, path);
 }
 
@@ -50,8 +54,11 @@ void write_film_exr(const std::string& file, const std::string& path, const Mate
   header.insert("nkc_material", Imf::StringAttribute(m.entry.name));
   header.insert("nkc_substrate", Imf::StringAttribute(m.table.source));
   header.insert("nkc_film", Imf::StringAttribute(f.table.source));
-  header.insert("nkc_layout", Imf::StringAttribute("row y = thickness d = d_min + (d_max - d_min) y/(height-1) nm; column x = angle, mu = cos theta = "
-                                                   "(1 - x/(width-1))^2 (uniform in sqrt(mu): x = 0 normal incidence, x = width-1 grazing); linear RGB"));
+  header.insert(
+      "nkc_layout",
+      Imf::StringAttribute(
+          "row y = thickness d = d_min + (d_max - d_min) y/(height-1) nm; column x = angle, mu = cos theta = "
+          "(1 - x/(width-1))^2 (uniform in sqrt(mu): x = 0 normal incidence, x = width-1 grazing); linear RGB"));
   header.insert("nkc_thickness_min_nm", Imf::DoubleAttribute(f.axes.d_min_nm));
   header.insert("nkc_thickness_max_nm", Imf::DoubleAttribute(f.axes.d_max_nm));
   header.insert("nkc_color_space", Imf::StringAttribute(r.recipe.space));
@@ -76,11 +83,16 @@ void write_rough_exr(const std::string& file, const std::string& path, const Com
   const ColorSpace& cs = r.colorimetry.space;
   Imf::Header header = exr_header(w, h, cs);
   header.insert("nkc_blocks", Imf::StringVectorAttribute(names));
-  header.insert("nkc_layout", Imf::StringAttribute(
-      "block b = rows b*r_count .. (b+1)*r_count-1: block 0 = ggx_albedo E(mu, r) for F = 1 (R = G = B), block m+1 = material nkc_blocks[m+1]'s "
-      "E_F(mu, r), its single-scatter albedo with its Fresnel; in a block, row i = r_i = i/(r_count-1) (alpha = r^2), column j = mu_j = "
-      "j/(mu_count-1) (mu = cos theta of the view direction; column 0 grazing, row 0 mirror); linear, no flips"));
-  header.insert("nkc_model", Imf::StringAttribute("GGX (Trowbridge-Reitz), height-correlated Smith G2, single scattering"));
+  header.insert(
+      "nkc_layout",
+      Imf::StringAttribute(
+          "block b = rows b*r_count .. (b+1)*r_count-1: block 0 = ggx_albedo E(mu, r) for F = 1 (R = G = B), block m+1 "
+          "= material nkc_blocks[m+1]'s "
+          "E_F(mu, r), its single-scatter albedo with its Fresnel; in a block, row i = r_i = i/(r_count-1) (alpha = "
+          "r^2), column j = mu_j = "
+          "j/(mu_count-1) (mu = cos theta of the view direction; column 0 grazing, row 0 mirror); linear, no flips"));
+  header.insert("nkc_model",
+                Imf::StringAttribute("GGX (Trowbridge-Reitz), height-correlated Smith G2, single scattering"));
   header.insert("nkc_mu_count", Imf::IntAttribute(a.mu_count));
   header.insert("nkc_r_count", Imf::IntAttribute(a.r_count));
   header.insert("nkc_color_space", Imf::StringAttribute(r.recipe.space));

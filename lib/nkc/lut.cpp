@@ -30,10 +30,12 @@ Vec3 spectral_rgb(const std::vector<FresnelMedium>& media, const Colorimetry& c,
   return mul(c.xyz_to_rgb, Vec3{x, y, z});
 }
 
-std::vector<Vec3> compile_lut(const std::vector<FresnelMedium>& media, const Colorimetry& c, AngleParam p, int n, int threads) {
+std::vector<Vec3> compile_lut(const std::vector<FresnelMedium>& media, const Colorimetry& c, AngleParam p, int n,
+                              int threads) {
   std::vector<Vec3> lut(n);
   // Each entry is one sequential sum, so the split over threads cannot change a bit of the result.
-  parallel_for(static_cast<size_t>(n), threads, [&](size_t i) { lut[i] = spectral_rgb(media, c, lut_cos_theta(p, static_cast<int>(i), n)); });
+  parallel_for(static_cast<size_t>(n), threads,
+               [&](size_t i) { lut[i] = spectral_rgb(media, c, lut_cos_theta(p, static_cast<int>(i), n)); });
   return lut;
 }
 

@@ -20,6 +20,7 @@ std::vector<FresnelMedium> media_on_grid(const Resampled& nk, double ambient_ior
 Vec3 spectral_rgb(const std::vector<FresnelMedium>& media, const Colorimetry& c, double cos_theta);
 
 // The whole LUT, angles split over `threads` workers; the result does not depend on the thread count.
-std::vector<Vec3> compile_lut(const std::vector<FresnelMedium>& media, const Colorimetry& c, AngleParam p, int n, int threads);
+std::vector<Vec3> compile_lut(const std::vector<FresnelMedium>& media, const Colorimetry& c, AngleParam p, int n,
+                              int threads);
 
 }  // namespace nk

@@ -18,34 +18,53 @@ std::string fmt(const char* format, double v) {
 std::string literal(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\', out += c;
-    else if (c == '\n') out += "\\n";
-    else if (static_cast<unsigned char>(c) < 0x20) out += ' ';
-    else out += c;
+    if (c == '"' || c == '\\')
+      out += '\\', out += c;
+    else if (c == '\n')
+      out += "\\n";
+    else if (static_cast<unsigned char>(c) < 0x20)
+      out += ' ';
+    else
+      out += c;
   }
   return out + "\"";
 }
 
 std::string floats(const Vec3& v, const std::string& sep = ", ") {
-  return fmt("%.9g", static_cast<float>(v[0])) + sep + fmt("%.9g", static_cast<float>(v[1])) + sep + fmt("%.9g", static_cast<float>(v[2]));
+  return fmt("%.9g", static_cast<float>(v[0])) + sep + fmt("%.9g", static_cast<float>(v[1])) + sep +
+         fmt("%.9g", static_cast<float>(v[2]));
 }
 
-nlohmann::json rgb_json(const Vec3& v) { return {static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2])}; }
+nlohmann::json rgb_json(const Vec3& v) {
+  return {static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2])};
+}
 
 nlohmann::json error_json(const ModelError& e) {
-  return {{"max_de00", static_cast<float>(e.max_de)}, {"mean_de00", static_cast<float>(e.mean_de)},
-          {"angle_of_max_deg", e.angle_of_max_deg}, {"max_de00_0_to_60_deg", static_cast<float>(e.max_de_below_60)}};
+  return {{"max_de00", static_cast<float>(e.max_de)},
+          {"mean_de00", static_cast<float>(e.mean_de)},
+          {"angle_of_max_deg", e.angle_of_max_deg},
+          {"max_de00_0_to_60_deg", static_cast<float>(e.max_de_below_60)}};
 }
 
 nlohmann::json models_json(const CheapModels& m) {
-  return {{"about", "CIEDE2000 against the exact integral at theta = 0, 0.5, ..., 90 deg, through CIELAB with the space's white"},
-          {"schlick", {{"f0", rgb_json(m.f82.f0)}, {"error", error_json(m.schlick_error)}}},
-          {"f82_tint", {{"f0", rgb_json(m.f82.f0)}, {"f82_at_mu_1_7", rgb_json(m.f82.f82)}, {"tint", rgb_json(m.f82.tint)},
-                        {"a", rgb_json(m.f82.a)}, {"formula", "F = F0 + (1-F0)(1-mu)^5 - a mu (1-mu)^6, a = (Schlick(1/7) - F82)/(1/7 (6/7)^6)"},
-                        {"error", error_json(m.f82_error)}}},
-          {"rgb_projected_ior", {{"n", rgb_json(m.projected.n)}, {"k", rgb_json(m.projected.k)}, {"error", error_json(m.projected_error)}}},
-          {"rgb_sampled_ior", {{"wavelengths_nm", {kRgbWavelengthsNm[0], kRgbWavelengthsNm[1], kRgbWavelengthsNm[2]}},
-                               {"n", rgb_json(m.sampled.n)}, {"k", rgb_json(m.sampled.k)}, {"error", error_json(m.sampled_error)}}}};
+  return {
+      {"about",
+       "CIEDE2000 against the exact integral at theta = 0, 0.5, ..., 90 deg, through CIELAB with the space's white"},
+      {"schlick", {{"f0", rgb_json(m.f82.f0)}, {"error", error_json(m.schlick_error)}}},
+      {"f82_tint",
+       {{"f0", rgb_json(m.f82.f0)},
+        {"f82_at_mu_1_7", rgb_json(m.f82.f82)},
+        {"tint", rgb_json(m.f82.tint)},
+        {"a", rgb_json(m.f82.a)},
+        {"formula", "F = F0 + (1-F0)(1-mu)^5 - a mu (1-mu)^6, a = (Schlick(1/7) - F82)/(1/7 (6/7)^6)"},
+        {"error", error_json(m.f82_error)}}},
+      {"rgb_projected_ior",
+       {{"n", rgb_json(m.projected.n)}, {"k", rgb_json(m.projected.k)}, {"error", error_json(m.projected_error)}}},
+      {"rgb_sampled_ior",
+       {{"wavelengths_nm", {kRgbWavelengthsNm[0], kRgbWavelengthsNm[1], kRgbWavelengthsNm[2]}},
+        {"n", rgb_json(m.sampled.n)},
+        {"k", rgb_json(m.sampled.k)},
+        {"error", error_json(m.sampled_error)}}}};
 }
 
 nlohmann::json film_json(const MaterialLut& m) {
@@ -56,8 +75,12 @@ nlohmann::json film_json(const MaterialLut& m) {
           {"thickness_nm", {f.axes.d_min_nm, f.axes.d_max_nm}},
           {"d_count", f.axes.d_count},
           {"mu_count", f.axes.mu_count},
-          {"axes", "column i: mu = (1 - i/(mu_count-1))^2 (uniform in sqrt(cos theta), normal incidence first); row j: d = d_min + (d_max - d_min) j/(d_count-1); d-major"},
-          {"physics", "exact Airy sum of one film (n_f + i k_f, thickness d) on the substrate, s and p amplitudes with phases, R = (|rs|^2 + |rp|^2)/2 (Born & Wolf 1.6.4, 14.4)"},
+          {"axes",
+           "column i: mu = (1 - i/(mu_count-1))^2 (uniform in sqrt(cos theta), normal incidence first); row j: d = "
+           "d_min + (d_max - d_min) j/(d_count-1); d-major"},
+          {"physics",
+           "exact Airy sum of one film (n_f + i k_f, thickness d) on the substrate, s and p amplitudes with phases, R "
+           "= (|rs|^2 + |rp|^2)/2 (Born & Wolf 1.6.4, 14.4)"},
           {"bilinear_max_de00", static_cast<float>(f.error.worst)},
           {"bilinear_max_de00_at", {static_cast<float>(f.error.worst_mu), static_cast<float>(f.error.worst_d_nm)}},
           {"points_checked", f.error.points},
@@ -69,24 +92,30 @@ nlohmann::json film_json(const MaterialLut& m) {
 
 nlohmann::json rough_json(const RoughTables& t) {
   nlohmann::json f_ms = nlohmann::json::array(), f_ms_rgb = nlohmann::json::array(), de = nlohmann::json::array();
-  for (size_t i = 0; i < t.f_ms.size(); ++i) f_ms.push_back(rgb_json(t.f_ms[i])), f_ms_rgb.push_back(rgb_json(t.f_ms_rgb[i])), de.push_back(static_cast<float>(t.f_ms_de[i]));
-  return {{"f_avg", rgb_json(t.f_avg)},
-          {"f_ms", f_ms},
-          {"f_ms_from_rgb_f_avg", f_ms_rgb},
-          {"f_ms_de00", de},
-          {"about", "per r_i: f_ms = Kulla-Conty F_avg^2 E_avg / (1 - F_avg (1 - E_avg)) per wavelength, then integrated; f_ms_from_rgb_f_avg = the same "
-                    "from the RGB F_avg (what engines do); f_ms_de00 = CIEDE2000 between them. E_F per metal: metals_rough.exr"}};
+  for (size_t i = 0; i < t.f_ms.size(); ++i)
+    f_ms.push_back(rgb_json(t.f_ms[i])), f_ms_rgb.push_back(rgb_json(t.f_ms_rgb[i])),
+        de.push_back(static_cast<float>(t.f_ms_de[i]));
+  return {
+      {"f_avg", rgb_json(t.f_avg)},
+      {"f_ms", f_ms},
+      {"f_ms_from_rgb_f_avg", f_ms_rgb},
+      {"f_ms_de00", de},
+      {"about",
+       "per r_i: f_ms = Kulla-Conty F_avg^2 E_avg / (1 - F_avg (1 - E_avg)) per wavelength, then integrated; "
+       "f_ms_from_rgb_f_avg = the same "
+       "from the RGB F_avg (what engines do); f_ms_de00 = CIEDE2000 between them. E_F per metal: metals_rough.exr"}};
 }
 
 }  // namespace
 
 std::string cpp_header(const MaterialLut& m, const Recipe& s) {
   const std::string& id = m.entry.name;
-  std::string h = "// Generated by nkc from " + m.table.source + ". Do not edit: change the catalog or the dataset and rebuild.\n";
-  h += "// " + m.entry.display_name + ": RGB reflectance (linear " + s.space + ", illuminant " + s.illuminant + ") at " +
-       std::to_string(s.angles) + " angles, " + to_string(s.param) + ", normal to grazing.\n";
-  h += "#pragma once\n#include \"nk_lut.h\"\n\nnamespace nklut {\nnamespace data {\ninline constexpr float " + id + "_rgb[" +
-       std::to_string(s.angles) + " * 3] = {\n";
+  std::string h =
+      "// Generated by nkc from " + m.table.source + ". Do not edit: change the catalog or the dataset and rebuild.\n";
+  h += "// " + m.entry.display_name + ": RGB reflectance (linear " + s.space + ", illuminant " + s.illuminant +
+       ") at " + std::to_string(s.angles) + " angles, " + to_string(s.param) + ", normal to grazing.\n";
+  h += "#pragma once\n#include \"nk_lut.h\"\n\nnamespace nklut {\nnamespace data {\ninline constexpr float " + id +
+       "_rgb[" + std::to_string(s.angles) + " * 3] = {\n";
   for (const Vec3& v : m.rgb)
     h += "    " + fmt("%.9g", static_cast<float>(v[0])) + ", " + fmt("%.9g", static_cast<float>(v[1])) + ", " +
          fmt("%.9g", static_cast<float>(v[2])) + ",\n";
@@ -100,44 +129,52 @@ std::string cpp_header(const MaterialLut& m, const Recipe& s) {
   h += "};\n}  // namespace data\n\n";
   if (m.film) {
     const FilmTables& f = *m.film;
-    h += "namespace data {\n// " + f.table.source + " over " + m.table.source + ": " + std::to_string(f.axes.d_count) + " thicknesses " +
-         fmt("%g", f.axes.d_min_nm) + "-" + fmt("%g", f.axes.d_max_nm) + " nm x " + std::to_string(f.axes.mu_count) +
-         " angles (FilmLut in nk_lut.h); bilinear within CIEDE2000 " + fmt("%.3f", f.error.worst) + " of the exact integral\n";
+    h += "namespace data {\n// " + f.table.source + " over " + m.table.source + ": " + std::to_string(f.axes.d_count) +
+         " thicknesses " + fmt("%g", f.axes.d_min_nm) + "-" + fmt("%g", f.axes.d_max_nm) + " nm x " +
+         std::to_string(f.axes.mu_count) + " angles (FilmLut in nk_lut.h); bilinear within CIEDE2000 " +
+         fmt("%.3f", f.error.worst) + " of the exact integral\n";
     h += "inline constexpr float " + id + "_film_rgb[" + std::to_string(f.rgb.size()) + " * 3] = {\n";
     for (const Vec3& v : f.rgb) h += "    " + floats(v) + ",\n";
     h += "};\n}  // namespace data\n";
-    h += "inline constexpr FilmLut " + id + "_film{" + std::to_string(f.axes.mu_count) + ", " + std::to_string(f.axes.d_count) + ", " +
-         fmt("%.17g", f.axes.d_min_nm) + ", " + fmt("%.17g", f.axes.d_max_nm) + ", data::" + id + "_film_rgb, " + literal(f.table.source) + ", " +
-         literal(f.table.citation) + "};\n";
+    h += "inline constexpr FilmLut " + id + "_film{" + std::to_string(f.axes.mu_count) + ", " +
+         std::to_string(f.axes.d_count) + ", " + fmt("%.17g", f.axes.d_min_nm) + ", " + fmt("%.17g", f.axes.d_max_nm) +
+         ", data::" + id + "_film_rgb, " + literal(f.table.source) + ", " + literal(f.table.citation) + "};\n";
   }
-  h += "inline constexpr RoughLut " + id + "_rough{data::" + id + "_e_f, data::" + id + "_f_avg, data::" + id + "_f_ms};\n";
-  h += "inline constexpr Lut " + id + "{\n    {" + literal(id) + ", " + literal(m.entry.display_name) + ",\n     " + literal(m.table.citation) +
-       ",\n     " + literal(m.table.source) + ", " + literal(m.sha256) + ",\n     " + std::to_string(s.angles) + ", " +
-       (s.param == AngleParam::cos_theta ? "Param::cos_theta" : "Param::theta") + ", " + literal(s.illuminant) + ", " +
-       literal(s.space) + ", " + fmt("%.17g", s.ambient_ior) + ", " + literal(to_string(s.interpolation)) + ", " +
-       literal(to_string(s.extrapolation)) + ",\n     " + literal(s.observer) + ", " +
-       fmt("%.17g", s.grid.start_nm) + ", " + fmt("%.17g", s.grid.end_nm) + ", " + fmt("%.17g", s.grid.step_nm) + "},\n    data::" + id + "_rgb, &" + id + "_rough, " + (m.film ? "&" + id + "_film" : std::string("nullptr")) + "};\n\n}  // namespace nklut\n";
+  h += "inline constexpr RoughLut " + id + "_rough{data::" + id + "_e_f, data::" + id + "_f_avg, data::" + id +
+       "_f_ms};\n";
+  h += "inline constexpr Lut " + id + "{\n    {" + literal(id) + ", " + literal(m.entry.display_name) + ",\n     " +
+       literal(m.table.citation) + ",\n     " + literal(m.table.source) + ", " + literal(m.sha256) + ",\n     " +
+       std::to_string(s.angles) + ", " + (s.param == AngleParam::cos_theta ? "Param::cos_theta" : "Param::theta") +
+       ", " + literal(s.illuminant) + ", " + literal(s.space) + ", " + fmt("%.17g", s.ambient_ior) + ", " +
+       literal(to_string(s.interpolation)) + ", " + literal(to_string(s.extrapolation)) + ",\n     " +
+       literal(s.observer) + ", " + fmt("%.17g", s.grid.start_nm) + ", " + fmt("%.17g", s.grid.end_nm) + ", " +
+       fmt("%.17g", s.grid.step_nm) + "},\n    data::" + id + "_rgb, &" + id + "_rough, " +
+       (m.film ? "&" + id + "_film" : std::string("nullptr")) + "};\n\n}  // namespace nklut\n";
   return h;
 }
 
 std::string catalog_header(const CompileResult& r) {
-  std::string h = "// Generated by nkc: every compiled material, and lookup by name. Do not edit.\n#pragma once\n#include <cstring>\n\n"
-                  "#include \"nk_ggx_albedo.h\"\n";
+  std::string h =
+      "// Generated by nkc: every compiled material, and lookup by name. Do not edit.\n#pragma once\n#include "
+      "<cstring>\n\n"
+      "#include \"nk_ggx_albedo.h\"\n";
   for (const MaterialLut& m : r.materials) h += "#include \"" + m.entry.name + ".h\"\n";
   h += "\nnamespace nklut {\n\ninline constexpr const Lut* catalog[] = {";
   for (size_t i = 0; i < r.materials.size(); ++i) h += std::string(i ? ", " : "") + "&" + r.materials[i].entry.name;
   h += "};\n\n// The material of that name, or nullptr.\ninline const Lut* find(const char* name) {\n"
-       "  for (const Lut* l : catalog)\n    if (std::strcmp(l->meta.name, name) == 0) return l;\n  return nullptr;\n}\n\n}  // namespace nklut\n";
+       "  for (const Lut* l : catalog)\n    if (std::strcmp(l->meta.name, name) == 0) return l;\n  return "
+       "nullptr;\n}\n\n}  // namespace nklut\n";
   return h;
 }
 
 std::string albedo_header(const CompileResult& r) {
   const AlbedoTables& a = r.albedo;
-  std::string h = "// Generated by nkc: the GGX single-scatter albedo for F = 1, the same for every metal. Do not edit.\n"
-                  "// Height-correlated Smith G2; axes mu = cos(theta_o) and r (alpha = r^2), both uniform on [0, 1],\n"
-                  "// entry j at j/(count - 1), entry 0 = grazing and mirror; r-major (row i = r_i). See GgxAlbedo in nk_lut.h.\n"
-                  "#pragma once\n#include \"nk_lut.h\"\n\nnamespace nklut {\nnamespace data {\ninline constexpr float ggx_e[" +
-                  std::to_string(a.r_count) + " * " + std::to_string(a.mu_count) + "] = {\n";
+  std::string h =
+      "// Generated by nkc: the GGX single-scatter albedo for F = 1, the same for every metal. Do not edit.\n"
+      "// Height-correlated Smith G2; axes mu = cos(theta_o) and r (alpha = r^2), both uniform on [0, 1],\n"
+      "// entry j at j/(count - 1), entry 0 = grazing and mirror; r-major (row i = r_i). See GgxAlbedo in nk_lut.h.\n"
+      "#pragma once\n#include \"nk_lut.h\"\n\nnamespace nklut {\nnamespace data {\ninline constexpr float ggx_e[" +
+      std::to_string(a.r_count) + " * " + std::to_string(a.mu_count) + "] = {\n";
   for (int i = 0; i < a.r_count; ++i) {
     h += "   ";
     for (int j = 0; j < a.mu_count; ++j) h += " " + fmt("%.9g", static_cast<float>(a.e[i * a.mu_count + j])) + ",";
@@ -145,8 +182,8 @@ std::string albedo_header(const CompileResult& r) {
   }
   h += "};\ninline constexpr float ggx_e_avg[" + std::to_string(a.r_count) + "] = {\n   ";
   for (double v : a.e_avg) h += " " + fmt("%.9g", static_cast<float>(v)) + ",";
-  h += "\n};\n}  // namespace data\n\ninline constexpr GgxAlbedo ggx_albedo{" + std::to_string(a.mu_count) + ", " + std::to_string(a.r_count) +
-       ", data::ggx_e, data::ggx_e_avg};\n\n}  // namespace nklut\n";
+  h += "\n};\n}  // namespace data\n\ninline constexpr GgxAlbedo ggx_albedo{" + std::to_string(a.mu_count) + ", " +
+       std::to_string(a.r_count) + ", data::ggx_e, data::ggx_e_avg};\n\n}  // namespace nklut\n";
   return h;
 }
 
@@ -157,8 +194,8 @@ std::string rough_csv(const MaterialLut& m, const CompileResult& r) {
     for (int j = 0; j < a.mu_count; ++j) {
       const double rr = static_cast<double>(i) / (a.r_count - 1), mu = static_cast<double>(j) / (a.mu_count - 1);
       const Vec3& v = m.rough.e_f[i * a.mu_count + j];
-      out += fmt("%.10g", rr) + "," + fmt("%.10g", rr * rr) + "," + fmt("%.10g", mu) + "," + fmt("%.9g", static_cast<float>(a.e[i * a.mu_count + j])) +
-             "," + floats(v, ",") + "\n";
+      out += fmt("%.10g", rr) + "," + fmt("%.10g", rr * rr) + "," + fmt("%.10g", mu) + "," +
+             fmt("%.9g", static_cast<float>(a.e[i * a.mu_count + j])) + "," + floats(v, ",") + "\n";
     }
   return out;
 }
@@ -169,8 +206,8 @@ std::string film_csv(const MaterialLut& m) {
   for (int j = 0; j < f.axes.d_count; ++j)
     for (int i = 0; i < f.axes.mu_count; ++i) {
       const double mu = film_axis_mu(f.axes, i);
-      out += fmt("%.10g", film_axis_d(f.axes, j)) + "," + fmt("%.10g", std::acos(mu) * 180 / M_PI) + "," + fmt("%.10g", mu) + "," +
-             floats(f.rgb[static_cast<size_t>(j) * f.axes.mu_count + i], ",") + "\n";
+      out += fmt("%.10g", film_axis_d(f.axes, j)) + "," + fmt("%.10g", std::acos(mu) * 180 / M_PI) + "," +
+             fmt("%.10g", mu) + "," + floats(f.rgb[static_cast<size_t>(j) * f.axes.mu_count + i], ",") + "\n";
     }
   return out;
 }
@@ -181,7 +218,8 @@ std::string example_program() {
          "int main() {\n"
          "  const float cos_theta = std::cos(60.0f * 3.14159265f / 180.0f);\n"
          "  const nklut::Rgb f = nklut::lookup(nklut::gold, cos_theta);\n"
-         "  std::printf(\"%s at 60 deg: R=%.4f G=%.4f B=%.4f (linear %s)\\n\", nklut::gold.meta.display_name, f.r, f.g, f.b,\n"
+         "  std::printf(\"%s at 60 deg: R=%.4f G=%.4f B=%.4f (linear %s)\\n\", nklut::gold.meta.display_name, f.r, "
+         "f.g, f.b,\n"
          "              nklut::gold.meta.color_space);\n"
          "}\n";
 }
@@ -191,8 +229,9 @@ std::string lut_csv(const MaterialLut& m, const Recipe& s) {
   for (int i = 0; i < s.angles; ++i) {
     const double c = lut_cos_theta(s.param, i, s.angles);
     const Vec3& v = m.rgb[i];
-    out += fmt("%.10g", std::acos(c) * 180 / M_PI) + "," + fmt("%.10g", c) + "," + fmt("%.9g", static_cast<float>(v[0])) + "," +
-           fmt("%.9g", static_cast<float>(v[1])) + "," + fmt("%.9g", static_cast<float>(v[2])) + "\n";
+    out += fmt("%.10g", std::acos(c) * 180 / M_PI) + "," + fmt("%.10g", c) + "," +
+           fmt("%.9g", static_cast<float>(v[0])) + "," + fmt("%.9g", static_cast<float>(v[1])) + "," +
+           fmt("%.9g", static_cast<float>(v[2])) + "\n";
   }
   return out;
 }
@@ -204,19 +243,17 @@ std::string manifest_json(const CompileResult& r, const std::string& manifest_di
   json settings = recipe_json(r.recipe, manifest_dir);
   settings["illuminant"]["definition"] = c.illuminant.definition;
   settings["illuminant"]["white_xy"] = {w.x, w.y};
-  settings["color_space"]["primaries_xy"] = {{c.space.red.x, c.space.red.y}, {c.space.green.x, c.space.green.y}, {c.space.blue.x, c.space.blue.y}};
+  settings["color_space"]["primaries_xy"] = {
+      {c.space.red.x, c.space.red.y}, {c.space.green.x, c.space.green.y}, {c.space.blue.x, c.space.blue.y}};
   settings["color_space"]["white_xy"] = {c.space.white.x, c.space.white.y};
   settings["fresnel"] = "exact unpolarised (Rs+Rp)/2, complex index, real ambient index";
   settings["normalisation"] = "X = sum R S xbar / sum S ybar (perfect reflector: Y = 1)";
   settings["clamping"] = "none";
   json materials = json::array();
   for (const MaterialLut& m : r.materials) {
-    json v = {{"r0_rows_checked", m.r0.rows_checked},
-              {"r0_max_abs_delta", m.r0.max_abs_dr},
-              {"r0_max_delta_line", m.r0.max_line},
-              {"r0_warning_threshold", kR0WarnThreshold},
-              {"r0_warned_lines", m.r0.warned_lines},
-              {"r0_inconsistent", m.r0.inconsistent}};
+    json v = {{"r0_rows_checked", m.r0.rows_checked}, {"r0_max_abs_delta", m.r0.max_abs_dr},
+              {"r0_max_delta_line", m.r0.max_line},   {"r0_warning_threshold", kR0WarnThreshold},
+              {"r0_warned_lines", m.r0.warned_lines}, {"r0_inconsistent", m.r0.inconsistent}};
     materials.push_back({{"name", m.entry.name},
                          {"display_name", m.entry.display_name},
                          {"source", m.table.source},

@@ -16,13 +16,18 @@ namespace {
 }
 
 std::string relative_to(const std::string& path, const std::string& dir) {
-  return fs::absolute(path).lexically_normal().lexically_relative(fs::absolute(dir).lexically_normal()).generic_string();
+  return fs::absolute(path)
+      .lexically_normal()
+      .lexically_relative(fs::absolute(dir).lexically_normal())
+      .generic_string();
 }
 
 }  // namespace
 
 std::string to_string(AngleParam p) { return p == AngleParam::cos_theta ? "uniform-cos-theta" : "uniform-theta"; }
-std::string to_string(Interpolation i) { return i == Interpolation::wavelength ? "linear-in-wavelength" : "linear-in-energy"; }
+std::string to_string(Interpolation i) {
+  return i == Interpolation::wavelength ? "linear-in-wavelength" : "linear-in-energy";
+}
 std::string to_string(Extrapolation e) { return e == Extrapolation::error ? "none" : "clamp"; }
 
 AngleParam angle_param_from_string(const std::string& s) {
@@ -45,16 +50,17 @@ Extrapolation extrapolation_from_string(const std::string& s) {
 
 void validate(const Recipe& r) {
   if (r.angles < 2) throw std::invalid_argument("--angles must be at least 2, got " + std::to_string(r.angles));
-  if (!(r.ambient_ior > 0) || !std::isfinite(r.ambient_ior)) throw std::invalid_argument("--ambient-ior must be a positive number");
+  if (!(r.ambient_ior > 0) || !std::isfinite(r.ambient_ior))
+    throw std::invalid_argument("--ambient-ior must be a positive number");
   if (r.rough_mu < 2 || r.rough_r < 2 || r.rough_mu > 4096 || r.rough_r > 4096)
-    throw std::invalid_argument("--rough-size must be at least 2 and at most 4096 entries per axis, got " + std::to_string(r.rough_mu) + "," +
-                                std::to_string(r.rough_r));
+    throw std::invalid_argument("--rough-size must be at least 2 and at most 4096 entries per axis, got " +
+                                std::to_string(r.rough_mu) + "," + std::to_string(r.rough_r));
   const WavelengthGrid& g = r.grid;
   const double steps = (g.end_nm - g.start_nm) / g.step_nm;
   if (!(g.step_nm > 0) || !(g.end_nm > g.start_nm) || std::abs(steps - std::round(steps)) > 1e-9)
-    throw std::invalid_argument("--step must divide " + std::to_string(static_cast<int>(g.end_nm - g.start_nm)) + " nm (the " +
-                                std::to_string(static_cast<int>(g.start_nm)) + "-" + std::to_string(static_cast<int>(g.end_nm)) +
-                                " nm range)");
+    throw std::invalid_argument("--step must divide " + std::to_string(static_cast<int>(g.end_nm - g.start_nm)) +
+                                " nm (the " + std::to_string(static_cast<int>(g.start_nm)) + "-" +
+                                std::to_string(static_cast<int>(g.end_nm)) + " nm range)");
 }
 
 nlohmann::json recipe_json(const Recipe& r, const std::string& manifest_dir) {
@@ -70,11 +76,15 @@ nlohmann::json recipe_json(const Recipe& r, const std::string& manifest_dir) {
           {"white_handling", kWhiteHandling},
           {"ambient_ior", r.ambient_ior},
           {"rough",
-           {{"model", "GGX (Trowbridge-Reitz), height-correlated Smith G2, single scattering; Kulla-Conty 2017 multiple-scattering terms"},
+           {{"model",
+             "GGX (Trowbridge-Reitz), height-correlated Smith G2, single scattering; Kulla-Conty 2017 "
+             "multiple-scattering terms"},
             {"mu_count", r.rough_mu},
             {"r_count", r.rough_r},
-            {"axes", "mu = cos(theta) of the view direction, r = roughness with alpha = r^2; both uniform on [0, 1], entry j at j/(count-1), "
-                     "entry 0 = mu 0 (grazing) and r 0 (mirror); r-major (row i = r_i)"}}},
+            {"axes",
+             "mu = cos(theta) of the view direction, r = roughness with alpha = r^2; both uniform on [0, 1], entry j "
+             "at j/(count-1), "
+             "entry 0 = mu 0 (grazing) and r 0 (mirror); r-major (row i = r_i)"}}},
           {"catalog", relative_to(r.catalog, manifest_dir)},
           {"cie_catalog", relative_to(r.cie_catalog, manifest_dir)}};
 }

@@ -13,24 +13,25 @@ namespace nk {
 using AngleParam = nklut::Param;
 
 struct Recipe {
-  int angles = 1024;                          // entries from normal (0) to grazing (angles − 1) inclusive
-  AngleParam param = AngleParam::cos_theta;   // spacing of the entries
-  WavelengthGrid grid;                        // the integral's wavelengths
-  Interpolation interpolation = Interpolation::wavelength;  // n, k onto the grid
-  Extrapolation extrapolation = Extrapolation::error;       // outside a dataset's range
+  int angles = 1024;                         // entries from normal (0) to grazing (angles − 1) inclusive
+  AngleParam param = AngleParam::cos_theta;  // spacing of the entries
+  WavelengthGrid grid;                       // the integral's wavelengths
+  Interpolation interpolation = Interpolation::wavelength;       // n, k onto the grid
+  Extrapolation extrapolation = Extrapolation::error;            // outside a dataset's range
   std::string observer = "CIE 1931 2-degree standard observer";  // as the colorimetry catalog names it
-  std::string illuminant = "D65";             // a name in the colorimetry catalog
-  std::string space = "srgb";                 // linear RGB space of the values
-  double ambient_ior = 1.0;                   // real index of the medium light arrives from
-  int rough_mu = 32, rough_r = 32;            // rough-metal tables: entries along μ and along r (α = r²)
+  std::string illuminant = "D65";                                // a name in the colorimetry catalog
+  std::string space = "srgb";                                    // linear RGB space of the values
+  double ambient_ior = 1.0;                                      // real index of the medium light arrives from
+  int rough_mu = 32, rough_r = 32;               // rough-metal tables: entries along μ and along r (α = r²)
   std::string catalog = "nk_data/catalog.json";  // the material catalog the datasets are resolved against
   std::string cie_catalog = "cie/catalog.json";  // observer and illuminants
 };
 
 // White is always Bradford-adapted from the illuminant's integrated white to the space's white.
-constexpr const char* kWhiteHandling = "Bradford adaptation from the illuminant's integrated white to the space's white";
+constexpr const char* kWhiteHandling =
+    "Bradford adaptation from the illuminant's integrated white to the space's white";
 
-std::string to_string(AngleParam);  // "uniform-cos-theta", "uniform-theta"
+std::string to_string(AngleParam);     // "uniform-cos-theta", "uniform-theta"
 std::string to_string(Interpolation);  // "linear-in-wavelength", "linear-in-energy"
 std::string to_string(Extrapolation);  // "none", "clamp"
 // The inverse of to_string; also takes the command line's short names (cos, theta; wavelength, energy).

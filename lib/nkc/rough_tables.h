@@ -17,7 +17,7 @@ AlbedoTables albedo_tables(const Recipe& r);
 // One metal's tables. E_F sums the LUT over the quadrature nodes (the geometry does not depend on the
 // wavelength, so this is the per-wavelength integral up to the LUT's interpolation, < 1e-4); F_avg and
 // F_ms come from the per-wavelength reflectances `media`.
-RoughTables compile_rough(const std::vector<FresnelMedium>& media, const std::vector<Vec3>& lut, const Recipe& r, const Colorimetry& c,
-                          const AlbedoGrid& grid, const AlbedoTables& albedo);
+RoughTables compile_rough(const std::vector<FresnelMedium>& media, const std::vector<Vec3>& lut, const Recipe& r,
+                          const Colorimetry& c, const AlbedoGrid& grid, const AlbedoTables& albedo);
 
 }  // namespace nk

@@ -34,7 +34,8 @@ std::array<double, 3> SpectralFresnel::walk_rgb(const float* cos_h, int bounces,
     double t = 1;
     for (int b = 0; b < bounces; ++b) {
       const double mu = std::clamp(static_cast<double>(cos_h[b]), 0.0, 1.0);
-      t *= f ? reflectance_at(film_angle_terms(f->n0, f->film[l], f->substrate[l], f->lambda_nm[l], mu), film_nm) : data_->media[l].reflectance(mu);
+      t *= f ? reflectance_at(film_angle_terms(f->n0, f->film[l], f->substrate[l], f->lambda_nm[l], mu), film_nm)
+             : data_->media[l].reflectance(mu);
     }
     xyz[0] += t * c.weights.x[l], xyz[1] += t * c.weights.y[l], xyz[2] += t * c.weights.z[l];
   }
@@ -58,17 +59,23 @@ Recipe recipe_of(const nklut::Metadata& m, const std::string& catalog, const std
   return r;
 }
 
-SpectralFresnel spectral_fresnel(const Recipe& r, const std::string& dataset, const std::vector<std::string>& roots, const std::string& film_dataset) {
+SpectralFresnel spectral_fresnel(const Recipe& r, const std::string& dataset, const std::vector<std::string>& roots,
+                                 const std::string& film_dataset) {
   Colorimetry c = load_colorimetry(r.cie_catalog, roots, r.grid, r.illuminant, color_space(r.space));
   if (c.observer.name != r.observer)
-    throw std::runtime_error(r.cie_catalog + ": observer is '" + c.observer.name + "' but the LUT was compiled with '" + r.observer + "'");
-  const Resampled nk = resample(load_dataset(resolve_catalog_file(r.catalog, dataset, roots)), r.grid, r.interpolation, r.extrapolation);
+    throw std::runtime_error(r.cie_catalog + ": observer is '" + c.observer.name + "' but the LUT was compiled with '" +
+                             r.observer + "'");
+  const Resampled nk =
+      resample(load_dataset(resolve_catalog_file(r.catalog, dataset, roots)), r.grid, r.interpolation, r.extrapolation);
   std::optional<FilmSpectrum> film;
   if (!film_dataset.empty())
-    film = film_spectrum(nk, resample(load_dataset(resolve_catalog_file(r.catalog, film_dataset, roots)), r.grid, r.interpolation, r.extrapolation),
+    film = film_spectrum(nk,
+                         resample(load_dataset(resolve_catalog_file(r.catalog, film_dataset, roots)), r.grid,
+                                  r.interpolation, r.extrapolation),
                          r.grid, r.ambient_ior);
   SpectralFresnel f;
-  f.data_ = std::make_shared<const SpectralFresnelData>(SpectralFresnelData{media_on_grid(nk, r.ambient_ior), std::move(c), std::move(film)});
+  f.data_ = std::make_shared<const SpectralFresnelData>(
+      SpectralFresnelData{media_on_grid(nk, r.ambient_ior), std::move(c), std::move(film)});
   return f;
 }
 

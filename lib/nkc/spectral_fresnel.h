@@ -25,7 +25,8 @@ class SpectralFresnel {
   const SpectralFresnelData& data() const { return *data_; }
 
  private:
-  friend SpectralFresnel spectral_fresnel(const Recipe&, const std::string&, const std::vector<std::string>&, const std::string&);
+  friend SpectralFresnel spectral_fresnel(const Recipe&, const std::string&, const std::vector<std::string>&,
+                                          const std::string&);
   std::shared_ptr<const SpectralFresnelData> data_;
 };
 

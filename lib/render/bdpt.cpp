@@ -17,7 +17,7 @@ struct Vertex {
   V3 beta;    // the subpath's throughput up to here
   V3 le;      // radiance a surface emits towards the previous vertex
   Material m;
-  bool front = true;  // the path arrived on the shape's front (dielectrics care)
+  bool front = true;   // the path arrived on the shape's front (dielectrics care)
   bool delta = false;  // specular (or stochastic) scattering here: no connection possible
   int light = -1;      // index into Scene::lights of the emitter at this vertex, when strategies s ≥ 1 can find it
   float pdf_fwd = 0, pdf_rev = 0;
@@ -94,7 +94,9 @@ float geometry(const Vertex& a, const Vertex& b) {
   const float d2 = dot(d, d);
   if (!(d2 > 0)) return 0;
   const V3 w = d / std::sqrt(d2);
-  auto cosine = [](const Vertex& v, V3 w) { return v.type == Vertex::kCamera ? 1 : std::abs(dot(v.type == Vertex::kLight ? v.ng : v.ns, w)); };
+  auto cosine = [](const Vertex& v, V3 w) {
+    return v.type == Vertex::kCamera ? 1 : std::abs(dot(v.type == Vertex::kLight ? v.ng : v.ns, w));
+  };
   return cosine(a, w) * cosine(b, w) / d2;
 }
 
@@ -112,7 +114,8 @@ bool visible(const Scene& s, const Vertex& a, const Vertex& b) {
 // Extends a subpath from path[n − 1] along `ray` (pbrt-v3's RandomWalk): beta is its throughput, pdf_dir the
 // solid-angle density of ray's direction. Returns the vertex count. Camera paths also collect the uniform
 // environment they escape to (only they can find it: weight 1).
-int walk(const Context& c, Ray ray, Sampler& sampler, V3 beta, float pdf_dir, bool importance, Vertex* path, int n, int max_n, V3& escaped) {
+int walk(const Context& c, Ray ray, Sampler& sampler, V3 beta, float pdf_dir, bool importance, Vertex* path, int n,
+         int max_n, V3& escaped) {
   const Scene& s = c.s;
   const float beta0 = max_component(beta);  // Russian roulette looks at the throughput relative to the start
   int bounces = 0;
@@ -130,7 +133,8 @@ int walk(const Context& c, Ray ray, Sampler& sampler, V3 beta, float pdf_dir, bo
     v.p = h.p, v.ng = h.n, v.front = h.front, v.wo = -ray.d, v.beta = beta;
     // The shading frame as the path tracer builds it.
     v.ns = h.ns;
-    if (v.m.type == MaterialType::conductor && v.m.scratches > 0) v.ns = scratched_normal(h.ns, h.dpdu, h.p, v.m.scratches);
+    if (v.m.type == MaterialType::conductor && v.m.scratches > 0)
+      v.ns = scratched_normal(h.ns, h.dpdu, h.p, v.m.scratches);
     if (dot(v.ns, -ray.d) <= 0) v.ns = h.n;
     v.pdf_fwd = to_area(pdf_dir, prev, v);
     // Quads emit on their normal's side, spheres and meshes on both; only outsides of listed lights are
@@ -218,7 +222,8 @@ int light_subpath(const Context& c, Sampler& sampler, Vertex* path) {
   // Le cos θ / (p_pos p_dir) with p_dir = cos θ / π.
   const V3 beta = v.le * (kPi / v.pdf_fwd);
   V3 unused;
-  return walk(c, {v.p + v.ng * kRayEpsilon, d}, sampler, beta, local.z / kPi, true, path, 1, c.set.max_depth + 1, unused);
+  return walk(c, {v.p + v.ng * kRayEpsilon, d}, sampler, beta, local.z / kPi, true, path, 1, c.set.max_depth + 1,
+              unused);
 }
 
 // Density per unit area at light vertex x0 of next-event estimation from x1 (sample_light: uniform by area on
@@ -274,8 +279,8 @@ float mis_weight(const Context& c, const Vertex* light, int s, const Vertex* cam
 
 }  // namespace
 
-V3 bdpt_radiance(const Scene& s, const Ray& ray, Sampler& sampler, const IntegratorSettings& settings, int width, int height,
-                 std::vector<Splat>& splats, std::vector<StrategyRecord>* record) {
+V3 bdpt_radiance(const Scene& s, const Ray& ray, Sampler& sampler, const IntegratorSettings& settings, int width,
+                 int height, std::vector<Splat>& splats, std::vector<StrategyRecord>* record) {
   const Context c{s, settings, static_cast<float>(width) / height};
   thread_local std::vector<Vertex> cam_path, light_path;  // reused: no allocation per sample
   cam_path.resize(settings.max_depth + 2), light_path.resize(settings.max_depth + 1);
@@ -320,7 +325,8 @@ V3 bdpt_radiance(const Scene& s, const Ray& ray, Sampler& sampler, const Integra
         if (!(contrib.x > 0 || contrib.y > 0 || contrib.z > 0) || !visible(s, qs, sampled)) continue;
         const V3 v = contrib * mis_weight(c, light, si, cam, 1, sampled);
         if (keep(si, 1, v)) {
-          const int px = std::min(width - 1, static_cast<int>(raster.x * width)), py = std::min(height - 1, static_cast<int>(raster.y * height));
+          const int px = std::min(width - 1, static_cast<int>(raster.x * width)),
+                    py = std::min(height - 1, static_cast<int>(raster.y * height));
           splats.push_back({static_cast<uint32_t>(py * width + px), v});
         }
         continue;
@@ -336,10 +342,13 @@ V3 bdpt_radiance(const Scene& s, const Ray& ray, Sampler& sampler, const Integra
         const int count = static_cast<int>(s.lights.size()), li = std::min(count - 1, static_cast<int>(u_pick * count));
         sampled.type = Vertex::kLight, sampled.light = li, sampled.le = ls.le;
         sampled.p = x + ls.wi * ls.dist;
-        sampled.ng = sampled.ns = s.lights[li].kind == Light::quad ? s.quads[s.lights[li].shape].n : normalize(sampled.p - s.spheres[s.lights[li].shape].c);
+        sampled.ng = sampled.ns = s.lights[li].kind == Light::quad
+                                      ? s.quads[s.lights[li].shape].n
+                                      : normalize(sampled.p - s.spheres[s.lights[li].shape].c);
         sampled.pdf_fwd = pdf_light_origin(s, li);
         contrib = pt.beta * bsdf_f(s, pt, ls.wi, false) * ls.le * (std::abs(dot(ls.wi, pt.ns)) / ls.pdf);
-        if (!(contrib.x > 0 || contrib.y > 0 || contrib.z > 0) || s.occluded({x, ls.wi}, ls.dist * (1 - 1e-4f))) continue;
+        if (!(contrib.x > 0 || contrib.y > 0 || contrib.z > 0) || s.occluded({x, ls.wi}, ls.dist * (1 - 1e-4f)))
+          continue;
       } else {  // join two surface vertices
         const Vertex& qs = light[si - 1];
         if (qs.delta || pt.delta) continue;

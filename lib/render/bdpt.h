@@ -32,8 +32,8 @@ struct StrategyRecord {
 // The estimate along camera ray `ray` (made by Camera::ray for an image of width × height): the strategies
 // with t ≥ 2 are returned, the t = 1 ones appended to `splats`. Never NaN or Inf (a non-finite strategy
 // contributes zero). `record`, when given, receives every non-zero strategy.
-V3 bdpt_radiance(const Scene& s, const Ray& ray, Sampler& sampler, const IntegratorSettings& settings, int width, int height,
-                 std::vector<Splat>& splats, std::vector<StrategyRecord>* record = nullptr);
+V3 bdpt_radiance(const Scene& s, const Ray& ray, Sampler& sampler, const IntegratorSettings& settings, int width,
+                 int height, std::vector<Splat>& splats, std::vector<StrategyRecord>* record = nullptr);
 
 // The splat image, summed in tile order whatever order the tiles finish in, so that it (float addition
 // included) does not depend on the thread count. Tiles that finish early wait in `pending_` until every
@@ -41,7 +41,7 @@ V3 bdpt_radiance(const Scene& s, const Ray& ray, Sampler& sampler, const Integra
 class SplatFilm {
  public:
   SplatFilm(int width, int height) : sum_(static_cast<size_t>(width) * height * 3, 0.0) {}
-  void submit(int tile, std::vector<Splat> splats);  // thread-safe
+  void submit(int tile, std::vector<Splat> splats);        // thread-safe
   const std::vector<double>& sum() const { return sum_; }  // rgb per pixel, row-major
 
  private:

@@ -22,14 +22,19 @@ struct RoughConductor {
   float r = 0, e_o = 1, e_avg = 1;
 
   RoughConductor(const Material& m_, const MetalLibrary& l, V3 wo)
-      : m(m_), lib(l), g{m_.roughness}, ms(l.multiscatter == Multiscatter::tables && l.albedo.e && l.luts[m_.metal].rough) {
+      : m(m_),
+        lib(l),
+        g{m_.roughness},
+        ms(l.multiscatter == Multiscatter::tables && l.albedo.e && l.luts[m_.metal].rough) {
     if (!ms) return;
     r = std::sqrt(m.roughness);
     e_o = albedo(wo.z);
     e_avg = nklut::lerp_r(lib.albedo.e_avg, 1, 0, lib.albedo.r_count, r);
     if (e_avg > 1 - 1e-6f) ms = false;  // a mirror-like lobe loses nothing
   }
-  float albedo(float mu) const { return nklut::bilinear(lib.albedo.e, 1, 0, lib.albedo.mu_count, lib.albedo.r_count, mu, r); }
+  float albedo(float mu) const {
+    return nklut::bilinear(lib.albedo.e, 1, 0, lib.albedo.mu_count, lib.albedo.r_count, mu, r);
+  }
   float p_single() const { return ms ? std::clamp(e_o, 0.05f, 1.0f) : 1.0f; }  // lobe choice ∝ each lobe's white albedo
 
   // f cos θi, and the density of sample() for wi.
@@ -135,7 +140,8 @@ V3 eval_bsdf(const Material& m, const MetalLibrary& metals, V3 wo, V3 wi, float&
     pdf = cosine_hemisphere_pdf(wi.z);
     return m.albedo * (wi.z / kPi);
   }
-  if (m.type == MaterialType::conductor && m.roughness >= kMirrorRoughness && metals.multiscatter != Multiscatter::random_walk)
+  if (m.type == MaterialType::conductor && m.roughness >= kMirrorRoughness &&
+      metals.multiscatter != Multiscatter::random_walk)
     return RoughConductor(m, metals, wo).eval(wo, wi, pdf);
   return {};
 }

@@ -12,8 +12,8 @@ namespace nkr {
 
 struct BsdfSample {
   V3 wi;
-  V3 weight;   // f cos θi / pdf
-  float pdf;   // solid-angle density; meaningless when specular
+  V3 weight;  // f cos θi / pdf
+  float pdf;  // solid-angle density; meaningless when specular
   bool specular;
 };
 

@@ -15,7 +15,8 @@ struct Camera {
   // Ray through image point (sx, sy) in [0, 1]² (y down), lens sample u.
   Ray ray(float sx, float sy, float aspect, P2 u) const {
     const V3 w = normalize(position - look_at), r = normalize(cross(up, w)), v = cross(w, r);
-    const float h = std::tan(vfov_deg * kPi / 360), focus = focus_distance > 0 ? focus_distance : length(position - look_at);
+    const float h = std::tan(vfov_deg * kPi / 360),
+                focus = focus_distance > 0 ? focus_distance : length(position - look_at);
     const V3 target = position + focus * ((2 * sx - 1) * h * aspect * r + (1 - 2 * sy) * h * v - w);
     V3 origin = position;
     if (aperture > 0) {
@@ -57,7 +58,8 @@ struct Camera {
     const V3 d = p - lens;
     const float dz = -dot(d, w);
     if (!(dz > 0)) return false;
-    const float h = std::tan(vfov_deg * kPi / 360), focus = focus_distance > 0 ? focus_distance : length(position - look_at);
+    const float h = std::tan(vfov_deg * kPi / 360),
+                focus = focus_distance > 0 ? focus_distance : length(position - look_at);
     const V3 on_plane = (lens - position) + d * (focus / dz);  // where the ray meets the plane of focus
     const float x = dot(on_plane, r) / (focus * h * aspect), y = dot(on_plane, v) / (focus * h);
     s = {(x + 1) / 2, (1 - y) / 2};

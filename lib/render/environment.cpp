@@ -33,10 +33,13 @@ float Distribution1D::sample(float u, float& pdf, int& bin) const {
 
 namespace {
 std::vector<Distribution1D> make_rows(const std::vector<float>& f, int width, int height) {
-  if (width <= 0 || height <= 0 || f.size() != static_cast<size_t>(width) * height) throw std::invalid_argument("Distribution2D: size mismatch");
+  if (width <= 0 || height <= 0 || f.size() != static_cast<size_t>(width) * height)
+    throw std::invalid_argument("Distribution2D: size mismatch");
   std::vector<Distribution1D> rows;
   rows.reserve(height);
-  for (int j = 0; j < height; ++j) rows.emplace_back(std::vector<float>(f.begin() + static_cast<size_t>(j) * width, f.begin() + static_cast<size_t>(j + 1) * width));
+  for (int j = 0; j < height; ++j)
+    rows.emplace_back(
+        std::vector<float>(f.begin() + static_cast<size_t>(j) * width, f.begin() + static_cast<size_t>(j + 1) * width));
   return rows;
 }
 std::vector<float> row_integrals(const std::vector<Distribution1D>& rows) {
@@ -96,13 +99,21 @@ std::vector<float> clamped(int width, int height, std::vector<float> rgb) {
 }  // namespace
 
 EnvironmentMap::EnvironmentMap(int width, int height, std::vector<float> rgb, float rotation_deg, float intensity)
-    : width_(width), height_(height), rgb_(clamped(width, height, std::move(rgb))),
-      cos_rot_(std::cos(rotation_deg * kPi / 180)), sin_rot_(std::sin(rotation_deg * kPi / 180)), intensity_(std::max(0.0f, intensity)),
+    : width_(width),
+      height_(height),
+      rgb_(clamped(width, height, std::move(rgb))),
+      cos_rot_(std::cos(rotation_deg * kPi / 180)),
+      sin_rot_(std::sin(rotation_deg * kPi / 180)),
+      intensity_(std::max(0.0f, intensity)),
       distribution_(sampling_weights(rgb_, width_, height_, intensity_ > 0), width_, height_) {}
 
 // R_y(α): x' = x cos α + z sin α, z' = −x sin α + z cos α (right-handed about +y).
-V3 EnvironmentMap::to_world(V3 d) const { return {d.x * cos_rot_ + d.z * sin_rot_, d.y, -d.x * sin_rot_ + d.z * cos_rot_}; }
-V3 EnvironmentMap::to_image(V3 d) const { return {d.x * cos_rot_ - d.z * sin_rot_, d.y, d.x * sin_rot_ + d.z * cos_rot_}; }
+V3 EnvironmentMap::to_world(V3 d) const {
+  return {d.x * cos_rot_ + d.z * sin_rot_, d.y, -d.x * sin_rot_ + d.z * cos_rot_};
+}
+V3 EnvironmentMap::to_image(V3 d) const {
+  return {d.x * cos_rot_ - d.z * sin_rot_, d.y, d.x * sin_rot_ + d.z * cos_rot_};
+}
 
 V3 EnvironmentMap::texel(int i, int j) const {
   const float* p = &rgb_[(static_cast<size_t>(j) * width_ + i) * 3];

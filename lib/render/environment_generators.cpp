@@ -13,7 +13,8 @@ constexpr double kDeg = kPiD / 180;
 
 void check_size(int width, int height) {
   if (width < 2 || height < 2 || height % 2 != 0 || width > (1 << 15) || height > (1 << 15))
-    throw std::invalid_argument("environment size: expected width >= 2 and an even height >= 2 (the horizon is a row boundary), at most 32768");
+    throw std::invalid_argument(
+        "environment size: expected width >= 2 and an even height >= 2 (the horizon is a row boundary), at most 32768");
 }
 
 // Piecewise Gaussian of Wyman et al. 2013: different widths left and right of the mean.
@@ -23,7 +24,9 @@ double lobe(double l, double mu, double s1, double s2) {
 }
 
 // Planck's law up to a constant: λ⁻⁵ / (exp(c2 / λT) − 1), c2 = hc/k = 1.438777e7 nm·K.
-double planck(double lambda_nm, double kelvin) { return std::pow(lambda_nm, -5) / std::expm1(1.438777e7 / (lambda_nm * kelvin)); }
+double planck(double lambda_nm, double kelvin) {
+  return std::pow(lambda_nm, -5) / std::expm1(1.438777e7 / (lambda_nm * kelvin));
+}
 
 nk::Vec3 spectrum_to_xyz(const std::vector<double>& s, const nk::Observer& o) {
   nk::Vec3 xyz{0, 0, 0};
@@ -35,7 +38,8 @@ nk::Vec3 spectrum_to_xyz(const std::vector<double>& s, const nk::Observer& o) {
 V3 xyz_to_srgb(const nk::Vec3& xyz) {
   static const nk::Mat3 m = nk::inverse(nk::rgb_to_xyz(nk::color_space("srgb")));
   const nk::Vec3 c = nk::mul(m, xyz);
-  return {static_cast<float>(std::max(0.0, c[0])), static_cast<float>(std::max(0.0, c[1])), static_cast<float>(std::max(0.0, c[2]))};
+  return {static_cast<float>(std::max(0.0, c[0])), static_cast<float>(std::max(0.0, c[1])),
+          static_cast<float>(std::max(0.0, c[2]))};
 }
 
 // The unit direction at (azimuth, elevation), environment.h's frame.
@@ -66,7 +70,8 @@ V3 get(const LatLongImage& img, int i, int j) {
 struct Perez {
   double a, b, c, d, e;
   double operator()(double theta, double gamma) const {
-    return (1 + a * std::exp(b / std::cos(theta))) * (1 + c * std::exp(d * gamma) + e * std::cos(gamma) * std::cos(gamma));
+    return (1 + a * std::exp(b / std::cos(theta))) *
+           (1 + c * std::exp(d * gamma) + e * std::cos(gamma) * std::cos(gamma));
   }
 };
 
@@ -76,7 +81,8 @@ nk::Observer analytic_observer(const nk::WavelengthGrid& grid) {
   nk::Observer o{"CIE 1931 2-degree observer, Wyman-Sloan-Shirley 2013 multi-lobe fit", {}, {}, {}};
   for (int i = 0; i < grid.size(); ++i) {
     const double l = grid.at(i);
-    o.x.push_back(1.056 * lobe(l, 599.8, 37.9, 31.0) + 0.362 * lobe(l, 442.0, 16.0, 26.7) - 0.065 * lobe(l, 501.1, 20.4, 26.2));
+    o.x.push_back(1.056 * lobe(l, 599.8, 37.9, 31.0) + 0.362 * lobe(l, 442.0, 16.0, 26.7) -
+                  0.065 * lobe(l, 501.1, 20.4, 26.2));
     o.y.push_back(0.821 * lobe(l, 568.8, 46.9, 40.5) + 0.286 * lobe(l, 530.9, 16.3, 31.1));
     o.z.push_back(1.217 * lobe(l, 437.0, 11.8, 36.0) + 0.681 * lobe(l, 459.0, 26.0, 13.8));
   }
@@ -84,7 +90,8 @@ nk::Observer analytic_observer(const nk::WavelengthGrid& grid) {
 }
 
 V3 blackbody_srgb(double kelvin, const nk::Observer& observer, const nk::WavelengthGrid& grid) {
-  if (!(kelvin >= 500 && kelvin <= 1e5)) throw std::invalid_argument("colour temperature: expected 500-100000 K, got " + std::to_string(kelvin));
+  if (!(kelvin >= 500 && kelvin <= 1e5))
+    throw std::invalid_argument("colour temperature: expected 500-100000 K, got " + std::to_string(kelvin));
   std::vector<double> s;
   for (int i = 0; i < grid.size(); ++i) s.push_back(planck(grid.at(i), kelvin));
   nk::Vec3 xyz = spectrum_to_xyz(s, observer);
@@ -106,7 +113,8 @@ LatLongImage make_studio(const StudioSettings& s, const nk::Observer& observer, 
   check_size(s.width, s.height);
   std::vector<V3> colour;
   for (const SoftBox& b : s.boxes) {
-    if (!(b.width_deg > 0 && b.height_deg > 0 && b.luminance >= 0)) throw std::invalid_argument("soft box: expected a positive size and a non-negative luminance");
+    if (!(b.width_deg > 0 && b.height_deg > 0 && b.luminance >= 0))
+      throw std::invalid_argument("soft box: expected a positive size and a non-negative luminance");
     colour.push_back(blackbody_srgb(b.kelvin, observer, grid) * b.luminance);
   }
   LatLongImage img{s.width, s.height, std::vector<float>(static_cast<size_t>(s.width) * s.height * 3)};
@@ -118,12 +126,14 @@ LatLongImage make_studio(const StudioSettings& s, const nk::Observer& observer, 
         for (int b = 0; b < kSub; ++b) {
           const double u = (i + (b + 0.5) / kSub) / s.width, v = (j + (a + 0.5) / kSub) / s.height;
           const double elevation = 90 - 180 * v, azimuth = 360 * (u - 0.5);
-          const double grey = elevation >= 0 ? s.horizon + (s.zenith - s.horizon) * elevation / 90 : s.horizon + (s.nadir - s.horizon) * -elevation / 90;
+          const double grey = elevation >= 0 ? s.horizon + (s.zenith - s.horizon) * elevation / 90
+                                             : s.horizon + (s.nadir - s.horizon) * -elevation / 90;
           sum += V3{1, 1, 1} * static_cast<float>(grey);
           for (size_t k = 0; k < s.boxes.size(); ++k) {
             const SoftBox& box = s.boxes[k];
-            const double w = smooth_ramp(box.width_deg / 2 - std::abs(wrap_deg(azimuth - box.azimuth_deg)), s.feather_deg) *
-                             smooth_ramp(box.height_deg / 2 - std::abs(elevation - box.elevation_deg), s.feather_deg);
+            const double w =
+                smooth_ramp(box.width_deg / 2 - std::abs(wrap_deg(azimuth - box.azimuth_deg)), s.feather_deg) *
+                smooth_ramp(box.height_deg / 2 - std::abs(elevation - box.elevation_deg), s.feather_deg);
             if (w > 0) sum += colour[k] * static_cast<float>(w);
           }
         }
@@ -138,7 +148,8 @@ V3 horizontal_irradiance(const LatLongImage& img) {
   for (int j = 0; j < img.height; ++j) {
     const double t0 = j * kPiD / img.height, t1 = std::min((j + 1) * kPiD / img.height, kPiD / 2);
     if (t0 >= kPiD / 2) break;
-    const double w = dphi * (std::sin(t1) * std::sin(t1) - std::sin(t0) * std::sin(t0)) / 2;  // ∫ cos θ dω over one pixel
+    const double w =
+        dphi * (std::sin(t1) * std::sin(t1) - std::sin(t0) * std::sin(t0)) / 2;  // ∫ cos θ dω over one pixel
     for (int i = 0; i < img.width; ++i) {
       const V3 c = get(img, i, j);
       e[0] += c.x * w, e[1] += c.y * w, e[2] += c.z * w;
@@ -147,11 +158,15 @@ V3 horizontal_irradiance(const LatLongImage& img) {
   return {static_cast<float>(e[0]), static_cast<float>(e[1]), static_cast<float>(e[2])};
 }
 
-LatLongImage make_sky(const SkySettings& s, const nk::Observer& observer, const nk::WavelengthGrid& grid, SkyInfo* info) {
+LatLongImage make_sky(const SkySettings& s, const nk::Observer& observer, const nk::WavelengthGrid& grid,
+                      SkyInfo* info) {
   check_size(s.width, s.height);
-  if (!(s.turbidity >= 1.7f && s.turbidity <= 10)) throw std::invalid_argument("turbidity: expected 1.7-10 (Preetham's fit covers 2-6)");
-  if (!(s.sun_elevation_deg >= 1 && s.sun_elevation_deg <= 90)) throw std::invalid_argument("sun elevation: expected 1-90 degrees (the model has no night or twilight)");
-  if (!(s.sun_radius_deg > 0 && s.sun_radius_deg <= 10)) throw std::invalid_argument("sun radius: expected (0, 10] degrees");
+  if (!(s.turbidity >= 1.7f && s.turbidity <= 10))
+    throw std::invalid_argument("turbidity: expected 1.7-10 (Preetham's fit covers 2-6)");
+  if (!(s.sun_elevation_deg >= 1 && s.sun_elevation_deg <= 90))
+    throw std::invalid_argument("sun elevation: expected 1-90 degrees (the model has no night or twilight)");
+  if (!(s.sun_radius_deg > 0 && s.sun_radius_deg <= 10))
+    throw std::invalid_argument("sun radius: expected (0, 10] degrees");
   if (!(s.ground_albedo >= 0 && s.ground_albedo <= 1)) throw std::invalid_argument("ground albedo: expected 0-1");
   const double T = s.turbidity, ts = (90 - s.sun_elevation_deg) * kDeg;
   const nk::Vec3 sun = direction(s.sun_azimuth_deg * kDeg, s.sun_elevation_deg * kDeg);
@@ -160,17 +175,24 @@ LatLongImage make_sky(const SkySettings& s, const nk::Observer& observer, const 
   const double chi = (4.0 / 9 - T / 120) * (kPiD - 2 * ts);
   const double zY = (4.0453 * T - 4.9710) * std::tan(chi) - 0.2155 * T + 2.4192;
   const double t2 = ts * ts, t3 = t2 * ts;
-  const double zx = T * T * (0.00166 * t3 - 0.00375 * t2 + 0.00209 * ts) + T * (-0.02903 * t3 + 0.06377 * t2 - 0.03202 * ts + 0.00394) +
+  const double zx = T * T * (0.00166 * t3 - 0.00375 * t2 + 0.00209 * ts) +
+                    T * (-0.02903 * t3 + 0.06377 * t2 - 0.03202 * ts + 0.00394) +
                     (0.11693 * t3 - 0.21196 * t2 + 0.06052 * ts + 0.25886);
-  const double zy = T * T * (0.00275 * t3 - 0.00610 * t2 + 0.00317 * ts) + T * (-0.04214 * t3 + 0.08970 * t2 - 0.04153 * ts + 0.00516) +
+  const double zy = T * T * (0.00275 * t3 - 0.00610 * t2 + 0.00317 * ts) +
+                    T * (-0.04214 * t3 + 0.08970 * t2 - 0.04153 * ts + 0.00516) +
                     (0.15346 * t3 - 0.26756 * t2 + 0.06670 * ts + 0.26688);
-  const Perez fY{0.1787 * T - 1.4630, -0.3554 * T + 0.4275, -0.0227 * T + 5.3251, 0.1206 * T - 2.5771, -0.0670 * T + 0.3703};
-  const Perez fx{-0.0193 * T - 0.2592, -0.0665 * T + 0.0008, -0.0004 * T + 0.2125, -0.0641 * T - 0.8989, -0.0033 * T + 0.0452};
-  const Perez fy{-0.0167 * T - 0.2608, -0.0950 * T + 0.0092, -0.0079 * T + 0.2102, -0.0441 * T - 1.6537, -0.0109 * T + 0.0529};
+  const Perez fY{0.1787 * T - 1.4630, -0.3554 * T + 0.4275, -0.0227 * T + 5.3251, 0.1206 * T - 2.5771,
+                 -0.0670 * T + 0.3703};
+  const Perez fx{-0.0193 * T - 0.2592, -0.0665 * T + 0.0008, -0.0004 * T + 0.2125, -0.0641 * T - 0.8989,
+                 -0.0033 * T + 0.0452};
+  const Perez fy{-0.0167 * T - 0.2608, -0.0950 * T + 0.0092, -0.0079 * T + 0.2102, -0.0441 * T - 1.6537,
+                 -0.0109 * T + 0.0529};
   auto sky = [&](const nk::Vec3& d) {
-    const double theta = std::min(std::acos(std::clamp(d[1], -1.0, 1.0)), kPiD / 2 - 1e-3);  // the horizon's value at grazing
+    const double theta =
+        std::min(std::acos(std::clamp(d[1], -1.0, 1.0)), kPiD / 2 - 1e-3);  // the horizon's value at grazing
     const double gamma = std::acos(std::clamp(d[0] * sun[0] + d[1] * sun[1] + d[2] * sun[2], -1.0, 1.0));
-    const double Y = zY * fY(theta, gamma) / fY(0, ts), x = zx * fx(theta, gamma) / fx(0, ts), y = zy * fy(theta, gamma) / fy(0, ts);
+    const double Y = zY * fY(theta, gamma) / fY(0, ts), x = zx * fx(theta, gamma) / fx(0, ts),
+                 y = zy * fy(theta, gamma) / fy(0, ts);
     return xyz_to_srgb({x / y * Y, Y, (1 - x - y) / y * Y});
   };
 
@@ -193,7 +215,8 @@ LatLongImage make_sky(const SkySettings& s, const nk::Observer& observer, const 
   LatLongImage sun_img = sky_img;
   const int half = s.height / 2;
   const double r = s.sun_radius_deg * kDeg, cos_r = std::cos(r);
-  const double reach = r + 0.5 * std::hypot(kPiD / s.height, 2 * kPiD / s.width);  // a pixel centre farther than this sees no sun
+  const double reach =
+      r + 0.5 * std::hypot(kPiD / s.height, 2 * kPiD / s.width);  // a pixel centre farther than this sees no sun
   double sun_solid_angle = 0;  // Σ coverage × pixel solid angle: the disk as the map holds it
   std::vector<float> coverage(static_cast<size_t>(s.width) * half, 0.0f);
   for (int j = 0; j < half; ++j)
@@ -201,7 +224,8 @@ LatLongImage make_sky(const SkySettings& s, const nk::Observer& observer, const 
       V3 sum{0, 0, 0};
       for (int a = 0; a < 2; ++a)
         for (int b = 0; b < 2; ++b)
-          sum += sky(direction(2 * kPiD * ((i + 0.25 + 0.5 * b) / s.width - 0.5), kPiD / 2 - kPiD * (j + 0.25 + 0.5 * a) / s.height));
+          sum += sky(direction(2 * kPiD * ((i + 0.25 + 0.5 * b) / s.width - 0.5),
+                               kPiD / 2 - kPiD * (j + 0.25 + 0.5 * a) / s.height));
       put(sky_img, i, j, sum / 4);
       const nk::Vec3 c = direction(2 * kPiD * ((i + 0.5) / s.width - 0.5), kPiD / 2 - kPiD * (j + 0.5) / s.height);
       if (std::acos(std::clamp(c[0] * sun[0] + c[1] * sun[1] + c[2] * sun[2], -1.0, 1.0)) > reach) continue;
@@ -209,7 +233,8 @@ LatLongImage make_sky(const SkySettings& s, const nk::Observer& observer, const 
       int inside = 0;
       for (int a = 0; a < kSub; ++a)
         for (int b = 0; b < kSub; ++b) {
-          const nk::Vec3 d = direction(2 * kPiD * ((i + (b + 0.5) / kSub) / s.width - 0.5), kPiD / 2 - kPiD * (j + (a + 0.5) / kSub) / s.height);
+          const nk::Vec3 d = direction(2 * kPiD * ((i + (b + 0.5) / kSub) / s.width - 0.5),
+                                       kPiD / 2 - kPiD * (j + (a + 0.5) / kSub) / s.height);
           inside += d[0] * sun[0] + d[1] * sun[1] + d[2] * sun[2] >= cos_r;
         }
       if (!inside) continue;
@@ -229,7 +254,8 @@ LatLongImage make_sky(const SkySettings& s, const nk::Observer& observer, const 
   LatLongImage img{s.width, s.height, std::vector<float>(sky_img.rgb.size())};
   const V3 ground = e * static_cast<float>(s.ground_albedo / kPiD * scale);
   for (int j = 0; j < s.height; ++j)
-    for (int i = 0; i < s.width; ++i) put(img, i, j, j < half ? (get(sky_img, i, j) + get(sun_img, i, j)) * static_cast<float>(scale) : ground);
+    for (int i = 0; i < s.width; ++i)
+      put(img, i, j, j < half ? (get(sky_img, i, j) + get(sun_img, i, j)) * static_cast<float>(scale) : ground);
   if (info) *info = {1 / scale, luminance(e_sun), luminance(e_sky), sun_radiance * static_cast<float>(scale)};
   return img;
 }

@@ -38,22 +38,22 @@ struct StudioSettings {
   int width = 1024, height = 512;
   std::vector<SoftBox> boxes = default_soft_boxes();
   float zenith = 0.05f, horizon = 0.015f, nadir = 0.005f;  // a neutral grey gradient, linear in elevation
-  float feather_deg = 2;                                    // each box edge ramps up over this width (smoothstep)
+  float feather_deg = 2;                                   // each box edge ramps up over this width (smoothstep)
 };
 // Each pixel is the mean of 4 × 4 samples inside it (anti-aliased box edges).
 LatLongImage make_studio(const StudioSettings& s, const nk::Observer& observer, const nk::WavelengthGrid& grid);
 
 struct SkySettings {
   int width = 1024, height = 512;
-  float turbidity = 3;             // Preetham's T, 2 (very clear) to 6 (hazy); the fit holds for 2-6
+  float turbidity = 3;  // Preetham's T, 2 (very clear) to 6 (hazy); the fit holds for 2-6
   float sun_elevation_deg = 35, sun_azimuth_deg = 135;
-  float sun_radius_deg = 0.5f;     // the real sun is 0.2666°; larger softens shadows at the same irradiance
-  float ground_albedo = 0.2f;      // below the horizon: a grey Lambertian ground lit by this sky and sun
+  float sun_radius_deg = 0.5f;  // the real sun is 0.2666°; larger softens shadows at the same irradiance
+  float ground_albedo = 0.2f;   // below the horizon: a grey Lambertian ground lit by this sky and sun
 };
 struct SkyInfo {
-  double kcd_per_unit = 0;   // the map's unit in kcd/m² (Preetham's luminance unit)
+  double kcd_per_unit = 0;                                  // the map's unit in kcd/m² (Preetham's luminance unit)
   double sun_illuminance_klx = 0, sky_illuminance_klx = 0;  // on a horizontal plane, before normalising
-  V3 sun_rgb;                // the sun disk's radiance in the map
+  V3 sun_rgb;                                               // the sun disk's radiance in the map
 };
 // The sky: Preetham's Perez distributions of Y, x, y and zenith values for turbidity T (their Appendix A.2),
 // xyY → XYZ → linear sRGB. The sun: a disk of sun_radius_deg whose illuminance at normal incidence is the
@@ -61,7 +61,8 @@ struct SkyInfo {
 // Appendix A.2, ozone, water and mixed-gas absorption left out) at Kasten's relative air mass, with the
 // spectrum of a 5778 K blackbody. Normalised so that the horizontal illuminance (sky + sun) is π: a white
 // Lambertian plane facing up has radiance 1. Deterministic: pixels are means of fixed sub-samples.
-LatLongImage make_sky(const SkySettings& s, const nk::Observer& observer, const nk::WavelengthGrid& grid, SkyInfo* info = nullptr);
+LatLongImage make_sky(const SkySettings& s, const nk::Observer& observer, const nk::WavelengthGrid& grid,
+                      SkyInfo* info = nullptr);
 
 // ∫ over the upper hemisphere of the map's radiance × cos θ: the irradiance of a plane facing up, per
 // channel, exact for the piecewise-constant map (each row's ∫ cos θ dω in closed form).

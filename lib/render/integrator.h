@@ -7,8 +7,8 @@
 namespace nkr {
 
 struct IntegratorSettings {
-  int max_depth = 8;      // bounces
-  int rr_depth = 3;       // Russian roulette starts after this many bounces
+  int max_depth = 8;                                       // bounces
+  int rr_depth = 3;                                        // Russian roulette starts after this many bounces
   enum class Method { path, bdpt } method = Method::path;  // bdpt: bidirectional (bdpt.h)
 };
 

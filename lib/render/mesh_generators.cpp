@@ -120,8 +120,10 @@ std::vector<Triangle> make_coin(const CoinShape& s, const Placement& at, int mat
   std::vector<int> rows;  // ±1: the top/bottom face at radius param; ±2: the top/bottom bevel at angle param
   std::vector<float> param;
   for (int k = 1; k <= s.face_rings; ++k) rows.push_back(1), param.push_back(face * k / s.face_rings);
-  for (int k = 1; k <= bevel_rows; ++k) rows.push_back(2), param.push_back(kPi / 2 * (1 - float(k) / bevel_rows));   // 90° → 0°
-  for (int k = 0; k < bevel_rows; ++k) rows.push_back(-2), param.push_back(-kPi / 2 * float(k) / bevel_rows);       // 0° → −90°
+  for (int k = 1; k <= bevel_rows; ++k)
+    rows.push_back(2), param.push_back(kPi / 2 * (1 - float(k) / bevel_rows));  // 90° → 0°
+  for (int k = 0; k < bevel_rows; ++k)
+    rows.push_back(-2), param.push_back(-kPi / 2 * float(k) / bevel_rows);  // 0° → −90°
   for (int k = s.face_rings; k >= 1; --k) rows.push_back(-1), param.push_back(face * k / s.face_rings);
   auto face_point = [&](float rho, float phi, float side) {
     const float x = rho * std::cos(phi), y = rho * std::sin(phi);
@@ -138,7 +140,8 @@ std::vector<Triangle> make_coin(const CoinShape& s, const Placement& at, int mat
       } else {
         // The quarter circle round (face, ±(half − bevel)), angle measured from the edge's outward normal.
         const float a = param[k], zc = rows[k] > 0 ? half - s.bevel : -(half - s.bevel);
-        g.p.push_back((face + s.bevel * std::cos(a)) * radial + V3{0, 0, zc + s.bevel * std::sin(a)}), g.t.push_back(round);
+        g.p.push_back((face + s.bevel * std::cos(a)) * radial + V3{0, 0, zc + s.bevel * std::sin(a)}),
+            g.t.push_back(round);
       }
     }
   g.p.push_back(face_point(0, 0, -1)), g.t.push_back(along_x);  // the bottom pole, last

@@ -36,8 +36,8 @@ enum class CoinMotif { none, star };
 struct CoinShape {
   float radius = 1, thickness = 0.12f, bevel = 0.03f, rim_width = 0.08f, relief = 0.015f;
   CoinMotif motif = CoinMotif::star;
-  int segments = 256;     // round the circumference
-  int face_rings = 64;    // from the centre of a face to the bevel
+  int segments = 256;   // round the circumference
+  int face_rings = 64;  // from the centre of a face to the bevel
 };
 std::vector<Triangle> make_coin(const CoinShape& shape, const Placement& at, int material);
 

@@ -45,8 +45,9 @@ std::string MetalLibrary::color_space() const {
   if (luts.empty()) return "srgb";
   for (const auto& l : luts)
     if (std::string(l.meta.color_space) != luts[0].meta.color_space)
-      throw std::runtime_error(std::string("the metals are in different colour spaces: ") + luts[0].meta.name + " in " + luts[0].meta.color_space +
-                               ", " + l.meta.name + " in " + l.meta.color_space + " (compile them with one --space)");
+      throw std::runtime_error(std::string("the metals are in different colour spaces: ") + luts[0].meta.name + " in " +
+                               luts[0].meta.color_space + ", " + l.meta.name + " in " + l.meta.color_space +
+                               " (compile them with one --space)");
   return luts[0].meta.color_space;
 }
 
@@ -61,21 +62,28 @@ MetalLibrary load_manifest_metals(const std::string& path) {
     int w = 0, h = 0;
     const std::vector<float> px = nk::read_exr_rgb(exr, w, h);
     if (w != recipe.angles) throw nk::InputError(exr, 0, "width differs from the manifest's angle count");
-    auto keep = [&](const std::string& v) { return lib.strings.emplace_back(std::make_shared<std::string>(v))->c_str(); };
-    auto keep_floats = [&](std::vector<float> v) { return lib.storage.emplace_back(std::make_shared<std::vector<float>>(std::move(v)))->data(); };
+    auto keep = [&](const std::string& v) {
+      return lib.strings.emplace_back(std::make_shared<std::string>(v))->c_str();
+    };
+    auto keep_floats = [&](std::vector<float> v) {
+      return lib.storage.emplace_back(std::make_shared<std::vector<float>>(std::move(v)))->data();
+    };
     // The rough tables: E and each metal's E_F from metals_rough.exr, F_avg and F_ms from the manifest.
     std::vector<float> rough_px;
     const int mu_n = recipe.rough_mu, r_n = recipe.rough_r;
     if (j.contains("rough_exr")) {
-      const std::string rexr = (std::filesystem::path(path).parent_path() / j.at("rough_exr").get<std::string>()).string();
+      const std::string rexr =
+          (std::filesystem::path(path).parent_path() / j.at("rough_exr").get<std::string>()).string();
       int rw = 0, rh = 0;
       rough_px = nk::read_exr_rgb(rexr, rw, rh);
-      if (rw != mu_n || rh % r_n != 0) throw nk::InputError(rexr, 0, "size differs from the manifest's rough.mu_count x r_count blocks");
+      if (rw != mu_n || rh % r_n != 0)
+        throw nk::InputError(rexr, 0, "size differs from the manifest's rough.mu_count x r_count blocks");
       std::vector<float> e(static_cast<size_t>(mu_n) * r_n);
       for (size_t i = 0; i < e.size(); ++i) e[i] = rough_px[i * 3];
       std::vector<float> e_avg;
       for (const json& v : j.at("ggx_albedo").at("e_avg")) e_avg.push_back(v.get<float>());
-      if (static_cast<int>(e_avg.size()) != r_n) throw nk::InputError(path, 0, "ggx_albedo.e_avg: expected " + std::to_string(r_n) + " values");
+      if (static_cast<int>(e_avg.size()) != r_n)
+        throw nk::InputError(path, 0, "ggx_albedo.e_avg: expected " + std::to_string(r_n) + " values");
       lib.albedo = {mu_n, r_n, keep_floats(std::move(e)), keep_floats(std::move(e_avg))};
     }
     // A coated material's film table: <name>_film.exr, its axes in the manifest.
@@ -85,32 +93,56 @@ MetalLibrary load_manifest_metals(const std::string& path) {
       const std::string fexr = (std::filesystem::path(path).parent_path() / f.at("exr").get<std::string>()).string();
       int fw = 0, fh = 0;
       std::vector<float> px = nk::read_exr_rgb(fexr, fw, fh);
-      if (fw != f.at("mu_count").get<int>() || fh != f.at("d_count").get<int>()) throw nk::InputError(fexr, 0, "size differs from the manifest's film mu_count x d_count");
+      if (fw != f.at("mu_count").get<int>() || fh != f.at("d_count").get<int>())
+        throw nk::InputError(fexr, 0, "size differs from the manifest's film mu_count x d_count");
       const auto range = f.at("thickness_nm").get<std::vector<double>>();
-      if (range.size() != 2 || !(range[1] > range[0])) throw nk::InputError(path, 0, "film.thickness_nm of " + m.at("name").get<std::string>() + ": expected [min, max]");
-      return lib.film_storage.emplace_back(std::make_shared<nklut::FilmLut>(nklut::FilmLut{fw, fh, range[0], range[1], keep_floats(std::move(px)),
-                                                                                           keep(f.at("dataset")), keep(f.at("citation"))})).get();
+      if (range.size() != 2 || !(range[1] > range[0]))
+        throw nk::InputError(path, 0,
+                             "film.thickness_nm of " + m.at("name").get<std::string>() + ": expected [min, max]");
+      return lib.film_storage
+          .emplace_back(std::make_shared<nklut::FilmLut>(nklut::FilmLut{
+              fw, fh, range[0], range[1], keep_floats(std::move(px)), keep(f.at("dataset")), keep(f.at("citation"))}))
+          .get();
     };
     auto rough_of = [&](const json& m) -> const nklut::RoughLut* {
       if (rough_px.empty() || !m.contains("rough")) return nullptr;
       const size_t block = m.at("rough_exr_block").get<size_t>(), cells = static_cast<size_t>(mu_n) * r_n;
-      if ((block + 1) * cells * 3 > rough_px.size()) throw nk::InputError(path, 0, "rough_exr_block of " + m.at("name").get<std::string>() + " is outside the EXR");
+      if ((block + 1) * cells * 3 > rough_px.size())
+        throw nk::InputError(path, 0, "rough_exr_block of " + m.at("name").get<std::string>() + " is outside the EXR");
       std::vector<float> f_avg, f_ms;
       for (const json& v : m.at("rough").at("f_avg")) f_avg.push_back(v.get<float>());
       for (const json& rgb : m.at("rough").at("f_ms"))
         for (const json& v : rgb) f_ms.push_back(v.get<float>());
-      if (f_avg.size() != 3 || f_ms.size() != static_cast<size_t>(r_n) * 3) throw nk::InputError(path, 0, "rough tables of " + m.at("name").get<std::string>() + " have the wrong size");
-      const float* e_f = keep_floats(std::vector<float>(rough_px.begin() + static_cast<long>(block * cells * 3), rough_px.begin() + static_cast<long>((block + 1) * cells * 3)));
-      return lib.rough_storage.emplace_back(std::make_shared<nklut::RoughLut>(nklut::RoughLut{e_f, keep_floats(f_avg), keep_floats(f_ms)})).get();
+      if (f_avg.size() != 3 || f_ms.size() != static_cast<size_t>(r_n) * 3)
+        throw nk::InputError(path, 0, "rough tables of " + m.at("name").get<std::string>() + " have the wrong size");
+      const float* e_f = keep_floats(std::vector<float>(rough_px.begin() + static_cast<long>(block * cells * 3),
+                                                        rough_px.begin() + static_cast<long>((block + 1) * cells * 3)));
+      return lib.rough_storage
+          .emplace_back(std::make_shared<nklut::RoughLut>(nklut::RoughLut{e_f, keep_floats(f_avg), keep_floats(f_ms)}))
+          .get();
     };
     for (const json& m : j.at("materials")) {
       const int row = m.at("exr_row").get<int>();
-      if (row < 0 || row >= h) throw nk::InputError(path, 0, "exr_row of " + m.at("name").get<std::string>() + " is outside the atlas");
-      auto data = std::make_shared<std::vector<float>>(px.begin() + static_cast<long>(row) * w * 3, px.begin() + static_cast<long>(row + 1) * w * 3);
-      nklut::Metadata meta{keep(m.at("name")), keep(m.at("display_name")), keep(m.at("citation")), keep(m.at("source")),
-                           keep(m.at("sha256")), w, recipe.param, keep(recipe.illuminant), keep(recipe.space), recipe.ambient_ior,
-                           keep(nk::to_string(recipe.interpolation)), keep(nk::to_string(recipe.extrapolation)), keep(recipe.observer),
-                           recipe.grid.start_nm, recipe.grid.end_nm, recipe.grid.step_nm};
+      if (row < 0 || row >= h)
+        throw nk::InputError(path, 0, "exr_row of " + m.at("name").get<std::string>() + " is outside the atlas");
+      auto data = std::make_shared<std::vector<float>>(px.begin() + static_cast<long>(row) * w * 3,
+                                                       px.begin() + static_cast<long>(row + 1) * w * 3);
+      nklut::Metadata meta{keep(m.at("name")),
+                           keep(m.at("display_name")),
+                           keep(m.at("citation")),
+                           keep(m.at("source")),
+                           keep(m.at("sha256")),
+                           w,
+                           recipe.param,
+                           keep(recipe.illuminant),
+                           keep(recipe.space),
+                           recipe.ambient_ior,
+                           keep(nk::to_string(recipe.interpolation)),
+                           keep(nk::to_string(recipe.extrapolation)),
+                           keep(recipe.observer),
+                           recipe.grid.start_nm,
+                           recipe.grid.end_nm,
+                           recipe.grid.step_nm};
       lib.luts.push_back({meta, data->data(), rough_of(m), film_of(m)});
       lib.storage.push_back(data);
     }
@@ -124,7 +156,8 @@ void enable_spectral_fresnel(MetalLibrary& lib, const std::string& data_dir) {
   const auto roots = nk::data_search_path(data_dir);
   lib.exact.clear();
   for (const auto& l : lib.luts)
-    lib.exact.push_back(nk::spectral_fresnel(nk::recipe_of(l.meta, lib.catalog, lib.cie_catalog), l.meta.source, roots, l.film ? l.film->film : ""));
+    lib.exact.push_back(nk::spectral_fresnel(nk::recipe_of(l.meta, lib.catalog, lib.cie_catalog), l.meta.source, roots,
+                                             l.film ? l.film->film : ""));
   lib.spectral = true;
 }
 

@@ -48,7 +48,8 @@ struct MetalLibrary {
       const auto v = film ? exact[metal].film_rgb(cos_theta, film_nm) : exact[metal].rgb(cos_theta);
       return {static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2])};
     }
-    const nklut::Rgb c = film ? nklut::lookup_film(*luts[metal].film, cos_theta, film_nm) : nklut::lookup(luts[metal], cos_theta);
+    const nklut::Rgb c =
+        film ? nklut::lookup_film(*luts[metal].film, cos_theta, film_nm) : nklut::lookup(luts[metal], cos_theta);
     return {c.r, c.g, c.b};
   }
 };

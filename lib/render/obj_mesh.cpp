@@ -22,10 +22,12 @@ std::vector<Triangle> load_obj(const std::string& path, int material, float scal
   auto index = [&](const std::string& field, size_t size, const char* what, int ln) -> long {
     if (field.empty()) return -1;
     auto x = nk::parse_number(field);
-    if (!x || *x != std::floor(*x) || *x == 0) throw nk::InputError(path, ln, std::string("expected a ") + what + " index, got '" + field + "'");
+    if (!x || *x != std::floor(*x) || *x == 0)
+      throw nk::InputError(path, ln, std::string("expected a ") + what + " index, got '" + field + "'");
     const long n = static_cast<long>(*x), i = n > 0 ? n - 1 : static_cast<long>(size) + n;
     if (i < 0 || i >= static_cast<long>(size))
-      throw nk::InputError(path, ln, std::string(what) + " index " + field + " out of range (" + std::to_string(size) + " so far)");
+      throw nk::InputError(
+          path, ln, std::string(what) + " index " + field + " out of range (" + std::to_string(size) + " so far)");
     return i;
   };
   for (size_t i = 0; i < lines.size(); ++i) {

@@ -20,16 +20,18 @@ struct CpuClock {
 };
 }  // namespace
 
-Image render(const Scene& scene, const RenderSettings& rs, RenderStats& stats, const std::function<void(int, int)>& progress,
-             const std::atomic<bool>* cancel) {
+Image render(const Scene& scene, const RenderSettings& rs, RenderStats& stats,
+             const std::function<void(int, int)>& progress, const std::atomic<bool>* cancel) {
   Image img{rs.width, rs.height, std::vector<float>(static_cast<size_t>(rs.width) * rs.height * 3, 0.0f)};
   constexpr int kTile = 16;
-  const int tiles_x = (rs.width + kTile - 1) / kTile, tiles_y = (rs.height + kTile - 1) / kTile, tiles = tiles_x * tiles_y;
+  const int tiles_x = (rs.width + kTile - 1) / kTile, tiles_y = (rs.height + kTile - 1) / kTile,
+            tiles = tiles_x * tiles_y;
   std::atomic<int> next{0}, done{0};
   const float aspect = static_cast<float>(rs.width) / rs.height;
   const auto start = std::chrono::steady_clock::now();
   const bool bdpt = rs.integrator.method == IntegratorSettings::Method::bdpt;
-  if (bdpt && scene.environment_map) throw std::invalid_argument("bdpt: environment maps are not supported yet (use --integrator path)");
+  if (bdpt && scene.environment_map)
+    throw std::invalid_argument("bdpt: environment maps are not supported yet (use --integrator path)");
   SplatFilm splat_film(rs.width, rs.height);  // bdpt's light-tracing contributions, summed in tile order
 
   std::atomic<long long> cpu_ns{0};
@@ -52,7 +54,8 @@ Image render(const Scene& scene, const RenderSettings& rs, RenderStats& stats, c
             sampler->start(x, y, i, rs.spp);
             const P2 pixel = sampler->next2(), lens = sampler->next2();
             const Ray ray = scene.camera.ray((x + pixel.x) / rs.width, (y + pixel.y) / rs.height, aspect, lens);
-            sum += bdpt ? bdpt_radiance(scene, ray, *sampler, rs.integrator, rs.width, rs.height, splats) : radiance(scene, ray, *sampler, rs.integrator);
+            sum += bdpt ? bdpt_radiance(scene, ray, *sampler, rs.integrator, rs.width, rs.height, splats)
+                        : radiance(scene, ray, *sampler, rs.integrator);
           }
           float* p = &img.rgb[(static_cast<size_t>(y) * rs.width + x) * 3];
           p[0] = sum.x / rs.spp, p[1] = sum.y / rs.spp, p[2] = sum.z / rs.spp;

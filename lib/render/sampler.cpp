@@ -10,7 +10,9 @@ namespace nkr {
 
 namespace {
 constexpr double kGoldenTurns = 0.38196601125010515;  // the golden angle in turns, (3 − √5)/2
-float capitulum_radius2(uint32_t i, uint32_t n, float jitter) { return (static_cast<float>(i) + jitter) / static_cast<float>(n); }
+float capitulum_radius2(uint32_t i, uint32_t n, float jitter) {
+  return (static_cast<float>(i) + jitter) / static_cast<float>(n);
+}
 }  // namespace
 
 namespace {
@@ -40,9 +42,24 @@ uint32_t permute_index(uint32_t i, uint32_t l, uint32_t p) {
   uint32_t w = l - 1;
   w |= w >> 1, w |= w >> 2, w |= w >> 4, w |= w >> 8, w |= w >> 16;
   do {
-    i ^= p; i *= 0xe170893d; i ^= p >> 16; i ^= (i & w) >> 4; i ^= p >> 8; i *= 0x0929eb3f; i ^= p >> 23;
-    i ^= (i & w) >> 1; i *= 1 | p >> 27; i *= 0x6935fa69; i ^= (i & w) >> 11; i *= 0x74dcb303; i ^= (i & w) >> 2;
-    i *= 0x9e501cc3; i ^= (i & w) >> 2; i *= 0xc860a3df; i &= w; i ^= i >> 5;
+    i ^= p;
+    i *= 0xe170893d;
+    i ^= p >> 16;
+    i ^= (i & w) >> 4;
+    i ^= p >> 8;
+    i *= 0x0929eb3f;
+    i ^= p >> 23;
+    i ^= (i & w) >> 1;
+    i *= 1 | p >> 27;
+    i *= 0x6935fa69;
+    i ^= (i & w) >> 11;
+    i *= 0x74dcb303;
+    i ^= (i & w) >> 2;
+    i *= 0x9e501cc3;
+    i ^= (i & w) >> 2;
+    i *= 0xc860a3df;
+    i &= w;
+    i ^= i >> 5;
   } while (i >= l);
   return (i + p) % l;
 }
@@ -105,7 +122,8 @@ class PaddedSampler : public Sampler {
   void start(int px, int py, int index, int count) override {
     if (px != px_ || py != py_ || static_cast<uint32_t>(count) != n_) {  // a new pixel: its tables are made on demand
       px_ = px, py_ = py, n_ = static_cast<uint32_t>(count), built1_ = built2_ = 0;
-      pixel_ = mix64(seed_ ^ mix64((static_cast<uint64_t>(static_cast<uint32_t>(py)) << 32) | static_cast<uint32_t>(px)));
+      pixel_ =
+          mix64(seed_ ^ mix64((static_cast<uint64_t>(static_cast<uint32_t>(py)) << 32) | static_cast<uint32_t>(px)));
     }
     index_ = static_cast<uint32_t>(index), dim1_ = 0, dim2_ = 0, stride_ = n_;
     point_tables();
@@ -143,14 +161,17 @@ class PaddedSampler : public Sampler {
   virtual void fill(P2* out, uint32_t n, uint64_t s, Pcg32&) const {
     for (uint32_t i = 0; i < n; ++i) out[i] = point(i, n, s);
   }
-  static float uniform(uint64_t s, uint64_t k) { return to_unit(static_cast<uint32_t>(mix64(s ^ mix64(k + 0x9e3779b97f4a7c15ull)))); }
+  static float uniform(uint64_t s, uint64_t k) {
+    return to_unit(static_cast<uint32_t>(mix64(s ^ mix64(k + 0x9e3779b97f4a7c15ull))));
+  }
   SamplerOptions opt_;
 
  private:
   // Point the inline next1/next2 at this sample's entries of the tables made so far (tables may move).
   void point_tables() {
     const bool tabled = n_ <= opt_.max_table;
-    ready1_ = tabled ? std::min(built1_, opt_.structured_1d) : 0, ready2_ = tabled ? std::min(built2_, opt_.structured_2d) : 0;
+    ready1_ = tabled ? std::min(built1_, opt_.structured_1d) : 0,
+    ready2_ = tabled ? std::min(built2_, opt_.structured_2d) : 0;
     table1_ = table1v_.data() + index_, table2_ = table2v_.data() + index_;
   }
   uint64_t seed1(uint32_t d) const { return mix64(pixel_ ^ (0x1000000ull + d)); }
@@ -165,7 +186,8 @@ class PaddedSampler : public Sampler {
     float* out = table_row(table1v_, d);
     Pcg32 rng(seed1(d), d);
     const float scale = 0x1.fffffep-1f / static_cast<float>(n_);
-    for (uint32_t i = 0; i < n_; ++i) out[i] = std::min((static_cast<float>(i) + rng.uniform()) * scale, 0x1.fffffep-1f);  // jittered strata
+    for (uint32_t i = 0; i < n_; ++i)
+      out[i] = std::min((static_cast<float>(i) + rng.uniform()) * scale, 0x1.fffffep-1f);  // jittered strata
     if (opt_.pad) shuffle(out, n_, rng);
     ++built1_;
   }
@@ -252,15 +274,20 @@ class CapitulumSampler final : public PaddedSampler {
     float jitter = 0.5f, rotation = 0;  // rotation in turns
     uint32_t k = i;                     // the spiral index that sets the angle
     switch (opt_.capitulum) {
-      case CapitulumRandomisation::rotate_jitter: jitter = uniform(s, i), rotation = uniform(s, ~0ull); break;
-      case CapitulumRandomisation::rotate: rotation = uniform(s, ~0ull); break;
+      case CapitulumRandomisation::rotate_jitter:
+        jitter = uniform(s, i), rotation = uniform(s, ~0ull);
+        break;
+      case CapitulumRandomisation::rotate:
+        rotation = uniform(s, ~0ull);
+        break;
       case CapitulumRandomisation::offset:
         // The spiral shifted along itself by o points and wrapped: the radius wraps back to the centre, the
         // angle keeps turning, so the wrapped points sit N golden angles off their neighbours (a seam).
         k = i + static_cast<uint32_t>(uniform(s, ~1ull) * static_cast<float>(n));
         i = k % n;
         break;
-      case CapitulumRandomisation::none: break;
+      case CapitulumRandomisation::none:
+        break;
     }
     // The angle in turns, k (3 − √5)/2 + rotation, reduced in double: float would lose the fraction for large k.
     double turns = static_cast<double>(k) * kGoldenTurns + rotation;
@@ -272,13 +299,15 @@ class CapitulumSampler final : public PaddedSampler {
   // angle per point (in double, so it drifts by under 1e-11 turns over 65536 points), the jitter is one
   // PCG32 step. Point i is the same random variable as point(i, n, s) gives.
   void fill(P2* out, uint32_t n, uint64_t s, Pcg32& rng) const override {
-    if (opt_.order != VisitOrder::natural || opt_.capitulum == CapitulumRandomisation::offset) return PaddedSampler::fill(out, n, s, rng);
+    if (opt_.order != VisitOrder::natural || opt_.capitulum == CapitulumRandomisation::offset)
+      return PaddedSampler::fill(out, n, s, rng);
     const bool jitter = opt_.capitulum == CapitulumRandomisation::rotate_jitter;
     double turns = opt_.capitulum == CapitulumRandomisation::none ? 0.0 : uniform(s, ~0ull);
     const float inv_n = 1 / static_cast<float>(n);
     for (uint32_t i = 0; i < n; ++i, turns += kGoldenTurns) {
       turns -= static_cast<double>(turns >= 1);  // no branch: the wrap comes 38% of the time, unpredictably
-      const float r2 = std::min((static_cast<float>(i) + (jitter ? rng.uniform() : 0.5f)) * inv_n, 1.0f);  // capitulum_radius2
+      const float r2 =
+          std::min((static_cast<float>(i) + (jitter ? rng.uniform() : 0.5f)) * inv_n, 1.0f);  // capitulum_radius2
       out[i] = disk_to_square_polar(std::sqrt(r2), static_cast<float>(turns));
     }
   }
@@ -310,7 +339,8 @@ std::unique_ptr<Sampler> make_sampler(const std::string& name, uint64_t seed, co
   if (name == "sobol") return std::make_unique<SobolSampler>(seed, o);
   if (name == "halton") return std::make_unique<HaltonSampler>(seed, o);
   if (name == "capitulum") return std::make_unique<CapitulumSampler>(seed, o);
-  throw std::invalid_argument("unknown sampler '" + name + "': expected random, stratified, sobol, halton or capitulum");
+  throw std::invalid_argument("unknown sampler '" + name +
+                              "': expected random, stratified, sobol, halton or capitulum");
 }
 
 }  // namespace nkr

@@ -47,7 +47,8 @@ class RandomSampler final : public Sampler {
  public:
   explicit RandomSampler(uint64_t seed) : seed_(seed) {}
   void start(int px, int py, int index, int) override {
-    rng_ = Pcg32(mix64(seed_ ^ mix64((static_cast<uint64_t>(py) << 32) | static_cast<uint32_t>(px))), static_cast<uint64_t>(index));
+    rng_ = Pcg32(mix64(seed_ ^ mix64((static_cast<uint64_t>(py) << 32) | static_cast<uint32_t>(px))),
+                 static_cast<uint64_t>(index));
   }
 
  protected:
@@ -90,7 +91,7 @@ std::unique_ptr<Sampler> make_sampler(const std::string& name, uint64_t seed, co
 const std::vector<std::string>& sampler_names();
 
 // Building blocks, exposed for tests and benchmarks.
-constexpr float kGoldenAngle = 2.39996322972865332f;           // π (3 − √5) rad, ≈ 137.5°
+constexpr float kGoldenAngle = 2.39996322972865332f;            // π (3 − √5) rad, ≈ 137.5°
 P2 disk_to_square(P2 d);                                        // inverse of the concentric map (Shirley & Chiu 1997)
 uint32_t permute_index(uint32_t i, uint32_t n, uint32_t seed);  // a random permutation of [0, n) (Kensler 2013)
 

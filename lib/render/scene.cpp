@@ -11,12 +11,16 @@ void Scene::collect_lights() {
   for (size_t i = 0; i < quads.size(); ++i) {
     const Material& m = materials[quads[i].material];
     quads[i].light = -1;
-    if (m.emits() && quads[i].area > 0) quads[i].light = static_cast<int>(lights.size()), lights.push_back({Light::quad, static_cast<int>(i), m.emission});
+    if (m.emits() && quads[i].area > 0)
+      quads[i].light = static_cast<int>(lights.size()),
+      lights.push_back({Light::quad, static_cast<int>(i), m.emission});
   }
   for (size_t i = 0; i < spheres.size(); ++i) {
     const Material& m = materials[spheres[i].material];
     spheres[i].light = -1;
-    if (m.emits() && spheres[i].r > 0) spheres[i].light = static_cast<int>(lights.size()), lights.push_back({Light::sphere, static_cast<int>(i), m.emission});
+    if (m.emits() && spheres[i].r > 0)
+      spheres[i].light = static_cast<int>(lights.size()),
+      lights.push_back({Light::sphere, static_cast<int>(i), m.emission});
   }
 }
 
@@ -81,8 +85,10 @@ bool sample_light(const Scene& s, V3 x, float u_pick, P2 u, LightSample& out) {
   const V3 wi = f.to_world(square_to_cone(u, cos_max));
   Hit h;
   float dist;
-  if (sp.intersect({x, wi}, 1e30f, h)) dist = h.t;
-  else dist = dot(sp.c - x, wi);  // grazing the silhouette: take the tangent point
+  if (sp.intersect({x, wi}, 1e30f, h))
+    dist = h.t;
+  else
+    dist = dot(sp.c - x, wi);  // grazing the silhouette: take the tangent point
   out = {wi, dist, light.emission, 1 / (2 * kPi * (1 - cos_max) * n)};
   return out.pdf > 0 && std::isfinite(out.pdf);
 }
@@ -107,25 +113,35 @@ float environment_pdf(const Scene& s, V3 wi) {
 Scene default_scene(MetalLibrary metals) {
   Scene s;
   s.metals = std::move(metals);
-  auto material = [&](Material m) { s.materials.push_back(m); return static_cast<int>(s.materials.size()) - 1; };
-  auto diffuse = [&](V3 albedo) { Material m; m.albedo = albedo; return material(m); };
+  auto material = [&](Material m) {
+    s.materials.push_back(m);
+    return static_cast<int>(s.materials.size()) - 1;
+  };
+  auto diffuse = [&](V3 albedo) {
+    Material m;
+    m.albedo = albedo;
+    return material(m);
+  };
   auto metal = [&](const char* name, float roughness) {
     Material m;
     m.type = MaterialType::conductor, m.metal = s.metals.find(name), m.roughness = roughness;
-    if (m.metal < 0) throw std::runtime_error(std::string("default scene: metal '") + name + "' not in the library (" + s.metals.known_names() + ")");
+    if (m.metal < 0)
+      throw std::runtime_error(std::string("default scene: metal '") + name + "' not in the library (" +
+                               s.metals.known_names() + ")");
     return material(m);
   };
   // Albedos of the Cornell box's measured paints, reduced to sRGB (as in Mitsuba's and pbrt's versions).
-  const int white = diffuse({0.725f, 0.71f, 0.68f}), red = diffuse({0.63f, 0.065f, 0.05f}), green = diffuse({0.14f, 0.45f, 0.091f});
+  const int white = diffuse({0.725f, 0.71f, 0.68f}), red = diffuse({0.63f, 0.065f, 0.05f}),
+            green = diffuse({0.14f, 0.45f, 0.091f});
   Material lamp;
   lamp.albedo = {0.78f, 0.78f, 0.78f}, lamp.emission = {17, 12, 4};
   const int light = material(lamp);
   // Box [-1, 1] × [0, 2] × [-1, 1], open towards the camera at +z; normals face the interior.
-  s.quads.emplace_back(V3{-1, 0, 1}, V3{2, 0, 0}, V3{0, 0, -2}, white);   // floor
-  s.quads.emplace_back(V3{-1, 2, -1}, V3{2, 0, 0}, V3{0, 0, 2}, white);   // ceiling
-  s.quads.emplace_back(V3{-1, 0, -1}, V3{2, 0, 0}, V3{0, 2, 0}, white);   // back wall
-  s.quads.emplace_back(V3{-1, 0, 1}, V3{0, 0, -2}, V3{0, 2, 0}, red);     // left
-  s.quads.emplace_back(V3{1, 0, -1}, V3{0, 0, 2}, V3{0, 2, 0}, green);    // right
+  s.quads.emplace_back(V3{-1, 0, 1}, V3{2, 0, 0}, V3{0, 0, -2}, white);                     // floor
+  s.quads.emplace_back(V3{-1, 2, -1}, V3{2, 0, 0}, V3{0, 0, 2}, white);                     // ceiling
+  s.quads.emplace_back(V3{-1, 0, -1}, V3{2, 0, 0}, V3{0, 2, 0}, white);                     // back wall
+  s.quads.emplace_back(V3{-1, 0, 1}, V3{0, 0, -2}, V3{0, 2, 0}, red);                       // left
+  s.quads.emplace_back(V3{1, 0, -1}, V3{0, 0, 2}, V3{0, 2, 0}, green);                      // right
   s.quads.emplace_back(V3{-0.25f, 1.999f, -0.25f}, V3{0.5f, 0, 0}, V3{0, 0, 0.5f}, light);  // lamp, facing down
   s.spheres.push_back({{-0.58f, 0.34f, 0.05f}, 0.34f, metal("gold", 0.0f)});
   s.spheres.push_back({{0.0f, 0.34f, -0.5f}, 0.34f, metal("platinum", 0.12f)});

@@ -36,7 +36,9 @@ struct Scene {
   bool intersect(const Ray& r, float tmax, Hit& h) const;
   bool occluded(const Ray& r, float tmax) const;
   // The lights next-event estimation chooses from, uniformly: `lights`, then the environment map if it emits.
-  int light_count() const { return static_cast<int>(lights.size()) + (environment_map && environment_map->emits() ? 1 : 0); }
+  int light_count() const {
+    return static_cast<int>(lights.size()) + (environment_map && environment_map->emits() ? 1 : 0);
+  }
 };
 
 // A light sample seen from a point: direction, distance, radiance and solid-angle density.

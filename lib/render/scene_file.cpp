@@ -24,7 +24,9 @@ std::string at(const std::string& where, const std::string& key) { return where.
 
 struct Reader {
   std::string file;
-  [[noreturn]] void fail(const std::string& where, const std::string& what) const { throw nk::InputError(file, 0, where + ": " + what); }
+  [[noreturn]] void fail(const std::string& where, const std::string& what) const {
+    throw nk::InputError(file, 0, where + ": " + what);
+  }
 
   void only(const json& j, const std::string& where, std::set<std::string> keys) const {
     if (!j.is_object()) fail(where.empty() ? "(top level)" : where, "expected an object");
@@ -67,7 +69,8 @@ struct Reader {
         fail(at + "[" + std::to_string(k) + "]", "expected an integer from 3 to 100000");
       out[k] = a[k].get<int>();
     }
-    if (static_cast<long long>(out[0]) * out[1] > kMaxSegments) fail(at, "expected at most " + std::to_string(kMaxSegments) + " segments in all (around × across)");
+    if (static_cast<long long>(out[0]) * out[1] > kMaxSegments)
+      fail(at, "expected at most " + std::to_string(kMaxSegments) + " segments in all (around × across)");
     return out;
   }
   // "center", "axis" (non-zero) and "spin_deg" (about the axis) of a generated mesh.
@@ -75,7 +78,8 @@ struct Reader {
     Placement p;
     p.center = vec(j, where, "center");
     p.axis = vec(j, where, "axis", default_axis);
-    if (!(length(p.axis) > 0) || !finite(normalize(p.axis))) fail(where + ".axis", "expected a non-zero direction [x, y, z]");
+    if (!(length(p.axis) > 0) || !finite(normalize(p.axis)))
+      fail(where + ".axis", "expected a non-zero direction [x, y, z]");
     p.spin_deg = number(j, where, "spin_deg", 0.0f);
     return p;
   }
@@ -90,10 +94,13 @@ struct Reader {
 void parse_film(const Reader& r, const json& j, const std::string& where, const MetalLibrary& metals, Material& m) {
   if (!j.contains("film_nm") && !j.contains("film_ramp")) return;
   const nklut::FilmLut* f = metals.luts[m.metal].film;
-  if (!f) r.fail(where + ".metal", "'" + std::string(metals.luts[m.metal].meta.name) + "' has no film: compile a catalog entry with \"film\" to coat it");
+  if (!f)
+    r.fail(where + ".metal", "'" + std::string(metals.luts[m.metal].meta.name) +
+                                 "' has no film: compile a catalog entry with \"film\" to coat it");
   auto check = [&](float d, const std::string& at) {
     if (!(d >= f->d_min_nm && d <= f->d_max_nm))
-      r.fail(at, "expected a thickness in the compiled range " + std::to_string(f->d_min_nm) + "-" + std::to_string(f->d_max_nm) + " nm");
+      r.fail(at, "expected a thickness in the compiled range " + std::to_string(f->d_min_nm) + "-" +
+                     std::to_string(f->d_max_nm) + " nm");
   };
   if (j.contains("film_nm")) {
     m.film_nm = r.number(j, where, "film_nm", 0.0f);
@@ -106,9 +113,10 @@ void parse_film(const Reader& r, const json& j, const std::string& where, const 
   m.film_ramp = true;
   m.film_from = r.vec(ramp, at, "from", V3{});
   m.film_to = r.vec(ramp, at, "to", V3{});
-  if (!(dot(m.film_to - m.film_from, m.film_to - m.film_from) > 0)) r.fail(at + ".to", "expected a point other than 'from'");
-  if (!ramp.contains("thickness_nm") || !ramp["thickness_nm"].is_array() || ramp["thickness_nm"].size() != 2 || !ramp["thickness_nm"][0].is_number() ||
-      !ramp["thickness_nm"][1].is_number())
+  if (!(dot(m.film_to - m.film_from, m.film_to - m.film_from) > 0))
+    r.fail(at + ".to", "expected a point other than 'from'");
+  if (!ramp.contains("thickness_nm") || !ramp["thickness_nm"].is_array() || ramp["thickness_nm"].size() != 2 ||
+      !ramp["thickness_nm"][0].is_number() || !ramp["thickness_nm"][1].is_number())
     r.fail(at + ".thickness_nm", "expected [from_nm, to_nm]");
   m.film_nm = ramp["thickness_nm"][0].get<float>(), m.film_nm_to = ramp["thickness_nm"][1].get<float>();
   check(m.film_nm, at + ".thickness_nm[0]");
@@ -139,16 +147,20 @@ Material parse_material(const Reader& r, const json& j, const std::string& where
     m.ior = r.number(j, where, "ior", 1.5f);
     if (!(m.ior > 0)) r.fail(where + ".ior", "expected a positive index of refraction");
   } else {
-    r.fail(where + ".type", "expected \"diffuse\", \"conductor\" or \"dielectric\"" + (type.empty() ? std::string() : ", got \"" + type + "\""));
+    r.fail(where + ".type", "expected \"diffuse\", \"conductor\" or \"dielectric\"" +
+                                (type.empty() ? std::string() : ", got \"" + type + "\""));
   }
   m.emission = r.vec(j, where, "emission", V3{0, 0, 0});
-  if (m.emission.x < 0 || m.emission.y < 0 || m.emission.z < 0) r.fail(where + ".emission", "expected non-negative radiance");
+  if (m.emission.x < 0 || m.emission.y < 0 || m.emission.z < 0)
+    r.fail(where + ".emission", "expected non-negative radiance");
   return m;
 }
 
 }  // namespace
 
-Scene load_scene_file(const std::string& path, MetalLibrary metals) { return load_scene_text(path, nk::read_file_text(path), std::move(metals)); }
+Scene load_scene_file(const std::string& path, MetalLibrary metals) {
+  return load_scene_text(path, nk::read_file_text(path), std::move(metals));
+}
 
 Scene load_scene_text(const std::string& path, const std::string& text, MetalLibrary metals) {
   const json j = nk::parse_json_text(path, text);
@@ -165,10 +177,12 @@ Scene load_scene_text(const std::string& path, const std::string& text, MetalLib
     s.camera.vfov_deg = r.number(c, "camera", "fov", s.camera.vfov_deg);
     s.camera.aperture = r.number(c, "camera", "aperture", 0.0f);
     s.camera.focus_distance = r.number(c, "camera", "focus_distance", 0.0f);
-    if (!(s.camera.vfov_deg > 0 && s.camera.vfov_deg < 180)) r.fail("camera.fov", "expected a vertical field of view in (0, 180) degrees");
+    if (!(s.camera.vfov_deg > 0 && s.camera.vfov_deg < 180))
+      r.fail("camera.fov", "expected a vertical field of view in (0, 180) degrees");
     if (s.camera.aperture < 0) r.fail("camera.aperture", "expected a non-negative lens radius");
     if (length(s.camera.position - s.camera.look_at) == 0) r.fail("camera.look_at", "must differ from camera.position");
-    if (length(cross(s.camera.up, s.camera.position - s.camera.look_at)) == 0) r.fail("camera.up", "must not be parallel to the view direction");
+    if (length(cross(s.camera.up, s.camera.position - s.camera.look_at)) == 0)
+      r.fail("camera.up", "must not be parallel to the view direction");
   }
   const auto dir = std::filesystem::path(path).parent_path();
   if (j.contains("environment") && j["environment"].is_object()) {
@@ -176,7 +190,8 @@ Scene load_scene_text(const std::string& path, const std::string& text, MetalLib
     const json& e = j["environment"];
     r.only(e, "environment", {"file", "rotation_deg", "intensity"});
     const std::string file = (dir / r.string(e, "environment", "file")).string();
-    const float rotation = r.number(e, "environment", "rotation_deg", 0.0f), intensity = r.number(e, "environment", "intensity", 1.0f);
+    const float rotation = r.number(e, "environment", "rotation_deg", 0.0f),
+                intensity = r.number(e, "environment", "intensity", 1.0f);
     if (intensity < 0) r.fail("environment.intensity", "expected a non-negative scale");
     try {
       s.environment_map = std::make_shared<const EnvironmentMap>(load_environment_map(file, rotation, intensity));
@@ -185,7 +200,9 @@ Scene load_scene_text(const std::string& path, const std::string& text, MetalLib
     }
   } else {
     if (j.contains("environment") && !j["environment"].is_array())
-      r.fail("environment", "expected a uniform radiance [r, g, b] or a map {\"file\": \"x.exr\", \"rotation_deg\": a, \"intensity\": s}");
+      r.fail("environment",
+             "expected a uniform radiance [r, g, b] or a map {\"file\": \"x.exr\", \"rotation_deg\": a, \"intensity\": "
+             "s}");
     s.environment = r.vec(j, "", "environment", V3{0, 0, 0});
   }
 
@@ -206,7 +223,8 @@ Scene load_scene_text(const std::string& path, const std::string& text, MetalLib
     int material;
     if (o["material"].is_string()) {
       auto it = named.find(o["material"].get<std::string>());
-      if (it == named.end()) r.fail(where + ".material", "no material named '" + o["material"].get<std::string>() + "' in 'materials'");
+      if (it == named.end())
+        r.fail(where + ".material", "no material named '" + o["material"].get<std::string>() + "' in 'materials'");
       material = it->second;
     } else {
       s.materials.push_back(parse_material(r, o["material"], where + ".material", s.metals));
@@ -237,12 +255,15 @@ Scene load_scene_text(const std::string& path, const std::string& text, MetalLib
       const Placement at = r.placement(o, where, V3{0, 1, 0});
       t.major_radius = r.number(o, where, "major_radius"), t.minor_radius = r.number(o, where, "minor_radius");
       if (!(t.major_radius > 0)) r.fail(where + ".major_radius", "expected a positive radius");
-      if (!(t.minor_radius > 0 && t.minor_radius < t.major_radius)) r.fail(where + ".minor_radius", "expected a radius in (0, major_radius)");
+      if (!(t.minor_radius > 0 && t.minor_radius < t.major_radius))
+        r.fail(where + ".minor_radius", "expected a radius in (0, major_radius)");
       const auto seg = r.segments(o, where, {t.segments_u, t.segments_v});
       t.segments_u = seg[0], t.segments_v = seg[1];
       s.meshes.emplace_back(make_torus(t, at, material));
     } else if (type == "coin") {
-      r.only(o, where, {"type", "center", "axis", "spin_deg", "radius", "thickness", "bevel", "rim_width", "relief", "motif", "segments", "material"});
+      r.only(o, where,
+             {"type", "center", "axis", "spin_deg", "radius", "thickness", "bevel", "rim_width", "relief", "motif",
+              "segments", "material"});
       CoinShape c;
       const Placement at = r.placement(o, where, V3{0, 1, 0});
       c.radius = r.number(o, where, "radius");
@@ -253,11 +274,14 @@ Scene load_scene_text(const std::string& path, const std::string& text, MetalLib
       if (!(c.bevel > 0 && c.bevel <= c.thickness / 2 && c.bevel < c.radius))
         r.fail(where + ".bevel", "expected a radius in (0, thickness / 2] and below the coin's radius");
       c.rim_width = r.number(o, where, "rim_width", 0.08f * c.radius);
-      if (!(c.rim_width >= 0 && c.rim_width < c.radius - c.bevel)) r.fail(where + ".rim_width", "expected a width in [0, radius - bevel)");
+      if (!(c.rim_width >= 0 && c.rim_width < c.radius - c.bevel))
+        r.fail(where + ".rim_width", "expected a width in [0, radius - bevel)");
       c.relief = r.number(o, where, "relief", 0.12f * c.thickness);
-      if (!(c.relief >= 0 && c.relief < c.thickness / 2)) r.fail(where + ".relief", "expected a height in [0, thickness / 2)");
+      if (!(c.relief >= 0 && c.relief < c.thickness / 2))
+        r.fail(where + ".relief", "expected a height in [0, thickness / 2)");
       const std::string motif = o.contains("motif") ? r.string(o, where, "motif") : "star";
-      if (motif != "star" && motif != "none") r.fail(where + ".motif", "expected \"star\" or \"none\", got \"" + motif + "\"");
+      if (motif != "star" && motif != "none")
+        r.fail(where + ".motif", "expected \"star\" or \"none\", got \"" + motif + "\"");
       c.motif = motif == "star" ? CoinMotif::star : CoinMotif::none;
       const auto seg = r.segments(o, where, {c.segments, c.face_rings});
       c.segments = seg[0], c.face_rings = seg[1];

@@ -18,7 +18,7 @@ inline V3 scratched_normal(V3 n, V3 tangent, V3 p, float density) {
     const float x = dot(p, across) * density * (0.6f + hash01(family * 104729 + 3)) + 17 * hash01(family);
     const float cell = std::floor(x), f = x - cell - 0.5f;
     const uint64_t id = static_cast<uint64_t>(static_cast<int64_t>(cell)) * 31 + family;
-    if (hash01(id) > 0.35f) continue;                  // most cells hold no scratch
+    if (hash01(id) > 0.35f) continue;                    // most cells hold no scratch
     const float width = 0.02f + 0.06f * hash01(id + 5);  // in cell units
     if (std::abs(f) < width) tilt += across * (f > 0 ? 0.35f : -0.35f) * (1 - std::abs(f) / width);
   }

@@ -5,7 +5,8 @@ namespace nkr {
 bool Sphere::intersect(const Ray& ray, float tmax, Hit& h) const {
   // In double, with the robust quadratic of Haines et al. (Ray Tracing Gems ch. 7): the discriminant from
   // the chord, not b² − c, so that huge spheres (smallpt's walls, r = 1e5) stay accurate.
-  const double ox = double(ray.o.x) - c.x, oy = double(ray.o.y) - c.y, oz = double(ray.o.z) - c.z, dx = ray.d.x, dy = ray.d.y, dz = ray.d.z;
+  const double ox = double(ray.o.x) - c.x, oy = double(ray.o.y) - c.y, oz = double(ray.o.z) - c.z, dx = ray.d.x,
+               dy = ray.d.y, dz = ray.d.z;
   const double b = ox * dx + oy * dy + oz * dz;
   const double qx = ox - b * dx, qy = oy - b * dy, qz = oz - b * dz;
   const double rr = static_cast<double>(r) * r, disc = rr - (qx * qx + qy * qy + qz * qz);

@@ -8,11 +8,11 @@ namespace nkr {
 
 struct Hit {
   float t;
-  V3 p, n;      // geometric normal, facing the side the ray came from
-  bool front;   // the ray hit the side the shape's normal points to
+  V3 p, n;     // geometric normal, facing the side the ray came from
+  bool front;  // the ray hit the side the shape's normal points to
   int material;
   int light = -1;  // index into Scene::lights if this surface emits
-  V3 dpdu;      // a tangent, for scratch orientation
+  V3 dpdu;         // a tangent, for scratch orientation
   // The shading normal, on h.n's side: interpolated vertex normals on smooth meshes, else h.n. Shade with it;
   // offset rays and test sides with h.n.
   V3 ns;
@@ -33,9 +33,9 @@ struct Quad {
   V3 p, u, v;
   int material;
   int light = -1;
-  V3 n;         // unit normal
+  V3 n;  // unit normal
   float area;
-  V3 w;         // n / |u × v|, for the barycentric test
+  V3 w;  // n / |u × v|, for the barycentric test
   Quad(V3 p_, V3 u_, V3 v_, int m);
   bool intersect(const Ray& ray, float tmax, Hit& h) const;
 };

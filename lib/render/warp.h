@@ -10,8 +10,10 @@ inline P2 square_to_disk(P2 u) {
   const float a = 2 * u.x - 1, b = 2 * u.y - 1;
   if (a == 0 && b == 0) return {0, 0};
   float r, phi;
-  if (std::abs(a) > std::abs(b)) r = a, phi = (kPi / 4) * (b / a);
-  else r = b, phi = kPi / 2 - (kPi / 4) * (a / b);
+  if (std::abs(a) > std::abs(b))
+    r = a, phi = (kPi / 4) * (b / a);
+  else
+    r = b, phi = kPi / 2 - (kPi / 4) * (a / b);
   return {r * std::cos(phi), r * std::sin(phi)};
 }
 

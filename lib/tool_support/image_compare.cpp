@@ -26,7 +26,8 @@ Image crop_grid(const std::vector<const Image*>& images, Crop c, int zoom, int g
   for (int k = 0; k < n; ++k)
     for (int y = 0; y < ch; ++y)
       for (int x = 0; x < cw; ++x) {
-        const int sx = std::min(images[k]->width - 1, c.x + x / zoom), sy = std::min(images[k]->height - 1, c.y + y / zoom);
+        const int sx = std::min(images[k]->width - 1, c.x + x / zoom),
+                  sy = std::min(images[k]->height - 1, c.y + y / zoom);
         const V3 v = images[k]->at(sx, sy);
         float* p = &out.rgb[(static_cast<size_t>(y) * out.width + k * (cw + gap) + x) * 3];
         p[0] = v.x, p[1] = v.y, p[2] = v.z;

@@ -29,17 +29,20 @@ void write_exr_rgb(const std::string& path, Imf::Header header, const std::vecto
   write_atomically(path, [&](const std::string& tmp) { write_exr_file(tmp, header, rgb, path); });
 }
 
-void write_exr_file(const std::string& tmp, Imf::Header header, const std::vector<float>& rgb, const std::string& path) {
+void write_exr_file(const std::string& tmp, Imf::Header header, const std::vector<float>& rgb,
+                    const std::string& path) {
   const auto box = header.dataWindow();
   const int w = box.max.x - box.min.x + 1, h = box.max.y - box.min.y + 1;
-  if (rgb.size() != static_cast<size_t>(w) * h * 3) throw std::logic_error(path + ": pixel count does not match the header");
+  if (rgb.size() != static_cast<size_t>(w) * h * 3)
+    throw std::logic_error(path + ": pixel count does not match the header");
   for (const char* ch : {"R", "G", "B"}) header.channels().insert(ch, Imf::Channel(Imf::FLOAT));
   try {
     Imf::OutputFile file(tmp.c_str(), header);
     Imf::FrameBuffer fb;
     const size_t px = 3 * sizeof(float);
     char* base = const_cast<char*>(reinterpret_cast<const char*>(rgb.data()));
-    for (int c = 0; c < 3; ++c) fb.insert(c == 0 ? "R" : c == 1 ? "G" : "B", Imf::Slice(Imf::FLOAT, base + c * sizeof(float), px, px * w));
+    for (int c = 0; c < 3; ++c)
+      fb.insert(c == 0 ? "R" : c == 1 ? "G" : "B", Imf::Slice(Imf::FLOAT, base + c * sizeof(float), px, px * w));
     file.setFrameBuffer(fb);
     file.writePixels(h);
   } catch (const std::exception& e) {
@@ -54,9 +57,11 @@ std::vector<float> read_exr_rgb(const std::string& path, int& width, int& height
     width = box.max.x - box.min.x + 1, height = box.max.y - box.min.y + 1;
     std::vector<float> rgb(static_cast<size_t>(width) * height * 3);
     Imf::FrameBuffer fb;
-    const size_t px = 3 * sizeof(float), offset = static_cast<size_t>(box.min.x) + static_cast<size_t>(box.min.y) * width;
+    const size_t px = 3 * sizeof(float),
+                 offset = static_cast<size_t>(box.min.x) + static_cast<size_t>(box.min.y) * width;
     char* base = reinterpret_cast<char*>(rgb.data()) - offset * px;
-    for (int c = 0; c < 3; ++c) fb.insert(c == 0 ? "R" : c == 1 ? "G" : "B", Imf::Slice(Imf::FLOAT, base + c * sizeof(float), px, px * width));
+    for (int c = 0; c < 3; ++c)
+      fb.insert(c == 0 ? "R" : c == 1 ? "G" : "B", Imf::Slice(Imf::FLOAT, base + c * sizeof(float), px, px * width));
     file.setFrameBuffer(fb);
     file.readPixels(box.min.y, box.max.y);
     return rgb;
@@ -73,10 +78,12 @@ float srgb_encode(float v) {
 std::vector<unsigned char> read_png_rgb(const std::string& path, int& width, int& height) {
   png_image img{};
   img.version = PNG_IMAGE_VERSION;
-  if (!png_image_begin_read_from_file(&img, path.c_str())) throw std::runtime_error(path + ": cannot read PNG: " + img.message);
+  if (!png_image_begin_read_from_file(&img, path.c_str()))
+    throw std::runtime_error(path + ": cannot read PNG: " + img.message);
   img.format = PNG_FORMAT_RGB;
   std::vector<unsigned char> rgb(PNG_IMAGE_SIZE(img));
-  if (!png_image_finish_read(&img, nullptr, rgb.data(), 0, nullptr)) throw std::runtime_error(path + ": cannot decode PNG: " + img.message);
+  if (!png_image_finish_read(&img, nullptr, rgb.data(), 0, nullptr))
+    throw std::runtime_error(path + ": cannot decode PNG: " + img.message);
   width = static_cast<int>(img.width), height = static_cast<int>(img.height);
   return rgb;
 }
@@ -85,7 +92,8 @@ void write_png_srgb(const std::string& path, int width, int height, const std::v
   write_atomically(path, [&](const std::string& tmp) { write_png_file(tmp, width, height, rgb, path); });
 }
 
-void write_png_file(const std::string& tmp, int width, int height, const std::vector<float>& rgb, const std::string& path) {
+void write_png_file(const std::string& tmp, int width, int height, const std::vector<float>& rgb,
+                    const std::string& path) {
   std::vector<unsigned char> bytes(rgb.size());
   for (size_t i = 0; i < rgb.size(); ++i) bytes[i] = static_cast<unsigned char>(std::lround(srgb_encode(rgb[i]) * 255));
   {
@@ -99,7 +107,8 @@ void write_png_file(const std::string& tmp, int width, int height, const std::ve
       throw std::runtime_error(path + ": PNG encoding failed");
     }
     png_init_io(png, f);
-    png_set_IHDR(png, info, width, height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_set_IHDR(png, info, width, height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+                 PNG_FILTER_TYPE_DEFAULT);
     png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
     png_write_info(png, info);
     for (int y = 0; y < height; ++y) png_write_row(png, &bytes[static_cast<size_t>(y) * width * 3]);

@@ -17,7 +17,8 @@ Imf::Header exr_header(int width, int height, const ColorSpace& cs);
 // Writes width × height RGB float pixels (row-major) with the given header's attributes, atomically.
 void write_exr_rgb(const std::string& path, Imf::Header header, const std::vector<float>& rgb);
 // The same, straight into `file` (a temporary of a staged write); `path` names it in errors.
-void write_exr_file(const std::string& file, Imf::Header header, const std::vector<float>& rgb, const std::string& path);
+void write_exr_file(const std::string& file, Imf::Header header, const std::vector<float>& rgb,
+                    const std::string& path);
 
 // Reads an RGB OpenEXR image (any pixel type) into linear float RGB; throws naming the file.
 std::vector<float> read_exr_rgb(const std::string& path, int& width, int& height);
@@ -30,6 +31,7 @@ std::vector<unsigned char> read_png_rgb(const std::string& path, int& width, int
 
 void write_png_srgb(const std::string& path, int width, int height, const std::vector<float>& rgb);
 // The same, straight into `file` (a temporary of a staged write); `path` names it in errors.
-void write_png_file(const std::string& file, int width, int height, const std::vector<float>& rgb, const std::string& path);
+void write_png_file(const std::string& file, int width, int height, const std::vector<float>& rgb,
+                    const std::string& path);
 
 }  // namespace nk

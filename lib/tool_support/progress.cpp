@@ -16,7 +16,8 @@ void Progress::operator()(int done, int total) {
     last_tenth_ = percent / 10;
   }
   std::fprintf(stderr, "%s%s[%.*s%.*s] %3d%%  %.1fs elapsed, ETA %.1fs%s", tty ? "\r" : "", label_.c_str(), filled,
-               "==============================", width - filled, "                              ", percent, elapsed, eta, tty ? " " : "\n");
+               "==============================", width - filled, "                              ", percent, elapsed,
+               eta, tty ? " " : "\n");
 }
 
 void Progress::finish() {

@@ -26,10 +26,12 @@ std::string resolve_data_file(const std::string& relative, const std::vector<std
     if (fs::is_regular_file(p)) return p.lexically_normal().string();
     tried += "\n  " + p.string();
   }
-  throw std::runtime_error(relative + ": not found in the data search path (--data-dir, $" + kDataDirEnv + ", ../shared/data); tried:" + tried);
+  throw std::runtime_error(relative + ": not found in the data search path (--data-dir, $" + kDataDirEnv +
+                           ", ../shared/data); tried:" + tried);
 }
 
-std::string resolve_catalog_file(const std::string& catalog_path, const std::string& file, const std::vector<std::string>& roots) {
+std::string resolve_catalog_file(const std::string& catalog_path, const std::string& file,
+                                 const std::vector<std::string>& roots) {
   const auto beside = std::filesystem::path(catalog_path).parent_path() / file;
   if (std::filesystem::is_regular_file(beside)) return beside.lexically_normal().string();
   return resolve_data_file(file, roots);

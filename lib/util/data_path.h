@@ -14,6 +14,7 @@ std::vector<std::string> data_search_path(const std::string& cli_data_dir);
 std::string resolve_data_file(const std::string& relative, const std::vector<std::string>& roots);
 
 // The file a catalog names: beside the catalog, else in the data roots.
-std::string resolve_catalog_file(const std::string& catalog_path, const std::string& file, const std::vector<std::string>& roots);
+std::string resolve_catalog_file(const std::string& catalog_path, const std::string& file,
+                                 const std::vector<std::string>& roots);
 
 }  // namespace nk

@@ -14,7 +14,8 @@ struct Bracket {
 };
 
 inline Bracket bracket(const std::vector<double>& x, double at) {
-  const size_t i = std::clamp<size_t>(static_cast<size_t>(std::lower_bound(x.begin(), x.end(), at) - x.begin()), 1, x.size() - 1);
+  const size_t i =
+      std::clamp<size_t>(static_cast<size_t>(std::lower_bound(x.begin(), x.end(), at) - x.begin()), 1, x.size() - 1);
   return {i, (at - x[i - 1]) / (x[i] - x[i - 1])};
 }
 

@@ -22,7 +22,8 @@ nlohmann::json parse_json_text(const std::string& name, const std::string& text)
   }
 }
 
-std::string string_at(const std::string& path, const nlohmann::json& obj, const std::string& where, const char* key, bool required) {
+std::string string_at(const std::string& path, const nlohmann::json& obj, const std::string& where, const char* key,
+                      bool required) {
   if (!obj.contains(key)) {
     if (!required) return {};
     throw InputError(path, 0, where + "." + key + ": missing, expected a string");

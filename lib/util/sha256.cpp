@@ -36,7 +36,8 @@ std::string sha256_file(const std::string& path) {
   if (!in) throw InputError(path, 0, "cannot open file for reading");
   const Digest ctx = start();
   char buf[65536];
-  while (in.read(buf, sizeof buf) || in.gcount() > 0) EVP_DigestUpdate(ctx.get(), buf, static_cast<size_t>(in.gcount()));
+  while (in.read(buf, sizeof buf) || in.gcount() > 0)
+    EVP_DigestUpdate(ctx.get(), buf, static_cast<size_t>(in.gcount()));
   return finish(ctx);
 }
 

@@ -60,6 +60,8 @@ std::vector<std::string> split_text_lines(const std::string& name, const std::st
   return lines;
 }
 
-std::vector<std::string> read_text_lines(const std::string& path) { return split_text_lines(path, read_file_text(path)); }
+std::vector<std::string> read_text_lines(const std::string& path) {
+  return split_text_lines(path, read_file_text(path));
+}
 
 }  // namespace nk

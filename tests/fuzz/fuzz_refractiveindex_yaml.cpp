@@ -8,7 +8,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
-    const nk::NkTable t = nk::parse_refractiveindex_yaml_text("fuzz.yml", std::string(reinterpret_cast<const char*>(data), size));
+    const nk::NkTable t =
+        nk::parse_refractiveindex_yaml_text("fuzz.yml", std::string(reinterpret_cast<const char*>(data), size));
     if (!t.rows.empty()) nk::resample(t, nk::WavelengthGrid{}, nk::Interpolation::wavelength, nk::Extrapolation::clamp);
   } catch (const nk::InputError&) {
   }
