@@ -120,6 +120,9 @@ if(PROJECT_IS_TOP_LEVEL)
   target_compile_definitions(nk_bench PRIVATE NKC_EXE="$<TARGET_FILE:nkc>" NKRENDER_EXE="$<TARGET_FILE:nkrender>")
   add_dependencies(nk_bench nkc nkrender)
   add_custom_target(bench DEPENDS nk_bench)
+  # The integrators' equal-time efficiency (README, Integrators): minutes per run, so a program of its own.
+  add_executable(integrator_efficiency EXCLUDE_FROM_ALL bench/integrator_efficiency.cpp)
+  target_link_libraries(integrator_efficiency PRIVATE nkrender_lib)
 endif()
 
 # The package: install layout, CMake config (nkc::nkc, nkc::lut, nkc_add_luts), the .deb, the consumer test.
