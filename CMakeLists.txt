@@ -45,7 +45,7 @@ foreach(concept util datasets color optics tool_support nkc microfacet film mult
   add_subdirectory(lib/${concept})
 endforeach()
 
-add_executable(nkc tools/nkc.cpp tools/material_report.cpp)
+add_executable(nkc tools/nkc.cpp)
 target_link_libraries(nkc PRIVATE nkcore CLI11::CLI11 nk_compensation)
 
 # Compile the catalog at build time when the datasets are present; otherwise build against the
@@ -84,7 +84,10 @@ target_link_libraries(nkrender_core PUBLIC nkcore nk_multiscatter nk_tool_suppor
 target_sources(nkrender_core PRIVATE lib/render/mesh_generators.cpp)
 target_sources(nkrender_core PRIVATE lib/render/bdpt.cpp)
 
-target_link_libraries(nkc PRIVATE nkrender_core)
+# nkc report and nkc film-report: the program nkc runs for them (they need the renderer; nkc does not link it).
+add_executable(nkreport tools/nkreport.cpp tools/material_report.cpp)
+target_link_libraries(nkreport PRIVATE nkrender_core CLI11::CLI11)
+add_dependencies(nkc nkreport)
 
 add_library(nkrender_lib STATIC lib/render/compiled_metals.cpp)
 target_include_directories(nkrender_lib PUBLIC ${PROJECT_SOURCE_DIR}/generated)

@@ -26,6 +26,7 @@ set_property(GLOBAL PROPERTY NKC_CIE_CATALOG ${PROJECT_SOURCE_DIR}/cie/catalog.j
 include(${CMAKE_CURRENT_LIST_DIR}/nkc_add_luts.cmake)
 
 install(TARGETS nkc EXPORT nkcTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS nkreport RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})  # what nkc report runs
 install(TARGETS nkc_lut EXPORT nkcTargets)
 install(FILES ${PROJECT_SOURCE_DIR}/lib/templates/nk_lut.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/nkc)
 install(FILES ${PROJECT_SOURCE_DIR}/cie/catalog.json DESTINATION ${NKC_INSTALL_DATADIR}/cie)

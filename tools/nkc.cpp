@@ -1,30 +1,25 @@
 // nkc: compiles measured n + ik tables into RGB reflectance-versus-angle LUTs (C++ headers, CSV,
 // OpenEXR, JSON manifest). See README.md, section "nkc".
 #include <CLI/CLI.hpp>
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <unistd.h>
 
 #include "compensation_report.h"
 #include "compile_catalog.h"
 #include "data_path.h"
 #include "dataset.h"
 #include "input_error.h"
-#include "material_report.h"
 
 namespace {
 
-// A default path relative to the working directory, else relative to the source tree nkc was built from.
-std::string locate_default(const std::string& p) {
-  if (std::filesystem::exists(p)) return p;
-  const std::string in_source = std::string(NKC_SOURCE_DIR) + "/" + p;
-  return std::filesystem::exists(in_source) ? in_source : p;
-}
-
 int run_compile(nk::CompileSettings s) {
-  s.catalog = locate_default(s.catalog);
-  s.cie_catalog = locate_default(s.cie_catalog);
+  s.catalog = nk::locate_default(s.catalog);
+  s.cie_catalog = nk::locate_default(s.cie_catalog);
   const auto start = std::chrono::steady_clock::now();
   const nk::CompileResult r =
       nk::compile_catalog(s, [](const std::string& name) { std::fprintf(stderr, "nkc: compiled %s\n", name.c_str()); });
@@ -66,9 +61,24 @@ int run_info(const std::string& file, const std::string& data_dir) {
   return 0;
 }
 
+// `nkc report` and `nkc film-report` render swatches and read manifests with the renderer, which nkc does not
+// link: they are the program nkreport beside nkc, run in nkc's place with the same arguments.
+int forward_to_nkreport(char** argv) {
+  std::error_code ec;
+  const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  const std::string tool = (ec ? std::filesystem::path(argv[0]) : self).parent_path() / "nkreport";
+  argv[0] = const_cast<char*>(tool.c_str());
+  execv(tool.c_str(), argv);
+  std::fprintf(stderr, "nkc: error: %s needs nkreport beside nkc (%s): %s\n", argv[1], tool.c_str(),
+               std::strerror(errno));
+  return 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 1 && (std::string(argv[1]) == "report" || std::string(argv[1]) == "film-report"))
+    return forward_to_nkreport(argv);
   CLI::App app{"nkc: compile measured complex refractive indices (n + ik) into RGB Fresnel reflectance LUTs"};
   app.footer(
       "Examples:\n"
@@ -130,38 +140,6 @@ int main(int argc, char** argv) {
   info->add_option("file", info_file, "dataset (.nk or .yml), a path or relative to the data root")->required();
   info->add_option("--data-dir", info_data_dir, "root of the datasets");
 
-  ReportOptions ro;
-  auto* report = app.add_subcommand(
-      "report", "plots, swatches and model errors of every compiled material -> out/report/index.html");
-  report->add_option("--manifest", ro.manifest, "manifest.json written by nkc compile")->capture_default_str();
-  report->add_option("--data-dir", ro.data_dir, "root of the datasets (for n, k and the spectral swatches)");
-  report->add_option("--out", ro.out, "output folder")->capture_default_str();
-  report->add_option("--swatch-size", ro.swatch_size, "swatch size in pixels")
-      ->capture_default_str()
-      ->check(CLI::Range(16, 2048));
-  report->add_option("--swatch-spp", ro.swatch_spp, "samples per pixel of the swatches")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 1 << 16));
-
-  FilmReportOptions fo;  // nkc film-report: tools/material_report.h
-  auto* film = app.add_subcommand(
-      "film-report", "coated metals: thickness ramps (LUT vs exact) and the cost of RGB thin-film shortcuts");
-  film->add_option("--manifest", fo.manifest, "manifest.json written by nkc compile")->capture_default_str();
-  film->add_option("--data-dir", fo.data_dir, "root of the datasets");
-  film->add_option("--out", fo.out, "output folder")->capture_default_str();
-  film->add_option("--d-max", fo.d_max_nm, "largest film thickness of the shortcut comparison, nm")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  film->add_option("--d-step", fo.d_step_nm, "thickness step of the shortcut comparison, nm")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  film->add_option("--ramp-width", fo.ramp_width, "samples along each thickness ramp")
-      ->capture_default_str()
-      ->check(CLI::Range(2, 1 << 16));
-  film->add_option("--threads", fo.threads, "worker threads (0: all cores); outputs do not depend on it")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
-
   nk::CompensationReportOptions co;  // nkc compensation: lib/compensation/compensation_report.h
   auto* comp = app.add_subcommand("compensation",
                                   "CIEDE2000 of each multiple-scattering shortcut against the spectral random walk");
@@ -183,16 +161,8 @@ int main(int argc, char** argv) {
   try {
     if (*info) return run_info(info_file, info_data_dir);
     if (*comp) {
-      co.manifest = locate_default(co.manifest);
+      co.manifest = nk::locate_default(co.manifest);
       return nk::run_compensation(co);
-    }
-    if (*film) {
-      fo.manifest = locate_default(fo.manifest);
-      return run_film_report(fo);
-    }
-    if (*report) {
-      ro.manifest = locate_default(ro.manifest);
-      return run_report(ro);
     }
     s.rough_mu = rough_size[0], s.rough_r = rough_size[1];
     s.param = nk::angle_param_from_string(param);

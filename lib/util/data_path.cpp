@@ -37,4 +37,10 @@ std::string resolve_catalog_file(const std::string& catalog_path, const std::str
   return resolve_data_file(file, roots);
 }
 
+std::string locate_default(const std::string& path) {
+  if (std::filesystem::exists(path)) return path;
+  const std::string in_source = std::string(NKC_SOURCE_DIR) + "/" + path;
+  return std::filesystem::exists(in_source) ? in_source : path;
+}
+
 }  // namespace nk
