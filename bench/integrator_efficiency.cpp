@@ -13,6 +13,7 @@
 #include <fstream>
 #include <string>
 
+#include "image_compare.h"
 #include "renderer.h"
 #include "scene_file.h"
 #include "sha256.h"
@@ -20,12 +21,6 @@
 namespace {
 
 using namespace nkr;
-
-double mse(const Image& a, const Image& ref) {
-  double s = 0;
-  for (size_t i = 0; i < a.rgb.size(); ++i) s += (double(a.rgb[i]) - ref.rgb[i]) * (double(a.rgb[i]) - ref.rgb[i]);
-  return s / double(a.rgb.size());
-}
 
 RenderSettings settings(int w, int h, int spp, bool bdpt, uint64_t seed) {
   RenderSettings rs;
@@ -92,7 +87,7 @@ int main(int argc, char** argv) {
       const int spp = std::atoi(argv[k + 1]);
       RenderStats st;
       const Image img = render(s, settings(w, h, spp, bdpt, 1), st);
-      const double m = mse(img, ref);
+      const double m = rmse(img, ref) * rmse(img, ref);
       eff[bdpt] = 1 / (m * st.cpu_seconds);
       std::printf(
           "%s %d spp: MSE %.4g, %.2f s wall, %.2f s CPU, efficiency %.4g; specular-first pixels hold %.0f%% of the "
