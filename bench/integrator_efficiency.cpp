@@ -1,11 +1,15 @@
 // Equal-time efficiency of the integrators, 1 / (MSE × CPU seconds), each against one long reference, as the
 // README's Integrators table reports it. Not a Google Benchmark (one run per render, minutes each):
 //   cmake --build build --target integrator_efficiency
-//   build/integrator_efficiency <scene.json | box> <width> <height> <reference spp> <path|bdpt> [<path|bdpt> <spp>]...
-// e.g. `build/integrator_efficiency box 64 64 1024 bdpt path 64 bdpt 64`. The reference (seed 12345) is
-// cached in out/integrators/ under the SHA-256 of the scene file and the settings; the compared renders use
-// seed 1 and 2 threads. It also prints the share of the squared error on pixels whose centre ray first sees a
-// specular surface (glass or a mirror), where light paths through them show.
+//   build/integrator_efficiency <scene.json | box> <width> <height> <reference spp> <path|bdpt> [<render> <spp>]...
+// each <render> is `path` or `bdpt`, optionally with a sampler, `bdpt:sobol` (default random); e.g.
+// `build/integrator_efficiency box 64 64 1024 bdpt path 64 bdpt 64 path:sobol 64 bdpt:sobol 64`. The reference
+// is two renders of half the spp each (random sampler, seeds 12345 and 12346), cached in out/integrators/ under
+// the SHA-256 of the scene file and the settings; half the squared difference of the halves, halved again,
+// estimates the mean's own squared error, which is subtracted from each MSE (the compared renders' MSE against a
+// noisy reference is their own plus the reference's). The compared renders use seed 1 and 2 threads. It prints the
+// share of the squared error on pixels whose centre ray first sees a specular surface (glass or a mirror), where light
+// paths through them show.
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -22,9 +26,9 @@ namespace {
 
 using namespace nkr;
 
-RenderSettings settings(int w, int h, int spp, bool bdpt, uint64_t seed) {
+RenderSettings settings(int w, int h, int spp, bool bdpt, uint64_t seed, const std::string& sampler) {
   RenderSettings rs;
-  rs.width = w, rs.height = h, rs.spp = spp, rs.seed = seed, rs.threads = 2;
+  rs.width = w, rs.height = h, rs.spp = spp, rs.seed = seed, rs.threads = 2, rs.sampler = sampler;
   if (bdpt) rs.integrator.method = IntegratorSettings::Method::bdpt;
   return rs;
 }
@@ -55,7 +59,8 @@ double specular_share(const Scene& s, const Image& img, const Image& ref) {
 int main(int argc, char** argv) {
   if (argc < 8 || (argc - 6) % 2 != 0) {
     std::fprintf(stderr,
-                 "usage: %s <scene.json|box> <width> <height> <reference spp> <path|bdpt> [<path|bdpt> <spp>]...\n",
+                 "usage: %s <scene.json|box> <width> <height> <reference spp> <path|bdpt> [<path|bdpt>[:sampler] "
+                 "<spp>]...\n",
                  argv[0]);
     return 2;
   }
@@ -63,38 +68,57 @@ int main(int argc, char** argv) {
     const std::string file = argv[1];
     const int w = std::atoi(argv[2]), h = std::atoi(argv[3]), ref_spp = std::atoi(argv[4]);
     const bool ref_bdpt = std::strcmp(argv[5], "bdpt") == 0;
-    if (w <= 0 || h <= 0 || ref_spp <= 0) throw std::runtime_error("width, height and reference spp must be positive");
+    if (w <= 0 || h <= 0 || ref_spp < 2)
+      throw std::runtime_error("width and height must be positive, reference spp ≥ 2");
     const Scene s = file == "box" ? default_scene(compiled_metals()) : load_scene_file(file, compiled_metals());
 
     const std::string key = (file == "box" ? std::string("box") : nk::sha256_file(file)) + " " + argv[2] + "x" +
-                            argv[3] + " " + argv[4] + " " + argv[5];
+                            argv[3] + " " + argv[4] + " " + argv[5] + " halves";
     const std::string dir = "out/integrators",
                       cache = dir + "/reference_" + nk::sha256_text(key).substr(0, 16) + ".bin";
-    Image ref{w, h, std::vector<float>(size_t(w) * h * 3)};
+    const size_t n = size_t(w) * h * 3;
+    Image half[2] = {{w, h, std::vector<float>(n)}, {w, h, std::vector<float>(n)}};
     if (std::ifstream in{cache, std::ios::binary}) {
-      in.read(reinterpret_cast<char*>(ref.rgb.data()), std::streamsize(ref.rgb.size() * 4));
+      for (Image& img : half) in.read(reinterpret_cast<char*>(img.rgb.data()), std::streamsize(n * 4));
     } else {
-      RenderStats st;
-      ref = render(s, settings(w, h, ref_spp, ref_bdpt, 12345), st);
+      double seconds = 0;
+      for (int k = 0; k < 2; ++k) {
+        RenderStats st;
+        half[k] = render(s, settings(w, h, ref_spp / 2, ref_bdpt, 12345 + k, "random"), st);
+        seconds += st.seconds;
+      }
       std::filesystem::create_directories(dir);
-      std::ofstream(cache, std::ios::binary)
-          .write(reinterpret_cast<const char*>(ref.rgb.data()), std::streamsize(ref.rgb.size() * 4));
-      std::printf("reference: %s, %d spp, %.1f s (cached as %s)\n", argv[5], ref_spp, st.seconds, cache.c_str());
+      std::ofstream out(cache, std::ios::binary);
+      for (const Image& img : half) out.write(reinterpret_cast<const char*>(img.rgb.data()), std::streamsize(n * 4));
+      std::printf("reference: %s, 2 × %d spp, %.1f s (cached as %s)\n", argv[5], ref_spp / 2, seconds, cache.c_str());
     }
-    double eff[2] = {0, 0};
+    Image ref{w, h, std::vector<float>(n)};
+    for (size_t i = 0; i < n; ++i) ref.rgb[i] = 0.5f * (half[0].rgb[i] + half[1].rgb[i]);
+    // E|h0 − h1|² = 2 σ²_half = 4 σ²_mean.
+    const double ref_mse = rmse(half[0], half[1]) * rmse(half[0], half[1]) / 4;
+    std::printf("reference's own MSE (estimated): %.4g\n", ref_mse);
+    double eff_path = 0;
     for (int k = 6; k + 1 < argc; k += 2) {
-      const bool bdpt = std::strcmp(argv[k], "bdpt") == 0;
+      const std::string what = argv[k];
+      const size_t colon = what.find(':');
+      const std::string method = what.substr(0, colon),
+                        sampler = colon == std::string::npos ? "random" : what.substr(colon + 1);
+      if (method != "path" && method != "bdpt") throw std::runtime_error("expected path or bdpt, got '" + what + "'");
+      const bool bdpt = method == "bdpt";
       const int spp = std::atoi(argv[k + 1]);
+      if (spp <= 0) throw std::runtime_error(std::string("spp must be positive, got '") + argv[k + 1] + "'");
       RenderStats st;
-      const Image img = render(s, settings(w, h, spp, bdpt, 1), st);
-      const double m = rmse(img, ref) * rmse(img, ref);
-      eff[bdpt] = 1 / (m * st.cpu_seconds);
+      const Image img = render(s, settings(w, h, spp, bdpt, 1, sampler), st);
+      const double raw = rmse(img, ref) * rmse(img, ref), m = raw - ref_mse;
+      const double eff = m > 0 ? 1 / (m * st.cpu_seconds) : 0;
+      if (!bdpt && sampler == "random" && eff_path == 0) eff_path = eff;
       std::printf(
-          "%s %d spp: MSE %.4g, %.2f s wall, %.2f s CPU, efficiency %.4g; specular-first pixels hold %.0f%% of the "
-          "error\n",
-          argv[k], spp, m, st.seconds, st.cpu_seconds, eff[bdpt], 100 * specular_share(s, img, ref));
+          "%s %d spp: MSE %.4g (%.4g before the reference's is subtracted), %.2f s wall, %.2f s CPU, %.0f k paths per "
+          "CPU second, efficiency %.4g",
+          what.c_str(), spp, m, raw, st.seconds, st.cpu_seconds, double(w) * h * spp / st.cpu_seconds / 1e3, eff);
+      if (eff_path > 0) std::printf(" = %.2f × path's", eff / eff_path);
+      std::printf("; specular-first pixels hold %.0f%% of the error\n", 100 * specular_share(s, img, ref));
     }
-    if (eff[0] > 0 && eff[1] > 0) std::printf("bdpt / path efficiency: %.2f\n", eff[1] / eff[0]);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "integrator_efficiency: %s\n", e.what());
     return 1;

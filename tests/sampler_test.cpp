@@ -41,6 +41,26 @@ TEST(Sampler, EveryPointSetLiesOnTheUnitHemisphere) {
     }
 }
 
+// capitulum-sobol takes the path tracer's even 2D dimensions (pixel, light positions) from Sobol and the odd
+// ones (lens, BSDF directions) from the capitulum: with the same seed each dimension is exactly one of theirs.
+TEST(Sampler, CapitulumSobolIsSobolOnEvenAndCapitulumOnOddDimensions) {
+  const int n = 50;
+  auto hybrid = make_sampler("capitulum-sobol", 7), sobol = make_sampler("sobol", 7),
+       cap = make_sampler("capitulum", 7);
+  int same_as_sobol = 0, same_as_cap = 0;
+  for (int i = 0; i < n; ++i) {
+    for (auto* s : {hybrid.get(), sobol.get(), cap.get()}) s->start(5, 2, i, n);
+    for (int d = 0; d < 4; ++d) {
+      const P2 h = hybrid->next2(), so = sobol->next2(), c = cap->next2();
+      const bool as_sobol = h.x == so.x && h.y == so.y, as_cap = h.x == c.x && h.y == c.y;
+      EXPECT_TRUE(d % 2 == 0 ? as_sobol : as_cap) << "sample " << i << " dimension " << d;
+      same_as_sobol += as_sobol, same_as_cap += as_cap;
+    }
+  }
+  EXPECT_EQ(same_as_sobol, 2 * n);  // and never the other one by accident
+  EXPECT_EQ(same_as_cap, 2 * n);
+}
+
 TEST(Sampler, ConcentricMapAndItsInverseRoundTrip) {
   for (int i = 0; i < 1000; ++i) {
     const float r = std::sqrt((i + 0.5f) / 1000), phi = i * kGoldenAngle;

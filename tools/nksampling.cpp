@@ -54,7 +54,8 @@ struct Variant {
 
 std::vector<Variant> variants() {
   std::vector<Variant> v;
-  for (const auto& s : nkr::sampler_names()) v.push_back({s, s, {}});
+  for (const auto& s : nkr::sampler_names())
+    if (s != "capitulum-sobol") v.push_back({s, s, {}});  // its first dimension is Sobol's: a copy here
   nkr::SamplerOptions o;
   o.capitulum = nkr::CapitulumRandomisation::rotate;
   v.push_back({"capitulum-rotate", "capitulum", o});

@@ -64,6 +64,11 @@ float shading_correction(const Vertex& v, V3 wo, V3 wi) {
 // The BSDF f (no cosine) at surface vertex v for scattering between v.wo and wi (unit, world).
 V3 bsdf_f(const Scene& s, const Vertex& v, V3 wi, bool importance) {
   if (v.delta || dot(wi, v.ng) <= 0) return {};  // every connectible BSDF here reflects only
+  if (v.m.type == MaterialType::diffuse) {       // Lambert without the frame: most vertices in a room are
+    if (!(dot(wi, v.ns) > 0 && dot(v.wo, v.ns) > 0)) return {};
+    const V3 f = v.m.albedo * (1 / kPi);
+    return importance ? f * shading_correction(v, v.wo, wi) : f;
+  }
   const Frame frame(v.ns);
   const V3 lo = frame.to_local(v.wo), li = frame.to_local(wi);
   if (li.z <= 0) return {};
@@ -82,6 +87,10 @@ float pdf(const Context& c, const Vertex& v, const Vertex* prev, const Vertex& n
     p = c.s.camera.pdf_dir(wn, c.aspect);
   } else {
     if (v.delta || dot(wn, v.ng) <= 0) return 0;
+    if (v.m.type == MaterialType::diffuse) {  // cos θ / π, as eval_bsdf has it, without the frame
+      const float c = dot(wn, v.ns);
+      return c > 0 && dot(prev->p - v.p, v.ns) > 0 ? to_area(c / kPi, v, next) : 0;
+    }
     const Frame frame(v.ns);
     eval_bsdf(v.m, c.s.metals, frame.to_local(normalize(prev->p - v.p)), frame.to_local(wn), p);
   }

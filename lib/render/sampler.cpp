@@ -104,6 +104,19 @@ float radical_inverse(uint32_t base, uint32_t i) {
   return static_cast<float>(std::min(r, 1.0 - 0x1p-53));
 }
 
+// Owen-scrambled Sobol (0, 2) point j, seed s. owen_scramble(x) is reverse(laine_karras(reverse(x))); the two
+// dimensions are built reversed already (reverse(van der Corput(j)) = j), which saves four of six bit reversals.
+P2 sobol_point(uint32_t j, uint64_t s) {
+  return {to_unit(reverse_bits(laine_karras(j, static_cast<uint32_t>(s >> 32)))),
+          to_unit(reverse_bits(laine_karras(sobol_dim1_reversed(j), static_cast<uint32_t>(mix64(s)))))};
+}
+// Point i with its index scrambled too (the per-call path), and the first N points in order (the tables: a
+// prefix of a (0, 2)-sequence, which the shuffle pads).
+P2 sobol_point_shuffled(uint32_t i, uint64_t s) { return sobol_point(owen_scramble(i, static_cast<uint32_t>(s)), s); }
+void sobol_fill(P2* out, uint32_t n, uint64_t s) {
+  for (uint32_t i = 0; i < n; ++i) out[i] = sobol_point(i, s);
+}
+
 }  // namespace
 
 namespace {
@@ -151,15 +164,15 @@ class PaddedSampler : public Sampler {
     }
     const uint64_t s = seed2(dim2_++);
     const uint32_t i = opt_.pad ? permute_index(index_, n_, static_cast<uint32_t>(s >> 32)) : index_;
-    return point(i, n_, s);
+    return point(i, n_, s, dim2_ - 1);
   }
 
  protected:
-  // Point i of the N-point set whose randomisation is drawn from seed s.
-  virtual P2 point(uint32_t i, uint32_t n, uint64_t s) const = 0;
+  // Point i of 2D dimension d's N-point set, whose randomisation is drawn from seed s.
+  virtual P2 point(uint32_t i, uint32_t n, uint64_t s, uint32_t d) const = 0;
   // The whole set in index order; `rng` may replace the per-point hashes (same distribution, cheaper).
-  virtual void fill(P2* out, uint32_t n, uint64_t s, Pcg32&) const {
-    for (uint32_t i = 0; i < n; ++i) out[i] = point(i, n, s);
+  virtual void fill(P2* out, uint32_t n, uint64_t s, uint32_t d, Pcg32&) const {
+    for (uint32_t i = 0; i < n; ++i) out[i] = point(i, n, s, d);
   }
   static float uniform(uint64_t s, uint64_t k) {
     return to_unit(static_cast<uint32_t>(mix64(s ^ mix64(k + 0x9e3779b97f4a7c15ull))));
@@ -195,7 +208,7 @@ class PaddedSampler : public Sampler {
     P2* out = table_row(table2v_, d);
     const uint64_t s = seed2(d);
     Pcg32 rng(s, d);
-    fill(out, n_, s, rng);
+    fill(out, n_, s, d, rng);
     if (opt_.pad) shuffle(out, n_, rng);
     ++built2_;
   }
@@ -218,7 +231,7 @@ class StratifiedSampler final : public PaddedSampler {
   using PaddedSampler::PaddedSampler;
 
  private:
-  P2 point(uint32_t i, uint32_t n, uint64_t s) const override {
+  P2 point(uint32_t i, uint32_t n, uint64_t s, uint32_t) const override {
     uint32_t a = static_cast<uint32_t>(std::sqrt(static_cast<double>(n)));
     while (n % a) --a;
     const uint32_t b = n / a;
@@ -233,20 +246,8 @@ class SobolSampler final : public PaddedSampler {
   using PaddedSampler::PaddedSampler;
 
  private:
-  P2 point(uint32_t i, uint32_t, uint64_t s) const override {
-    const uint32_t j = owen_scramble(i, static_cast<uint32_t>(s));
-    return sobol_point(j, s);
-  }
-  // The tables hold the first N points in order (a prefix of a (0, 2)-sequence; the shuffle pads them).
-  void fill(P2* out, uint32_t n, uint64_t s, Pcg32&) const override {
-    for (uint32_t i = 0; i < n; ++i) out[i] = sobol_point(i, s);
-  }
-  // owen_scramble(x) is reverse(laine_karras(reverse(x))); the two dimensions are built reversed already
-  // (reverse(van der Corput(j)) = j), which saves four of six bit reversals per point.
-  static P2 sobol_point(uint32_t j, uint64_t s) {
-    return {to_unit(reverse_bits(laine_karras(j, static_cast<uint32_t>(s >> 32)))),
-            to_unit(reverse_bits(laine_karras(sobol_dim1_reversed(j), static_cast<uint32_t>(mix64(s)))))};
-  }
+  P2 point(uint32_t i, uint32_t, uint64_t s, uint32_t) const override { return sobol_point_shuffled(i, s); }
+  void fill(P2* out, uint32_t n, uint64_t s, uint32_t, Pcg32&) const override { sobol_fill(out, n, s); }
 };
 
 // Halton (2, 3) with a random Cranley-Patterson shift (toroidal).
@@ -255,7 +256,7 @@ class HaltonSampler final : public PaddedSampler {
   using PaddedSampler::PaddedSampler;
 
  private:
-  P2 point(uint32_t i, uint32_t, uint64_t s) const override {
+  P2 point(uint32_t i, uint32_t, uint64_t s, uint32_t) const override {
     float x = radical_inverse(2, i) + uniform(s, 0), y = radical_inverse(3, i) + uniform(s, 1);
     x -= std::floor(x), y -= std::floor(y);
     return {std::min(x, 0x1.fffffep-1f), std::min(y, 0x1.fffffep-1f)};
@@ -264,12 +265,19 @@ class HaltonSampler final : public PaddedSampler {
 
 // Capitulum: the sunflower (Vogel 1979) spiral on the disk, point i of N at radius √((i + ½)/N) and angle
 // i times the golden angle, randomised per pixel and dimension (see CapitulumRandomisation).
+//
+// With `sobol_squares` (the sampler "capitulum-sobol"), the 2D dimensions the path tracer uses on a square
+// (the even ones: the pixel, then each bounce's light position) come from Sobol's (0, 2)-sequence instead,
+// and the capitulum keeps the disk and hemisphere ones (the lens, each bounce's BSDF direction).
 class CapitulumSampler final : public PaddedSampler {
  public:
-  using PaddedSampler::PaddedSampler;
+  CapitulumSampler(uint64_t seed, SamplerOptions o, bool sobol_squares)
+      : PaddedSampler(seed, o), sobol_squares_(sobol_squares) {}
 
  private:
-  P2 point(uint32_t i, uint32_t n, uint64_t s) const override {
+  bool sobol_square(uint32_t d) const { return sobol_squares_ && d % 2 == 0; }
+  P2 point(uint32_t i, uint32_t n, uint64_t s, uint32_t d) const override {
+    if (sobol_square(d)) return sobol_point_shuffled(i, s);
     if (opt_.order == VisitOrder::bit_reversed) i = bit_reversed_order(i, n);
     float jitter = 0.5f, rotation = 0;  // rotation in turns
     uint32_t k = i;                     // the spiral index that sets the angle
@@ -298,9 +306,10 @@ class CapitulumSampler final : public PaddedSampler {
   // The default randomisation in natural order, the whole set at once: the angle advances by the golden
   // angle per point (in double, so it drifts by under 1e-11 turns over 65536 points), the jitter is one
   // PCG32 step. Point i is the same random variable as point(i, n, s) gives.
-  void fill(P2* out, uint32_t n, uint64_t s, Pcg32& rng) const override {
+  void fill(P2* out, uint32_t n, uint64_t s, uint32_t d, Pcg32& rng) const override {
+    if (sobol_square(d)) return sobol_fill(out, n, s);
     if (opt_.order != VisitOrder::natural || opt_.capitulum == CapitulumRandomisation::offset)
-      return PaddedSampler::fill(out, n, s, rng);
+      return PaddedSampler::fill(out, n, s, d, rng);
     const bool jitter = opt_.capitulum == CapitulumRandomisation::rotate_jitter;
     double turns = opt_.capitulum == CapitulumRandomisation::none ? 0.0 : uniform(s, ~0ull);
     const float inv_n = 1 / static_cast<float>(n);
@@ -324,12 +333,15 @@ class CapitulumSampler final : public PaddedSampler {
       if (v < n && seen++ == k) return v;
     }
   }
+
+  bool sobol_squares_;
 };
 
 }  // namespace
 
 const std::vector<std::string>& sampler_names() {
-  static const std::vector<std::string> names{"random", "stratified", "sobol", "halton", "capitulum"};
+  static const std::vector<std::string> names{"random", "stratified", "sobol",
+                                              "halton", "capitulum",  "capitulum-sobol"};
   return names;
 }
 
@@ -338,9 +350,10 @@ std::unique_ptr<Sampler> make_sampler(const std::string& name, uint64_t seed, co
   if (name == "stratified") return std::make_unique<StratifiedSampler>(seed, o);
   if (name == "sobol") return std::make_unique<SobolSampler>(seed, o);
   if (name == "halton") return std::make_unique<HaltonSampler>(seed, o);
-  if (name == "capitulum") return std::make_unique<CapitulumSampler>(seed, o);
+  if (name == "capitulum") return std::make_unique<CapitulumSampler>(seed, o, false);
+  if (name == "capitulum-sobol") return std::make_unique<CapitulumSampler>(seed, o, true);
   throw std::invalid_argument("unknown sampler '" + name +
-                              "': expected random, stratified, sobol, halton or capitulum");
+                              "': expected random, stratified, sobol, halton, capitulum or capitulum-sobol");
 }
 
 }  // namespace nkr

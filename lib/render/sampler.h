@@ -85,7 +85,8 @@ struct SamplerOptions {
   uint32_t max_table = 1u << 16;
 };
 
-// The samplers by name: random, stratified, sobol, halton, capitulum. Throws std::invalid_argument
+// The samplers by name: random, stratified, sobol, halton, capitulum, capitulum-sobol (the path tracer's
+// square dimensions from Sobol, its disk and hemisphere ones from the capitulum). Throws std::invalid_argument
 // listing the known names.
 std::unique_ptr<Sampler> make_sampler(const std::string& name, uint64_t seed, const SamplerOptions& options = {});
 const std::vector<std::string>& sampler_names();
