@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <string>
 #include <thread>
 
 #include "compile_catalog.h"
@@ -163,13 +164,16 @@ BENCHMARK_CAPTURE(BM_SamplerNext2, stratified, "stratified");
 BENCHMARK_CAPTURE(BM_SamplerNext2, sobol, "sobol");
 BENCHMARK_CAPTURE(BM_SamplerNext2, halton, "halton");
 BENCHMARK_CAPTURE(BM_SamplerNext2, capitulum, "capitulum");
+BENCHMARK_CAPTURE(BM_SamplerNext2, capitulum_sobol, "capitulum-sobol");
 
-// Render time per sampler: the built-in box at 128 × 128, 16 spp, one thread. cpu_s is the render
-// thread's CPU time (the wall time on a shared machine also counts the other processes).
-void BM_RenderSampler(benchmark::State& state, const char* name) {
+// Render time per integrator and sampler: the built-in box at 128 × 128, 16 spp, one thread. cpu_s is the
+// render thread's CPU time (the wall time on a shared machine also counts the other processes);
+// paths_per_cpu_s counts camera paths (BDPT's also make a light path each).
+void BM_RenderSampler(benchmark::State& state, const char* integrator, const char* sampler) {
   const nkr::Scene scene = nkr::default_scene(nkr::compiled_metals());
   nkr::RenderSettings rs;
-  rs.width = 128, rs.height = 128, rs.spp = 16, rs.threads = 1, rs.sampler = name;
+  rs.width = 128, rs.height = 128, rs.spp = 16, rs.threads = 1, rs.sampler = sampler;
+  if (std::string(integrator) == "bdpt") rs.integrator.method = nkr::IntegratorSettings::Method::bdpt;
   double cpu = 0;
   long long paths = 0;
   for (auto _ : state) {
@@ -180,17 +184,23 @@ void BM_RenderSampler(benchmark::State& state, const char* name) {
   state.counters["cpu_s"] = cpu / static_cast<double>(state.iterations());
   state.counters["paths_per_cpu_s"] = static_cast<double>(paths) / cpu;
 }
-BENCHMARK_CAPTURE(BM_RenderSampler, random, "random")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
-BENCHMARK_CAPTURE(BM_RenderSampler, stratified, "stratified")
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->Iterations(3);
-BENCHMARK_CAPTURE(BM_RenderSampler, sobol, "sobol")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
-BENCHMARK_CAPTURE(BM_RenderSampler, halton, "halton")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
-BENCHMARK_CAPTURE(BM_RenderSampler, capitulum, "capitulum")
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->Iterations(3);
+#define NK_RENDER_BENCH(integrator, sampler, name)               \
+  BENCHMARK_CAPTURE(BM_RenderSampler, name, integrator, sampler) \
+      ->Unit(benchmark::kMillisecond)                            \
+      ->UseRealTime()                                            \
+      ->Iterations(3)
+NK_RENDER_BENCH("path", "random", random);
+NK_RENDER_BENCH("path", "stratified", stratified);
+NK_RENDER_BENCH("path", "sobol", sobol);
+NK_RENDER_BENCH("path", "halton", halton);
+NK_RENDER_BENCH("path", "capitulum", capitulum);
+NK_RENDER_BENCH("path", "capitulum-sobol", capitulum_sobol);
+NK_RENDER_BENCH("bdpt", "random", bdpt_random);
+NK_RENDER_BENCH("bdpt", "stratified", bdpt_stratified);
+NK_RENDER_BENCH("bdpt", "sobol", bdpt_sobol);
+NK_RENDER_BENCH("bdpt", "halton", bdpt_halton);
+NK_RENDER_BENCH("bdpt", "capitulum", bdpt_capitulum);
+NK_RENDER_BENCH("bdpt", "capitulum-sobol", bdpt_capitulum_sobol);
 
 // Peak resident memory of a whole tool run, from the kernel's accounting of the child (wait4).
 void BM_PeakMemory(benchmark::State& state, std::vector<std::string> argv) {

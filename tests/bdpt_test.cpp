@@ -173,22 +173,35 @@ TEST(Bdpt, ConvergesToThePathTracersImageOnTheBuiltInBox) {
 }
 
 // The block test of the built-in box, for any scene: 8 × 8 block means of BDPT and path tracing agree within
-// the noise two renders of each show.
+// the noise that four renders of each show (four, not two: with one degree of freedom per variance estimate
+// the statistic's tail is too heavy to test).
 void expect_same_image(const Scene& s, int n, int spp_path, int spp_bdpt) {
-  const int b = 8;
-  const Image p1 = render_scene(s, settings(n, n, spp_path, false, 1)),
-              p2 = render_scene(s, settings(n, n, spp_path, false, 2));
-  const Image q1 = render_scene(s, settings(n, n, spp_bdpt, true, 3)),
-              q2 = render_scene(s, settings(n, n, spp_bdpt, true, 4));
+  const int b = 8, k = 4;
+  std::vector<Image> p, q;
+  for (int i = 0; i < k; ++i) {
+    p.push_back(render_scene(s, settings(n, n, spp_path, false, 1 + i)));
+    q.push_back(render_scene(s, settings(n, n, spp_bdpt, true, 1 + k + i)));
+  }
+  // The mean of k renders' block means and its variance (the sample variance over k, divided by k).
+  auto stats = [&](const std::vector<Image>& r, int x, int y, double& var) {
+    double sum = 0, sum2 = 0;
+    for (const Image& img : r) {
+      const double m = region_mean(img, x, y, x + b, y + b);
+      sum += m, sum2 += m * m;
+    }
+    const double mean = sum / k;
+    var = (sum2 / k - mean * mean) * k / (k - 1) / k;
+    return mean;
+  };
   double chi2 = 0;
   int blocks = 0;
   for (int y = 0; y < n; y += b)
     for (int x = 0; x < n; x += b, ++blocks) {
-      const double a1 = region_mean(p1, x, y, x + b, y + b), a2 = region_mean(p2, x, y, x + b, y + b);
-      const double c1 = region_mean(q1, x, y, x + b, y + b), c2 = region_mean(q2, x, y, x + b, y + b);
-      const double var = ((a1 - a2) * (a1 - a2) + (c1 - c2) * (c1 - c2)) / 4 + 1e-8;
-      chi2 += ((a1 + a2) / 2 - (c1 + c2) / 2) * ((a1 + a2) / 2 - (c1 + c2) / 2) / var;
+      double vp, vq;
+      const double mp = stats(p, x, y, vp), mq = stats(q, x, y, vq);
+      chi2 += (mp - mq) * (mp - mq) / (vp + vq + 1e-10);
     }
+  // Each term is about F(1, 6)-distributed (mean 1.5); a bias of a few per cent gives tens.
   EXPECT_LT(chi2 / blocks, 4.0);
 }
 
@@ -201,6 +214,16 @@ TEST(Bdpt, ConvergesToThePathTracerOnRoughAndScratchedMetals) {
   s.materials[s.spheres[1].material].roughness = 0.6f;
   s.materials[s.spheres[2].material].scratches = 40;
   expect_same_image(s, 32, 128, 32);
+}
+
+TEST(Bdpt, ConvergesToThePathTracerOnTheShippedScenes) {
+  // The scenes without an environment file (metals_studio and rings_and_coins need out/env/studio.exr; the
+  // environment-map test above covers them): coated films, the roughness wedge, scratched metals, smallpt.
+  for (const char* name :
+       {"coated_metals.json", "roughness_wedge.json", "scratched_metals.json", "smallpt_cornell.json"}) {
+    SCOPED_TRACE(name);
+    expect_same_image(load_scene_file(std::string(TESTS_DIR) + "/../scenes/" + name, compiled_metals()), 32, 64, 16);
+  }
 }
 
 TEST(Bdpt, CausticConvergesWithFarLessVarianceThanPathTracing) {
@@ -269,16 +292,27 @@ TEST(Bdpt, ImageIsIdenticalWhateverTheThreadCount) {
   EXPECT_EQ(std::memcmp(a.rgb.data(), b.rgb.data(), a.rgb.size() * sizeof(float)), 0);
 }
 
-TEST(Bdpt, EnvironmentMapIsAClearError) {
+TEST(Bdpt, ConvergesToThePathTracerUnderAnEnvironmentMap) {
+  // A dim map with a bright band behind the camera (the image's left and right edges are +z), which lights
+  // the box through its open front and shows in its metals: the escaping camera paths (s = 0) and next-event
+  // estimation of the map (s = 1) are weighed against each other; BDPT must agree with the path tracer.
   Scene s = default_scene(compiled_metals());
-  s.environment_map = std::make_shared<EnvironmentMap>(2, 1, std::vector<float>{1, 1, 1, 1, 1, 1});
-  try {
-    render_scene(s, settings(8, 8, 1, true));
-    FAIL() << "no error";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("bdpt: environment maps are not supported yet"), std::string::npos)
-        << e.what();
-  }
+  const int w = 16, h = 8;
+  std::vector<float> rgb(w * h * 3, 0.2f);
+  for (int y = 2; y <= 4; ++y)
+    for (int x : {0, 1, 14, 15})
+      for (int c = 0; c < 3; ++c) rgb[(y * w + x) * 3 + c] = 20;
+  const Image without = render_scene(s, settings(32, 32, 32, true));
+  s.environment_map = std::make_shared<EnvironmentMap>(w, h, rgb);
+  expect_same_image(s, 32, 128, 32);
+  // The map matters: it brightens the image by far more than the noise.
+  const Image with = render_scene(s, settings(32, 32, 32, true));
+  EXPECT_GT(region_mean(with, 0, 0, 32, 32), 1.5 * region_mean(without, 0, 0, 32, 32));
+  // And the map alone, the lamp switched off: no light subpaths at all, next-event estimation still runs.
+  for (const Light& l : s.lights) s.materials[s.quads[l.shape].material].emission = {0, 0, 0};
+  for (Quad& q : s.quads) q.light = -1;
+  s.lights.clear();
+  expect_same_image(s, 32, 128, 32);
 }
 
 }  // namespace

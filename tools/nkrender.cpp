@@ -201,10 +201,6 @@ int main(int argc, char** argv) {
     std::function<void(int, int)> progress;
     if (!quiet) progress = std::ref(bar);
     const std::string space = scene.metals.color_space();  // before rendering: mixed spaces are an error
-    if (integrator == "bdpt" && scene.environment_map)
-      throw std::runtime_error(
-          scene_file +
-          ": \"environment\" is a map: bdpt: environment maps are not supported yet (use --integrator path)");
     out = image_base(out);
     const nkr::Image img = nkr::render(scene, rs, stats, progress, &g_interrupted);
     if (!quiet) bar.finish();

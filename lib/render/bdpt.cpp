@@ -78,24 +78,28 @@ V3 bsdf_f(const Scene& s, const Vertex& v, V3 wi, bool importance) {
   return f;
 }
 
+// Solid-angle density with which surface vertex v (reached from `prev`) samples direction wn (unit).
+float pdf_dir(const Context& c, const Vertex& v, const Vertex& prev, V3 wn) {
+  if (v.delta || dot(wn, v.ng) <= 0) return 0;
+  if (v.m.type == MaterialType::diffuse) {  // cos θ / π, as eval_bsdf has it, without the frame
+    const float cos = dot(wn, v.ns);
+    return cos > 0 && dot(prev.p - v.p, v.ns) > 0 ? cos / kPi : 0;
+  }
+  const Frame frame(v.ns);
+  float p = 0;
+  eval_bsdf(v.m, c.s.metals, frame.to_local(normalize(prev.p - v.p)), frame.to_local(wn), p);
+  return p;
+}
+
 // Density per unit area at `next` with which vertex v (reached from `prev`) samples next (pbrt-v3's Vertex::Pdf).
 float pdf(const Context& c, const Vertex& v, const Vertex* prev, const Vertex& next) {
   if (v.type == Vertex::kLight) return pdf_emit(v, next);
   const V3 wn = normalize(next.p - v.p);
-  float p = 0;
-  if (v.type == Vertex::kCamera) {
-    p = c.s.camera.pdf_dir(wn, c.aspect);
-  } else {
-    if (v.delta || dot(wn, v.ng) <= 0) return 0;
-    if (v.m.type == MaterialType::diffuse) {  // cos θ / π, as eval_bsdf has it, without the frame
-      const float c = dot(wn, v.ns);
-      return c > 0 && dot(prev->p - v.p, v.ns) > 0 ? to_area(c / kPi, v, next) : 0;
-    }
-    const Frame frame(v.ns);
-    eval_bsdf(v.m, c.s.metals, frame.to_local(normalize(prev->p - v.p)), frame.to_local(wn), p);
-  }
+  const float p = v.type == Vertex::kCamera ? c.s.camera.pdf_dir(wn, c.aspect) : pdf_dir(c, v, *prev, wn);
   return to_area(p, v, next);
 }
+
+float power_heuristic(float a, float b) { return a * a / (a * a + b * b); }
 
 // Cosines at both ends over the squared distance (the geometry term; shading normals at surfaces).
 float geometry(const Vertex& a, const Vertex& b) {
@@ -121,8 +125,9 @@ bool visible(const Scene& s, const Vertex& a, const Vertex& b) {
 }
 
 // Extends a subpath from path[n − 1] along `ray` (pbrt-v3's RandomWalk): beta is its throughput, pdf_dir the
-// solid-angle density of ray's direction. Returns the vertex count. Camera paths also collect the uniform
-// environment they escape to (only they can find it: weight 1).
+// solid-angle density of ray's direction. Returns the vertex count. Camera paths also collect the environment
+// they escape to: a uniform one with weight 1 (only they find it), a map weighed against next-event estimation
+// of it (light subpaths do not start on the environment, so s = 0 and s = 1 are its only strategies).
 int walk(const Context& c, Ray ray, Sampler& sampler, V3 beta, float pdf_dir, bool importance, Vertex* path, int n,
          int max_n, V3& escaped) {
   const Scene& s = c.s;
@@ -131,7 +136,15 @@ int walk(const Context& c, Ray ray, Sampler& sampler, V3 beta, float pdf_dir, bo
   while (n < max_n) {
     Hit h;
     if (!s.intersect(ray, 1e30f, h)) {
-      if (!importance) escaped += beta * s.environment;
+      if (importance) break;
+      if (s.environment_map) {
+        const Vertex& last = path[n - 1];
+        const float w =
+            last.type == Vertex::kCamera || last.delta ? 1 : power_heuristic(pdf_dir, environment_pdf(s, ray.d));
+        escaped += beta * s.environment_map->eval(ray.d) * w;
+      } else {
+        escaped += beta * s.environment;
+      }
       break;
     }
     Vertex& v = path[n];
@@ -303,8 +316,11 @@ V3 bdpt_radiance(const Scene& s, const Ray& ray, Sampler& sampler, const Integra
     if (record) record->push_back({si, ti, v});
     return true;
   };
+  // Next-event estimation (s = 1) draws its own light point: it needs no light subpath (an environment map
+  // alone has none).
+  const int s_max = std::max(nl, s.light_count() > 0 ? 1 : 0);
   for (int t = 1; t <= nc; ++t) {
-    for (int si = 0; si <= nl; ++si) {
+    for (int si = 0; si <= s_max; ++si) {
       const int depth = si + t - 2;
       if ((si == 1 && t == 1) || depth < 0 || depth > settings.max_depth) continue;
       Vertex sampled;
@@ -348,7 +364,15 @@ V3 bdpt_radiance(const Scene& s, const Ray& ray, Sampler& sampler, const Integra
         const V3 x = pt.p + pt.ng * kRayEpsilon;
         LightSample ls;
         if (!sample_light(s, x, u_pick, u, ls)) continue;
-        const int count = static_cast<int>(s.lights.size()), li = std::min(count - 1, static_cast<int>(u_pick * count));
+        const int count = s.light_count(), li = std::min(count - 1, static_cast<int>(u_pick * count));
+        if (li == static_cast<int>(s.lights.size())) {  // the environment map: against s = 0 only (see walk)
+          contrib = pt.beta * bsdf_f(s, pt, ls.wi, false) * ls.le * (std::abs(dot(ls.wi, pt.ns)) / ls.pdf);
+          if (!(contrib.x > 0 || contrib.y > 0 || contrib.z > 0) || s.occluded({x, ls.wi}, ls.dist * (1 - 1e-4f)))
+            continue;
+          const V3 v = contrib * power_heuristic(ls.pdf, pdf_dir(c, pt, cam[t - 2], ls.wi));
+          if (keep(1, t, v)) l += v;
+          continue;
+        }
         sampled.type = Vertex::kLight, sampled.light = li, sampled.le = ls.le;
         sampled.p = x + ls.wi * ls.dist;
         sampled.ng = sampled.ns = s.lights[li].kind == Light::quad

@@ -30,8 +30,6 @@ Image render(const Scene& scene, const RenderSettings& rs, RenderStats& stats,
   const float aspect = static_cast<float>(rs.width) / rs.height;
   const auto start = std::chrono::steady_clock::now();
   const bool bdpt = rs.integrator.method == IntegratorSettings::Method::bdpt;
-  if (bdpt && scene.environment_map)
-    throw std::invalid_argument("bdpt: environment maps are not supported yet (use --integrator path)");
   SplatFilm splat_film(rs.width, rs.height);  // bdpt's light-tracing contributions, summed in tile order
 
   std::atomic<long long> cpu_ns{0};
