@@ -1,15 +1,15 @@
 // Equal-time efficiency of the integrators, 1 / (MSE × CPU seconds), each against one long reference, as the
 // README's Integrators table reports it. Not a Google Benchmark (one run per render, minutes each):
 //   cmake --build build --target integrator_efficiency
-//   build/integrator_efficiency <scene.json | box> <width> <height> <reference spp> <path|bdpt> [<render> <spp>]...
-// each <render> is `path` or `bdpt`, optionally with a sampler, `bdpt:sobol` (default random); e.g.
-// `build/integrator_efficiency box 64 64 1024 bdpt path 64 bdpt 64 path:sobol 64 bdpt:sobol 64`. The reference
-// is two renders of half the spp each (random sampler, seeds 12345 and 12346), cached in out/integrators/ under
-// the SHA-256 of the scene file and the settings; half the squared difference of the halves, halved again,
-// estimates the mean's own squared error, which is subtracted from each MSE (the compared renders' MSE against a
-// noisy reference is their own plus the reference's). The compared renders use seed 1 and 2 threads. It prints the
-// share of the squared error on pixels whose centre ray first sees a specular surface (glass or a mirror), where light
-// paths through them show.
+//   build/integrator_efficiency <scene.json | box> <width> <height> <reference spp> <integrator> [<render> <spp>]...
+// each <render> is an integrator (path, bdpt, path+light), optionally with a sampler, `bdpt:sobol` (default random);
+// e.g. `build/integrator_efficiency box 64 64 1024 bdpt path 64 bdpt 64 path:sobol 64 bdpt:sobol 64`. The reference is
+// two renders of half the spp each (random sampler, seeds 12345 and 12346), cached in out/integrators/ under the
+// SHA-256 of the scene file and the settings; half the squared difference of the halves, halved again, estimates the
+// mean's own squared error, which is subtracted from each MSE (the compared renders' MSE against a noisy reference is
+// their own plus the reference's). The compared renders use seed 1 and 2 threads. It prints the share of the squared
+// error on pixels whose centre ray first sees a specular surface (glass or a mirror), where light paths through them
+// show.
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -26,10 +26,11 @@ namespace {
 
 using namespace nkr;
 
-RenderSettings settings(int w, int h, int spp, bool bdpt, uint64_t seed, const std::string& sampler) {
+RenderSettings settings(int w, int h, int spp, const std::string& integrator, uint64_t seed,
+                        const std::string& sampler) {
   RenderSettings rs;
   rs.width = w, rs.height = h, rs.spp = spp, rs.seed = seed, rs.threads = 2, rs.sampler = sampler;
-  if (bdpt) rs.integrator.method = IntegratorSettings::Method::bdpt;
+  rs.integrator.method = parse_integrator(integrator);
   return rs;
 }
 
@@ -59,7 +60,7 @@ double specular_share(const Scene& s, const Image& img, const Image& ref) {
 int main(int argc, char** argv) {
   if (argc < 8 || (argc - 6) % 2 != 0) {
     std::fprintf(stderr,
-                 "usage: %s <scene.json|box> <width> <height> <reference spp> <path|bdpt> [<path|bdpt>[:sampler] "
+                 "usage: %s <scene.json|box> <width> <height> <reference spp> <integrator> [<integrator>[:sampler] "
                  "<spp>]...\n",
                  argv[0]);
     return 2;
@@ -67,7 +68,6 @@ int main(int argc, char** argv) {
   try {
     const std::string file = argv[1];
     const int w = std::atoi(argv[2]), h = std::atoi(argv[3]), ref_spp = std::atoi(argv[4]);
-    const bool ref_bdpt = std::strcmp(argv[5], "bdpt") == 0;
     if (w <= 0 || h <= 0 || ref_spp < 2)
       throw std::runtime_error("width and height must be positive, reference spp ≥ 2");
     const Scene s = file == "box" ? default_scene(compiled_metals()) : load_scene_file(file, compiled_metals());
@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
       double seconds = 0;
       for (int k = 0; k < 2; ++k) {
         RenderStats st;
-        half[k] = render(s, settings(w, h, ref_spp / 2, ref_bdpt, 12345 + k, "random"), st);
+        half[k] = render(s, settings(w, h, ref_spp / 2, argv[5], 12345 + k, "random"), st);
         seconds += st.seconds;
       }
       std::filesystem::create_directories(dir);
@@ -103,15 +103,13 @@ int main(int argc, char** argv) {
       const size_t colon = what.find(':');
       const std::string method = what.substr(0, colon),
                         sampler = colon == std::string::npos ? "random" : what.substr(colon + 1);
-      if (method != "path" && method != "bdpt") throw std::runtime_error("expected path or bdpt, got '" + what + "'");
-      const bool bdpt = method == "bdpt";
       const int spp = std::atoi(argv[k + 1]);
       if (spp <= 0) throw std::runtime_error(std::string("spp must be positive, got '") + argv[k + 1] + "'");
       RenderStats st;
-      const Image img = render(s, settings(w, h, spp, bdpt, 1, sampler), st);
+      const Image img = render(s, settings(w, h, spp, method, 1, sampler), st);
       const double raw = rmse(img, ref) * rmse(img, ref), m = raw - ref_mse;
       const double eff = m > 0 ? 1 / (m * st.cpu_seconds) : 0;
-      if (!bdpt && sampler == "random" && eff_path == 0) eff_path = eff;
+      if (method == "path" && sampler == "random" && eff_path == 0) eff_path = eff;
       std::printf(
           "%s %d spp: MSE %.4g (%.4g before the reference's is subtracted), %.2f s wall, %.2f s CPU, %.0f k paths per "
           "CPU second, efficiency %.4g",

@@ -173,7 +173,7 @@ void BM_RenderSampler(benchmark::State& state, const char* integrator, const cha
   const nkr::Scene scene = nkr::default_scene(nkr::compiled_metals());
   nkr::RenderSettings rs;
   rs.width = 128, rs.height = 128, rs.spp = 16, rs.threads = 1, rs.sampler = sampler;
-  if (std::string(integrator) == "bdpt") rs.integrator.method = nkr::IntegratorSettings::Method::bdpt;
+  rs.integrator.method = nkr::parse_integrator(integrator);
   double cpu = 0;
   long long paths = 0;
   for (auto _ : state) {
@@ -201,6 +201,9 @@ NK_RENDER_BENCH("bdpt", "sobol", bdpt_sobol);
 NK_RENDER_BENCH("bdpt", "halton", bdpt_halton);
 NK_RENDER_BENCH("bdpt", "capitulum", bdpt_capitulum);
 NK_RENDER_BENCH("bdpt", "capitulum-sobol", bdpt_capitulum_sobol);
+NK_RENDER_BENCH("path+light", "random", path_light_random);
+NK_RENDER_BENCH("path+light", "sobol", path_light_sobol);
+NK_RENDER_BENCH("path+light", "capitulum", path_light_capitulum);
 
 // Peak resident memory of a whole tool run, from the kernel's accounting of the child (wait4).
 void BM_PeakMemory(benchmark::State& state, std::vector<std::string> argv) {

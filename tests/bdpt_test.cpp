@@ -17,11 +17,16 @@ namespace {
 
 const std::string kScenes = std::string(TESTS_DIR) + "/scenes/";
 
-RenderSettings settings(int w, int h, int spp, bool bdpt, uint64_t seed = 1) {
+using Method = IntegratorSettings::Method;
+
+RenderSettings settings(int w, int h, int spp, Method m, uint64_t seed = 1) {
   RenderSettings rs;
   rs.width = w, rs.height = h, rs.spp = spp, rs.seed = seed, rs.threads = 2;
-  if (bdpt) rs.integrator.method = IntegratorSettings::Method::bdpt;
+  rs.integrator.method = m;
   return rs;
+}
+RenderSettings settings(int w, int h, int spp, bool bdpt, uint64_t seed = 1) {
+  return settings(w, h, spp, bdpt ? Method::bdpt : Method::path, seed);
 }
 
 Image render_scene(const Scene& s, const RenderSettings& rs) {
@@ -175,12 +180,12 @@ TEST(Bdpt, ConvergesToThePathTracersImageOnTheBuiltInBox) {
 // The block test of the built-in box, for any scene: 8 × 8 block means of BDPT and path tracing agree within
 // the noise that four renders of each show (four, not two: with one degree of freedom per variance estimate
 // the statistic's tail is too heavy to test).
-void expect_same_image(const Scene& s, int n, int spp_path, int spp_bdpt) {
+void expect_same_image(const Scene& s, int n, int spp_path, int spp_bdpt, Method m = Method::bdpt) {
   const int b = 8, k = 4;
   std::vector<Image> p, q;
   for (int i = 0; i < k; ++i) {
     p.push_back(render_scene(s, settings(n, n, spp_path, false, 1 + i)));
-    q.push_back(render_scene(s, settings(n, n, spp_bdpt, true, 1 + k + i)));
+    q.push_back(render_scene(s, settings(n, n, spp_bdpt, m, 1 + k + i)));
   }
   // The mean of k renders' block means and its variance (the sample variance over k, divided by k).
   auto stats = [&](const std::vector<Image>& r, int x, int y, double& var) {
@@ -228,23 +233,53 @@ TEST(Bdpt, ConvergesToThePathTracerOnTheShippedScenes) {
 
 TEST(Bdpt, CausticConvergesWithFarLessVarianceThanPathTracing) {
   // The floor under the glass sphere sees the light only through the glass. Path tracing finds those paths
-  // when a diffuse bounce happens to hit the 20 cm light through the sphere; BDPT traces them from the light.
-  const Scene s = load_scene_file(kScenes + "caustic.json", compiled_metals());
-  const int w = 32, h = 32;
-  const Image p1 = render_scene(s, settings(w, h, 64, false, 1)), p2 = render_scene(s, settings(w, h, 64, false, 2));
-  const Image q1 = render_scene(s, settings(w, h, 16, true, 3)), q2 = render_scene(s, settings(w, h, 16, true, 4));
-  // The caustic region: the floor below the sphere.
-  const int x0 = 8, y0 = 16, x1 = 24, y1 = 27;
-  const double var_path = pixel_variance(p1, p2, x0, y0, x1, y1) * 64,
-               var_bdpt = pixel_variance(q1, q2, x0, y0, x1, y1) * 16;  // per sample
-  EXPECT_GT(var_path / var_bdpt, 20.0) << var_path << " " << var_bdpt;
-  // Both estimate the same mean over the region, within the path tracer's noise (4 σ).
-  const double mp = (region_mean(p1, x0, y0, x1, y1) + region_mean(p2, x0, y0, x1, y1)) / 2;
-  const double mq = (region_mean(q1, x0, y0, x1, y1) + region_mean(q2, x0, y0, x1, y1)) / 2;
-  const double dp = region_mean(p1, x0, y0, x1, y1) - region_mean(p2, x0, y0, x1, y1);
-  const double dq = region_mean(q1, x0, y0, x1, y1) - region_mean(q2, x0, y0, x1, y1);
-  EXPECT_GT(mq, 0.1);  // there is a caustic to speak of
-  EXPECT_LT(std::abs(mp - mq), 4 * std::sqrt((dp * dp + dq * dq) / 4) + 1e-3) << mp << " " << mq;
+  // when a diffuse bounce happens to hit the 20 cm light through the sphere; BDPT traces them from the light
+  // (light tracing, t = 1, which path+light keeps).
+  for (Method m : {Method::bdpt, Method::path_light}) {
+    SCOPED_TRACE(integrator_name(m));
+    const Scene s = load_scene_file(kScenes + "caustic.json", compiled_metals());
+    const int w = 32, h = 32;
+    const Image p1 = render_scene(s, settings(w, h, 64, false, 1)), p2 = render_scene(s, settings(w, h, 64, false, 2));
+    const Image q1 = render_scene(s, settings(w, h, 16, m, 3)), q2 = render_scene(s, settings(w, h, 16, m, 4));
+    // The caustic region: the floor below the sphere.
+    const int x0 = 8, y0 = 16, x1 = 24, y1 = 27;
+    const double var_path = pixel_variance(p1, p2, x0, y0, x1, y1) * 64,
+                 var_bdpt = pixel_variance(q1, q2, x0, y0, x1, y1) * 16;  // per sample
+    EXPECT_GT(var_path / var_bdpt, 20.0) << var_path << " " << var_bdpt;
+    // Both estimate the same mean over the region, within the path tracer's noise (4 σ).
+    const double mp = (region_mean(p1, x0, y0, x1, y1) + region_mean(p2, x0, y0, x1, y1)) / 2;
+    const double mq = (region_mean(q1, x0, y0, x1, y1) + region_mean(q2, x0, y0, x1, y1)) / 2;
+    const double dp = region_mean(p1, x0, y0, x1, y1) - region_mean(p2, x0, y0, x1, y1);
+    const double dq = region_mean(q1, x0, y0, x1, y1) - region_mean(q2, x0, y0, x1, y1);
+    EXPECT_GT(mq, 0.1);  // there is a caustic to speak of
+    EXPECT_LT(std::abs(mp - mq), 4 * std::sqrt((dp * dp + dq * dq) / 4) + 1e-3) << mp << " " << mq;
+  }
+}
+
+TEST(Bdpt, PathPlusLightUsesOnlyPathAndLightTracingAndConvergesToThePathTracer) {
+  // Its MIS weights sum over its own strategies only, so dropping the others leaves it unbiased: the box with
+  // rough and scratched metals, and the box under an environment map, against the path tracer.
+  Scene s = default_scene(compiled_metals());
+  s.materials[s.spheres[1].material].roughness = 0.6f;
+  s.materials[s.spheres[2].material].scratches = 40;
+  expect_same_image(s, 32, 128, 48, Method::path_light);
+  auto sampler = make_sampler("random", 7);
+  std::vector<Splat> splats;
+  std::vector<StrategyRecord> record;
+  IntegratorSettings is;
+  is.method = Method::path_light;
+  for (int i = 0; i < 256; ++i) {
+    sampler->start(8, 8, i, 256);
+    const P2 pixel = sampler->next2(), lens = sampler->next2();
+    bdpt_radiance(s, s.camera.ray((8 + pixel.x) / 16, (8 + pixel.y) / 16, 1.0f, lens), *sampler, is, 16, 16, splats,
+                  &record);
+  }
+  std::set<std::pair<int, int>> seen;
+  for (const StrategyRecord& r : record) {
+    EXPECT_TRUE(r.s <= 1 || r.t == 1) << r.s << "," << r.t;
+    seen.insert({std::min(r.s, 2), std::min(r.t, 2)});
+  }
+  EXPECT_TRUE(seen.count({0, 2}) && seen.count({1, 2}) && seen.count({2, 1}));  // all three kinds happen
 }
 
 TEST(Bdpt, EveryStrategyContributesFiniteValues) {

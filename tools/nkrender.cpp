@@ -53,8 +53,7 @@ void write_image(const std::string& base, const nkr::Image& img, const nkr::Rend
   }
   h.insert("nkrender_spp", Imf::IntAttribute(rs.spp));
   h.insert("nkrender_sampler", Imf::StringAttribute(rs.sampler));
-  h.insert("nkrender_integrator",
-           Imf::StringAttribute(rs.integrator.method == nkr::IntegratorSettings::Method::bdpt ? "bdpt" : "path"));
+  h.insert("nkrender_integrator", Imf::StringAttribute(nkr::integrator_name(rs.integrator.method)));
   h.insert("nkrender_fresnel", Imf::StringAttribute(fresnel));
   h.insert("nkrender_multiscatter", Imf::StringAttribute(multiscatter));
   h.insert("nkrender_seed", Imf::StringAttribute(std::to_string(rs.seed)));
@@ -95,10 +94,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 1000));
   std::string integrator = "path";
   app.add_option("--integrator", integrator,
-                 "path (path tracing with next-event estimation) or bdpt (bidirectional: converges on caustics; "
-                 "area lights and uniform environments only)")
+                 "path (path tracing with next-event estimation), bdpt (bidirectional: converges on caustics) or "
+                 "path+light (only the path-tracing and light-tracing strategies of bdpt: cheaper, caustics too)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"path", "bdpt"}));
+      ->check(CLI::IsMember({"path", "bdpt", "path+light"}));
   app.add_option("--sampler", rs.sampler, "sampling strategy")
       ->capture_default_str()
       ->check(CLI::IsMember(nkr::sampler_names()));
@@ -144,9 +143,9 @@ int main(int argc, char** argv) {
   std::string compare_integrator = "path";
   compare
       ->add_option("--integrator", compare_integrator,
-                   "integrator of the compared renders: path or bdpt (the reference is path traced)")
+                   "integrator of the compared renders: path, bdpt or path+light (the reference is path traced)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"path", "bdpt"}));
+      ->check(CLI::IsMember({"path", "bdpt", "path+light"}));
   compare->add_option("--out", co.out, "output folder")->capture_default_str();
   compare
       ->add_option("--structured-2d", co.sampler_options.structured_2d,
@@ -167,7 +166,7 @@ int main(int argc, char** argv) {
     std::signal(SIGINT, SIG_DFL);  // compare writes each result atomically; Ctrl-C just stops it
     try {
       if (crop.size() == 4) co.crop = {crop[0], crop[1], crop[2], crop[3]};
-      if (compare_integrator == "bdpt") co.integrator = nkr::IntegratorSettings::Method::bdpt;
+      co.integrator = nkr::parse_integrator(compare_integrator);
       if (std::find(co.spp.begin(), co.spp.end(), co.grid_spp) == co.spp.end()) co.spp.push_back(co.grid_spp);
       nkr::MetalLibrary metals = nkr::compiled_metals();
       const nkr::Scene scene = co.scene_file.empty() ? nkr::default_scene(std::move(metals))
@@ -182,7 +181,7 @@ int main(int argc, char** argv) {
                                  : randomise == "offset" ? nkr::CapitulumRandomisation::offset
                                  : randomise == "none"   ? nkr::CapitulumRandomisation::none
                                                          : nkr::CapitulumRandomisation::rotate_jitter;
-  if (integrator == "bdpt") rs.integrator.method = nkr::IntegratorSettings::Method::bdpt;
+  rs.integrator.method = nkr::parse_integrator(integrator);
 
   try {
     nkr::MetalLibrary metals = manifest.empty() ? nkr::compiled_metals() : nkr::load_manifest_metals(manifest);

@@ -151,7 +151,8 @@ int run_compare(const CompareOptions& o, const nkr::Scene& scene) {
   }
   md += "\nEach cell: efficiency (MSE ratio, CPU-time ratio), both relative to random; " + std::to_string(o.width) +
         " × " + std::to_string(o.height) + ", reference " + std::to_string(o.reference_spp) +
-        " spp; scene: " + (o.scene_file.empty() ? std::string("built-in Cornell box") : o.scene_file) + ".\n";
+        " spp; scene: " + (o.scene_file.empty() ? std::string("built-in Cornell box") : o.scene_file) +
+        "; integrator: " + nkr::integrator_name(o.integrator) + ".\n";
   nk::write_text_atomically(o.out + "/efficiency.md", md);
   std::printf("reference noise (estimated RMSE): %.6f; corrected RMSE (RMSE² − reference MSE):\n", std::sqrt(mse_ref));
   for (int spp : o.spp) {
@@ -184,6 +185,8 @@ int run_compare(const CompareOptions& o, const nkr::Scene& scene) {
       {"height", o.height},
       {"reference_spp", o.reference_spp},
       {"seed", o.seed},
+      {"integrator", nkr::integrator_name(o.integrator)},
+      {"reference_integrator", "path"},
       {"crop", {o.crop.x, o.crop.y, o.crop.w, o.crop.h}},
       {"results", results},
       {"reference_rmse_estimate", std::sqrt(mse_ref)},

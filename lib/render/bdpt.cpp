@@ -27,6 +27,8 @@ struct Context {
   const Scene& s;
   const IntegratorSettings& set;
   float aspect;
+  bool all = true;  // every strategy, or only path tracing's (s ≤ 1) and light tracing's (t = 1)
+  bool uses(int s, int t) const { return all || s <= 1 || t == 1; }
 };
 
 float light_area(const Scene& s, int l) {
@@ -285,7 +287,7 @@ float mis_weight(const Context& c, const Vertex* light, int s, const Vertex* cam
   for (int i = t - 1; i > 0; --i) {  // strategy s + t − i
     const float rev = i == t - 1 ? pt_rev : i == t - 2 ? pt_minus_rev : cam[i].pdf_rev;
     r *= ratio(rev, cam[i].pdf_fwd);
-    if (!(i != t - 1 && cam[i].delta) && !cam[i - 1].delta) sum += s + t - i == 1 ? r * k2 : r;
+    if (!(i != t - 1 && cam[i].delta) && !cam[i - 1].delta && c.uses(s + t - i, i)) sum += s + t - i == 1 ? r * k2 : r;
   }
   r = 1;
   for (int i = s - 1; i >= 0; --i) {  // strategy i
@@ -293,7 +295,7 @@ float mis_weight(const Context& c, const Vertex* light, int s, const Vertex* cam
     const float rev = i == s - 1 ? qs_rev : i == s - 2 ? qs_minus_rev : light[i].pdf_rev;
     r *= ratio(rev, v.pdf_fwd);
     const bool delta = i != s - 1 && v.delta, delta_before = i > 0 && light[i - 1].delta;  // area lights are not delta
-    if (!delta && !delta_before) sum += i == 1 ? r * k2 : r;
+    if (!delta && !delta_before && c.uses(i, s + t - i)) sum += i == 1 ? r * k2 : r;
   }
   if (s == 1 && k2 > 0) sum /= k2;  // every other strategy against the true density of this one
   return 1 / (1 + sum);
@@ -303,7 +305,8 @@ float mis_weight(const Context& c, const Vertex* light, int s, const Vertex* cam
 
 V3 bdpt_radiance(const Scene& s, const Ray& ray, Sampler& sampler, const IntegratorSettings& settings, int width,
                  int height, std::vector<Splat>& splats, std::vector<StrategyRecord>* record) {
-  const Context c{s, settings, static_cast<float>(width) / height};
+  const Context c{s, settings, static_cast<float>(width) / height,
+                  settings.method != IntegratorSettings::Method::path_light};
   thread_local std::vector<Vertex> cam_path, light_path;  // reused: no allocation per sample
   cam_path.resize(settings.max_depth + 2), light_path.resize(settings.max_depth + 1);
   Vertex *cam = cam_path.data(), *light = light_path.data();
@@ -322,7 +325,7 @@ V3 bdpt_radiance(const Scene& s, const Ray& ray, Sampler& sampler, const Integra
   for (int t = 1; t <= nc; ++t) {
     for (int si = 0; si <= s_max; ++si) {
       const int depth = si + t - 2;
-      if ((si == 1 && t == 1) || depth < 0 || depth > settings.max_depth) continue;
+      if ((si == 1 && t == 1) || depth < 0 || depth > settings.max_depth || !c.uses(si, t)) continue;
       Vertex sampled;
       V3 contrib{0, 0, 0};
       if (si == 0) {  // the camera path hit a light

@@ -1,5 +1,7 @@
 #include "integrator.h"
 
+#include <stdexcept>
+
 #include "bsdf.h"
 #include "scratches.h"
 
@@ -7,6 +9,24 @@ namespace nkr {
 namespace {
 float power_heuristic(float a, float b) { return a * a / (a * a + b * b); }
 }  // namespace
+
+const char* integrator_name(IntegratorSettings::Method m) {
+  switch (m) {
+    case IntegratorSettings::Method::bdpt:
+      return "bdpt";
+    case IntegratorSettings::Method::path_light:
+      return "path+light";
+    default:
+      return "path";
+  }
+}
+
+IntegratorSettings::Method parse_integrator(const std::string& name) {
+  for (auto m :
+       {IntegratorSettings::Method::path, IntegratorSettings::Method::bdpt, IntegratorSettings::Method::path_light})
+    if (name == integrator_name(m)) return m;
+  throw std::invalid_argument("unknown integrator '" + name + "': expected path, bdpt or path+light");
+}
 
 V3 radiance(const Scene& s, Ray ray, Sampler& sampler, const IntegratorSettings& settings) {
   V3 l{0, 0, 0}, beta{1, 1, 1};

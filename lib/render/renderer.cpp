@@ -29,7 +29,7 @@ Image render(const Scene& scene, const RenderSettings& rs, RenderStats& stats,
   std::atomic<int> next{0}, done{0};
   const float aspect = static_cast<float>(rs.width) / rs.height;
   const auto start = std::chrono::steady_clock::now();
-  const bool bdpt = rs.integrator.method == IntegratorSettings::Method::bdpt;
+  const bool bdpt = rs.integrator.method != IntegratorSettings::Method::path;  // bdpt or path_light
   SplatFilm splat_film(rs.width, rs.height);  // bdpt's light-tracing contributions, summed in tile order
 
   std::atomic<long long> cpu_ns{0};
