@@ -368,6 +368,9 @@ TEST(Compare, EfficiencyIsInverseMseTimesTime) {
   EXPECT_NEAR(relative_efficiency(nkr::rmse(a, ref), 1.0, nkr::rmse(a, ref), 1.0), 1.0, 1e-12);
   // With reference noise of MSE 0.005 in both: (0.01 − 0.005)/(0.02 − 0.005) × 1/0.25 = 4/3.
   EXPECT_NEAR(relative_efficiency(nkr::rmse(b, ref), 0.25, nkr::rmse(a, ref), 1.0, 0.005), 4.0 / 3, 1e-5);
+  // An error within the reference's noise has no efficiency: NaN, not a huge number.
+  EXPECT_TRUE(std::isnan(relative_efficiency(nkr::rmse(a, ref), 1.0, nkr::rmse(b, ref), 1.0, 0.015)));
+  EXPECT_TRUE(std::isnan(relative_efficiency(nkr::rmse(b, ref), 1.0, nkr::rmse(a, ref), 1.0, 0.015)));
 }
 
 }  // namespace

@@ -140,10 +140,12 @@ int main(int argc, char** argv) {
   compare->add_option("--zoom", co.zoom, "magnification of the crop")->capture_default_str();
   compare->add_option("--seed", co.seed, "seed of the compared renders")->capture_default_str();
   compare->add_option("--threads", co.threads, "worker threads (0: all cores)")->capture_default_str();
-  std::string compare_integrator = "path";
+  std::vector<std::string> compare_integrators{"path"};
   compare
-      ->add_option("--integrator", compare_integrator,
-                   "integrator of the compared renders: path, bdpt or path+light (the reference is path traced)")
+      ->add_option("--integrator", compare_integrators,
+                   "integrators of the compared renders, comma-separated: path, bdpt, path+light (each with every "
+                   "sampler, all relative to random sampling with the first; the reference is path traced)")
+      ->delimiter(',')
       ->capture_default_str()
       ->check(CLI::IsMember({"path", "bdpt", "path+light"}));
   compare->add_option("--out", co.out, "output folder")->capture_default_str();
@@ -166,7 +168,8 @@ int main(int argc, char** argv) {
     std::signal(SIGINT, SIG_DFL);  // compare writes each result atomically; Ctrl-C just stops it
     try {
       if (crop.size() == 4) co.crop = {crop[0], crop[1], crop[2], crop[3]};
-      co.integrator = nkr::parse_integrator(compare_integrator);
+      co.integrators.clear();
+      for (const auto& name : compare_integrators) co.integrators.push_back(nkr::parse_integrator(name));
       if (std::find(co.spp.begin(), co.spp.end(), co.grid_spp) == co.spp.end()) co.spp.push_back(co.grid_spp);
       nkr::MetalLibrary metals = nkr::compiled_metals();
       const nkr::Scene scene = co.scene_file.empty() ? nkr::default_scene(std::move(metals))

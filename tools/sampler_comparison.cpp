@@ -57,123 +57,170 @@ nkr::Image reference(const CompareOptions& o, const nkr::Scene& scene) {
 
 }  // namespace
 
+namespace {
+
+// One compared configuration: an integrator and a sampler. Keys are the sampler's name under the path
+// tracer ("sobol") and "integrator:sampler" under the others ("bdpt:sobol").
+struct Entry {
+  std::string key, sampler;
+  nkr::IntegratorSettings::Method integrator;
+};
+
+std::vector<Entry> entries(const CompareOptions& o) {
+  std::vector<Entry> v;
+  for (auto m : o.integrators)
+    for (const auto& name : nkr::sampler_names())
+      v.push_back(
+          {m == nkr::IntegratorSettings::Method::path ? name : nkr::integrator_name(m) + std::string(":") + name, name,
+           m});
+  return v;
+}
+
+std::string suffix(nkr::IntegratorSettings::Method m) {
+  return m == nkr::IntegratorSettings::Method::path ? "" : std::string("_") + nkr::integrator_name(m);
+}
+
+}  // namespace
+
 int run_compare(const CompareOptions& o, const nkr::Scene& scene) {
+  if (o.integrators.empty()) throw std::invalid_argument("compare: no integrator to compare");
   std::filesystem::create_directories(o.out);
   const nkr::Image ref = reference(o, scene);
+  const std::vector<Entry> all = entries(o);
+  const std::string base = all.front().key;  // random sampling with the first integrator: every ratio's baseline
   nlohmann::json results = nlohmann::json::object();
-  std::map<std::string, std::vector<double>> rmse_by_spp;
-  std::vector<nkr::Image> grid_images;
-  std::vector<std::string> labels;
-  std::printf("%-11s %5s %12s %12s %9s %9s %10s\n", "sampler", "spp", "RMSE", "relMSE", "time s", "CPU s", "RMSE/rand");
+  std::map<nkr::IntegratorSettings::Method, std::vector<nkr::Image>> grid_images;
+  std::map<nkr::IntegratorSettings::Method, std::vector<std::string>> labels;
+  std::printf("%-26s %5s %12s %12s %9s %9s %10s\n", "integrator:sampler", "spp", "RMSE", "relMSE", "time s", "CPU s",
+              "RMSE/base");
   for (int spp : o.spp) {
-    double random_rmse = 0;
-    for (const auto& name : nkr::sampler_names()) {
+    double base_rmse = 0;
+    for (const Entry& en : all) {
       nkr::RenderSettings rs;
       rs.width = o.width, rs.height = o.height, rs.spp = spp, rs.threads = o.threads, rs.seed = o.seed,
-      rs.sampler = name;
+      rs.sampler = en.sampler;
       rs.sampler_options = o.sampler_options;
-      rs.integrator.method = o.integrator;
+      rs.integrator.method = en.integrator;
       nkr::RenderStats stats;
       const nkr::Image img = nkr::render(scene, rs, stats);
       const double e = nkr::rmse(img, ref), rel = nkr::relative_mse(img, ref);
-      if (name == "random") random_rmse = e;
-      rmse_by_spp[name].push_back(e);
-      results[std::to_string(spp)][name] = {{"rmse", e},
-                                            {"relmse", rel},
-                                            {"seconds", stats.seconds},
-                                            {"cpu_seconds", stats.cpu_seconds},
-                                            {"rmse_ratio_to_random", e / random_rmse}};
-      std::printf("%-11s %5d %12.6f %12.6f %9.2f %9.2f %10.3f\n", name.c_str(), spp, e, rel, stats.seconds,
-                  stats.cpu_seconds, e / random_rmse);
-      write_pair(o.out + "/" + name + "_" + std::to_string(spp) + "spp", img);
+      if (en.key == base) base_rmse = e;
+      results[std::to_string(spp)][en.key] = {
+          {"integrator", nkr::integrator_name(en.integrator)},
+          {"sampler", en.sampler},
+          {"rmse", e},
+          {"relmse", rel},
+          {"seconds", stats.seconds},
+          {"cpu_seconds", stats.cpu_seconds},
+          {"paths_per_cpu_second", static_cast<double>(stats.paths) / stats.cpu_seconds},
+          {"rmse_ratio_to_random", e / base_rmse}};
+      std::printf("%-26s %5d %12.6f %12.6f %9.2f %9.2f %10.3f\n", en.key.c_str(), spp, e, rel, stats.seconds,
+                  stats.cpu_seconds, e / base_rmse);
+      std::string file = en.sampler + suffix(en.integrator) + "_" + std::to_string(spp) + "spp";
+      write_pair(o.out + "/" + file, img);
       if (spp == o.grid_spp) {
-        grid_images.push_back(img);
-        char buf[96];
-        std::snprintf(buf, sizeof buf, "%s\nRMSE %.4f (%.2fx random)", name.c_str(), e, e / random_rmse);
-        labels.push_back(buf);
+        grid_images[en.integrator].push_back(img);
+        char buf[128];
+        std::snprintf(buf, sizeof buf, "%s\nRMSE %.4f (%.2fx %s)", en.key.c_str(), e, e / base_rmse, base.c_str());
+        labels[en.integrator].push_back(buf);
       }
     }
   }
   // The reference has noise of its own, which floors every error. It is independent of the compared
   // renders, so E[(x − ref)²] = MSE(x) + MSE(ref); and random sampling's MSE falls as 1/spp, so the
-  // reference's is random's at the lowest spp scaled by spp / reference_spp. Subtracting it gives the
-  // corrected RMSE, from which the slopes are fitted.
+  // reference's is the baseline's at the lowest spp scaled by spp / reference_spp (exact when the baseline is
+  // the reference's own integrator, the path tracer). Subtracting it gives the corrected RMSE, from which the
+  // slopes are fitted.
   const int s0 = *std::min_element(o.spp.begin(), o.spp.end());
-  const double mse_ref =
-      std::pow(results[std::to_string(s0)]["random"]["rmse"].get<double>(), 2) * s0 / o.reference_spp;
+  const double mse_ref = std::pow(results[std::to_string(s0)][base]["rmse"].get<double>(), 2) * s0 / o.reference_spp;
   nlohmann::json slopes;
   std::vector<double> spps;
   std::map<std::string, std::vector<double>> corrected;
   for (int spp : o.spp) {
     spps.push_back(spp);
-    const double random_c =
-        std::sqrt(std::max(1e-30, std::pow(results[std::to_string(spp)]["random"]["rmse"].get<double>(), 2) - mse_ref));
-    for (const auto& name : nkr::sampler_names()) {
-      auto& r = results[std::to_string(spp)][name];
+    const double base_c =
+        std::sqrt(std::max(1e-30, std::pow(results[std::to_string(spp)][base]["rmse"].get<double>(), 2) - mse_ref));
+    for (const Entry& en : all) {
+      auto& r = results[std::to_string(spp)][en.key];
       const double c = std::sqrt(std::max(1e-30, r["rmse"].get<double>() * r["rmse"].get<double>() - mse_ref));
       r["rmse_corrected"] = c;
-      r["rmse_corrected_ratio_to_random"] = c / random_c;
-      corrected[name].push_back(c);
+      r["rmse_corrected_ratio_to_random"] = c / base_c;
+      corrected[en.key].push_back(c);
     }
   }
   if (spps.size() >= 2)
     for (const auto& [name, errors] : corrected) slopes[name] = nkr::loglog_slope(spps, errors);
-  // Equal-time efficiency against random at each spp, timed by the render threads' CPU seconds (the wall
-  // time on a shared machine measures the other processes too).
+  // Equal-time efficiency against the baseline at each spp, timed by the render threads' CPU seconds (the
+  // wall time on a shared machine measures the other processes too). One table per integrator.
   std::string md =
-      "Equal-time efficiency 1 / (MSE × CPU time) relative to random (MSE corrected for the reference's noise)\n\n| "
-      "spp |";
-  for (const auto& name : nkr::sampler_names()) md += " " + name + " |";
-  md += "\n|---|";
-  for (size_t k = 0; k < nkr::sampler_names().size(); ++k) md += "---|";
-  md += "\n";
-  std::printf("equal-time efficiency, 1 / (MSE x CPU time), relative to random:\n");
-  for (int spp : o.spp) {
-    auto& at = results[std::to_string(spp)];
-    const double r_rmse = at["random"]["rmse"].get<double>(), r_cpu = at["random"]["cpu_seconds"].get<double>();
-    md += "| " + std::to_string(spp) + " |";
-    std::printf("  %4d spp:", spp);
-    for (const auto& name : nkr::sampler_names()) {
-      auto& r = at[name];
-      const double eff =
-          relative_efficiency(r["rmse"].get<double>(), r["cpu_seconds"].get<double>(), r_rmse, r_cpu, mse_ref);
-      r["efficiency_ratio_to_random"] = eff;
-      r["cpu_time_ratio_to_random"] = r["cpu_seconds"].get<double>() / r_cpu;
-      char cell[96];
-      std::snprintf(cell, sizeof cell, " %.2f (MSE %.3f, time %.2f) |", eff,
-                    std::pow(r["rmse_corrected_ratio_to_random"].get<double>(), 2),
-                    r["cpu_time_ratio_to_random"].get<double>());
-      md += cell;
-      std::printf(" %s %.2f", name.c_str(), eff);
-    }
+      "Equal-time efficiency 1 / (MSE × CPU time) relative to " + base + " (MSE corrected for the reference's noise)\n";
+  std::printf("equal-time efficiency, 1 / (MSE x CPU time), relative to %s:\n", base.c_str());
+  int below_noise = 0;
+  for (auto m : o.integrators) {
+    md += std::string("\n") + nkr::integrator_name(m) + ":\n\n| spp |";
+    for (const auto& name : nkr::sampler_names()) md += " " + name + " |";
+    md += "\n|---|";
+    for (size_t k = 0; k < nkr::sampler_names().size(); ++k) md += "---|";
     md += "\n";
-    std::printf("\n");
+    for (int spp : o.spp) {
+      auto& at = results[std::to_string(spp)];
+      const double b_rmse = at[base]["rmse"].get<double>(), b_cpu = at[base]["cpu_seconds"].get<double>();
+      md += "| " + std::to_string(spp) + " |";
+      std::printf("  %4d spp:", spp);
+      for (const Entry& en : all) {
+        if (en.integrator != m) continue;
+        auto& r = at[en.key];
+        const double eff =
+            relative_efficiency(r["rmse"].get<double>(), r["cpu_seconds"].get<double>(), b_rmse, b_cpu, mse_ref);
+        r["efficiency_ratio_to_random"] = eff;
+        r["cpu_time_ratio_to_random"] = r["cpu_seconds"].get<double>() / b_cpu;
+        char figure[32] = "n/a", cell[96];
+        if (std::isnan(eff))
+          ++below_noise;
+        else
+          std::snprintf(figure, sizeof figure, "%.2f", eff);
+        std::snprintf(cell, sizeof cell, " %s (MSE %.3f, time %.2f) |", figure,
+                      std::pow(r["rmse_corrected_ratio_to_random"].get<double>(), 2),
+                      r["cpu_time_ratio_to_random"].get<double>());
+        md += cell;
+        std::printf(" %s %.2f", en.key.c_str(), eff);
+      }
+      md += "\n";
+      std::printf("\n");
+    }
   }
-  md += "\nEach cell: efficiency (MSE ratio, CPU-time ratio), both relative to random; " + std::to_string(o.width) +
-        " × " + std::to_string(o.height) + ", reference " + std::to_string(o.reference_spp) +
-        " spp; scene: " + (o.scene_file.empty() ? std::string("built-in Cornell box") : o.scene_file) +
-        "; integrator: " + nkr::integrator_name(o.integrator) + ".\n";
+  md += "\nEach cell: efficiency (MSE ratio, CPU-time ratio), both relative to " + base + "; " +
+        std::to_string(o.width) + " × " + std::to_string(o.height) + ", reference " + std::to_string(o.reference_spp) +
+        " spp (path traced); scene: " + (o.scene_file.empty() ? std::string("built-in Cornell box") : o.scene_file) +
+        ".\n";
+  if (below_noise > 0) {
+    md += "n/a: the error is within the reference's own noise; render a longer reference (--reference-spp).\n";
+    std::fprintf(stderr,
+                 "compare: %d efficiency figure(s) n/a: errors within the reference's noise (raise --reference-spp)\n",
+                 below_noise);
+  }
   nk::write_text_atomically(o.out + "/efficiency.md", md);
   std::printf("reference noise (estimated RMSE): %.6f; corrected RMSE (RMSE² − reference MSE):\n", std::sqrt(mse_ref));
   for (int spp : o.spp) {
     std::printf("  %4d spp:", spp);
-    for (const auto& name : nkr::sampler_names())
-      std::printf(" %s %.5f (%.3f)", name.c_str(), results[std::to_string(spp)][name]["rmse_corrected"].get<double>(),
-                  results[std::to_string(spp)][name]["rmse_corrected_ratio_to_random"].get<double>());
+    for (const Entry& en : all)
+      std::printf(" %s %.5f (%.3f)", en.key.c_str(),
+                  results[std::to_string(spp)][en.key]["rmse_corrected"].get<double>(),
+                  results[std::to_string(spp)][en.key]["rmse_corrected_ratio_to_random"].get<double>());
     std::printf("\n");
   }
 
-  if (!grid_images.empty()) {
+  for (auto& [m, images] : grid_images) {
     std::vector<const nkr::Image*> row;
-    for (const auto& img : grid_images) row.push_back(&img);
+    for (const auto& img : images) row.push_back(&img);
     row.push_back(&ref);
-    labels.push_back("reference\n" + std::to_string(o.reference_spp) + " spp");
+    labels[m].push_back("reference\n" + std::to_string(o.reference_spp) + " spp");
     const nkr::Image grid = nkr::crop_grid(row, o.crop, o.zoom, 4);
-    const std::string raw = o.out + "/grid_" + std::to_string(o.grid_spp) + "spp_unlabelled.png";
+    const std::string name = o.out + "/grid_" + std::to_string(o.grid_spp) + "spp" + suffix(m);
+    const std::string raw = name + "_unlabelled.png";
     nk::write_png_srgb(raw, grid.width, grid.height, grid.rgb);
     try {
-      nkr::label_image(raw, o.out + "/grid_" + std::to_string(o.grid_spp) + "spp.png", grid.width, grid.height, 44,
-                       static_cast<int>(row.size()), labels);
+      nkr::label_image(raw, name + ".png", grid.width, grid.height, 44, static_cast<int>(row.size()), labels[m]);
       std::filesystem::remove(raw);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "compare: grid left unlabelled (%s): %s\n", raw.c_str(), e.what());
@@ -185,7 +232,13 @@ int run_compare(const CompareOptions& o, const nkr::Scene& scene) {
       {"height", o.height},
       {"reference_spp", o.reference_spp},
       {"seed", o.seed},
-      {"integrator", nkr::integrator_name(o.integrator)},
+      {"integrators",
+       [&] {
+         std::vector<std::string> v;
+         for (auto m : o.integrators) v.push_back(nkr::integrator_name(m));
+         return v;
+       }()},
+      {"baseline", base},
       {"reference_integrator", "path"},
       {"crop", {o.crop.x, o.crop.y, o.crop.w, o.crop.h}},
       {"results", results},
@@ -193,8 +246,8 @@ int run_compare(const CompareOptions& o, const nkr::Scene& scene) {
       {"rmse_slope_vs_spp", slopes},
       {"structured_dimensions", {{"2d", o.sampler_options.structured_2d}, {"1d", o.sampler_options.structured_1d}}},
       {"efficiency",
-       "efficiency_ratio_to_random = (MSE_random × CPU s_random) / (MSE × CPU s), MSE corrected for the reference's "
-       "noise"}};
+       "efficiency_ratio_to_random = (MSE_baseline × CPU s_baseline) / (MSE × CPU s), MSE corrected for the "
+       "reference's noise; the baseline is random sampling with the first integrator"}};
   nk::write_text_atomically(o.out + "/results.json", doc.dump(2) + "\n");
   std::printf("RMSE slope against spp (log-log; -0.5 is plain Monte Carlo):");
   for (const auto& [name, s] : slopes.items()) std::printf(" %s %.3f", name.c_str(), s.get<double>());

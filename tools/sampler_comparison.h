@@ -1,6 +1,8 @@
-// `nkrender compare`: one scene rendered with every sampler at the same spp, against a cached reference.
+// `nkrender compare`: one scene rendered with every integrator asked for and every sampler at the same spp,
+// against a cached reference.
 #pragma once
 #include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -18,16 +20,19 @@ struct CompareOptions {
   uint64_t seed = 1;
   nkr::Crop crop{60, 190, 64, 64};      // the default scene: floor between gold and platinum, soft shadows
   nkr::SamplerOptions sampler_options;  // e.g. how many dimensions are structured (the per-dimension study)
-  // The compared renders' integrator; the reference is always path traced (its cache key does not change).
-  nkr::IntegratorSettings::Method integrator = nkr::IntegratorSettings::Method::path;
+  // The compared renders' integrators, each with every sampler; the reference is always path traced (its
+  // cache key does not change). Every ratio is to random sampling with the first integrator.
+  std::vector<nkr::IntegratorSettings::Method> integrators{nkr::IntegratorSettings::Method::path};
 };
 
 // Equal-time efficiency, 1 / (MSE × time), of a render relative to a baseline's, both MSEs corrected for
 // the reference's own noise (its MSE, mse_ref, is part of every measured MSE and is subtracted). Above 1:
-// the render reaches a given error in less time than the baseline.
+// the render reaches a given error in less time than the baseline. NaN (null in JSON, "n/a" in tables) when
+// either error is within the reference's noise: the figure would be noise over noise.
 inline double relative_efficiency(double rmse, double seconds, double base_rmse, double base_seconds,
                                   double mse_ref = 0) {
-  const double mse = std::max(1e-30, rmse * rmse - mse_ref), base = std::max(1e-30, base_rmse * base_rmse - mse_ref);
+  const double mse = rmse * rmse - mse_ref, base = base_rmse * base_rmse - mse_ref;
+  if (!(mse > 0 && base > 0)) return std::nan("");
   return base * base_seconds / (mse * seconds);
 }
 
