@@ -123,9 +123,13 @@ if(PROJECT_IS_TOP_LEVEL)
   target_compile_definitions(nk_bench PRIVATE NKC_EXE="$<TARGET_FILE:nkc>" NKRENDER_EXE="$<TARGET_FILE:nkrender>")
   add_dependencies(nk_bench nkc nkrender)
   add_custom_target(bench DEPENDS nk_bench)
-  # The integrators' equal-time efficiency (README, Integrators): minutes per run, so a program of its own.
-  add_executable(integrator_efficiency EXCLUDE_FROM_ALL bench/integrator_efficiency.cpp)
+  # The integrators' equal-time efficiency (README, Integrators): minutes per run, so a program of its own
+  # (built with everything, so that it cannot rot; run by hand).
+  add_executable(integrator_efficiency bench/integrator_efficiency.cpp)
   target_link_libraries(integrator_efficiency PRIVATE nkrender_lib)
+  # Which BDPT strategies carry its variance (README, Integrators).
+  add_executable(bdpt_strategies bench/bdpt_strategies.cpp)
+  target_link_libraries(bdpt_strategies PRIVATE nkrender_lib)
 endif()
 
 # The package: install layout, CMake config (nkc::nkc, nkc::lut, nkc_add_luts), the .deb, the consumer test.

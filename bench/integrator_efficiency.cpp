@@ -1,6 +1,6 @@
 // Equal-time efficiency of the integrators, 1 / (MSE × CPU seconds), each against one long reference, as the
 // README's Integrators table reports it. Not a Google Benchmark (one run per render, minutes each):
-//   cmake --build build --target integrator_efficiency
+//   (built with the project)
 //   build/integrator_efficiency <scene.json | box> <width> <height> <reference spp> <integrator> [<render> <spp>]...
 // each <render> is an integrator (path, bdpt, path+light), optionally with a sampler, `bdpt:sobol` (default random);
 // e.g. `build/integrator_efficiency box 64 64 1024 bdpt path 64 bdpt 64 path:sobol 64 bdpt:sobol 64`. The reference is

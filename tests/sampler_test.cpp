@@ -225,6 +225,20 @@ SamplerOptions per_call() {
   return o;
 }
 
+// Owen scrambling keeps Sobol's (0, 2)-net property: 64 points of one pixel's dimension put exactly one point in
+// every elementary interval of area 1/64 (2^a × 2^(6−a) boxes), whichever way the table is built.
+TEST(Sampler, SobolTablesAreZeroTwoNets) {
+  for (const auto& options : {SamplerOptions{}, per_call()}) {
+    const auto pts = point_set("sobol", 64, 5, options);
+    for (int a = 0; a <= 6; ++a) {
+      const int nx = 1 << a, ny = 64 / nx;
+      std::vector<int> count(64, 0);
+      for (const P2& u : pts) count[static_cast<int>(u.y * ny) * nx + static_cast<int>(u.x * nx)]++;
+      for (int c : count) EXPECT_EQ(c, 1) << nx << " x " << ny << (options.max_table ? " tables" : " per call");
+    }
+  }
+}
+
 TEST(Sampler, PerCallPathStratifiesAndPreservesMeasureToo) {
   for (int n : {7, 50}) EXPECT_LT(chi_square(per_call(), n, 3000), 616) << "per-call N=" << n;
   for (const auto& name : {"stratified", "capitulum", "sobol"}) {

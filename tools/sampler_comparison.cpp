@@ -121,7 +121,8 @@ int run_compare(const CompareOptions& o, const nkr::Scene& scene) {
       if (spp == o.grid_spp) {
         grid_images[en.integrator].push_back(img);
         char buf[128];
-        std::snprintf(buf, sizeof buf, "%s\nRMSE %.4f (%.2fx %s)", en.key.c_str(), e, e / base_rmse, base.c_str());
+        std::snprintf(buf, sizeof buf, "%s\n%.4f (%.2fx)", en.sampler.c_str(), e,
+                      e / base_rmse);  // RMSE, ratio to the baseline
         labels[en.integrator].push_back(buf);
       }
     }

@@ -1,6 +1,7 @@
 #include "sampler.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -66,6 +67,15 @@ uint32_t permute_index(uint32_t i, uint32_t l, uint32_t p) {
 
 namespace {
 
+// Both 32-bit halves of x bit-reversed in place, in the steps one reversal takes (Sobol's two dimensions at once).
+uint64_t reverse_bits_halves(uint64_t x) {
+  x = ((x & 0x0000ffff0000ffffull) << 16) | ((x >> 16) & 0x0000ffff0000ffffull);
+  x = ((x & 0x00ff00ff00ff00ffull) << 8) | ((x >> 8) & 0x00ff00ff00ff00ffull);
+  x = ((x & 0x0f0f0f0f0f0f0f0full) << 4) | ((x >> 4) & 0x0f0f0f0f0f0f0f0full);
+  x = ((x & 0x3333333333333333ull) << 2) | ((x >> 2) & 0x3333333333333333ull);
+  return ((x & 0x5555555555555555ull) << 1) | ((x >> 1) & 0x5555555555555555ull);
+}
+
 uint32_t reverse_bits(uint32_t x) {
   x = (x << 16) | (x >> 16);
   x = ((x & 0x00ff00ffu) << 8) | ((x & 0xff00ff00u) >> 8);
@@ -113,8 +123,27 @@ P2 sobol_point(uint32_t j, uint64_t s) {
 // Point i with its index scrambled too (the per-call path), and the first N points in order (the tables: a
 // prefix of a (0, 2)-sequence, which the shuffle pads).
 P2 sobol_point_shuffled(uint32_t i, uint64_t s) { return sobol_point(owen_scramble(i, static_cast<uint32_t>(s)), s); }
+
+// Prefix XORs of the second dimension's direction numbers (bit-reversed): kSobolSteps[m] = v_0 ^ ... ^ v_m.
+constexpr std::array<uint32_t, 32> sobol_steps() {
+  std::array<uint32_t, 32> p{};
+  uint32_t v = 1, acc = 0;
+  for (int m = 0; m < 32; ++m, v ^= v << 1) p[m] = acc ^= v;
+  return p;
+}
+constexpr std::array<uint32_t, 32> kSobolSteps = sobol_steps();
+
+// The first N points in index order. Going from index i − 1 to i flips bits 0 ... ctz(i), so the second
+// dimension changes by the XOR of those bits' direction numbers: one table read per point instead of a loop
+// over the bits of i (sobol_dim1_reversed).
 void sobol_fill(P2* out, uint32_t n, uint64_t s) {
-  for (uint32_t i = 0; i < n; ++i) out[i] = sobol_point(i, s);
+  const uint32_t s0 = static_cast<uint32_t>(s >> 32), s1 = static_cast<uint32_t>(mix64(s));
+  uint32_t d1 = 0;
+  for (uint32_t i = 0; i < n; ++i) {
+    if (i > 0) d1 ^= kSobolSteps[__builtin_ctz(i)];
+    const uint64_t r = reverse_bits_halves(static_cast<uint64_t>(laine_karras(i, s0)) << 32 | laine_karras(d1, s1));
+    out[i] = {to_unit(static_cast<uint32_t>(r >> 32)), to_unit(static_cast<uint32_t>(r))};
+  }
 }
 
 }  // namespace
