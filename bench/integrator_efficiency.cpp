@@ -70,6 +70,14 @@ int main(int argc, char** argv) {
     const int w = std::atoi(argv[2]), h = std::atoi(argv[3]), ref_spp = std::atoi(argv[4]);
     if (w <= 0 || h <= 0 || ref_spp < 2)
       throw std::runtime_error("width and height must be positive, reference spp ≥ 2");
+    parse_integrator(argv[5]);
+    for (int k = 6; k + 1 < argc; k += 2) {  // every render's arguments checked before the long reference
+      const std::string what = argv[k];
+      parse_integrator(what.substr(0, what.find(':')));
+      if (what.find(':') != std::string::npos) make_sampler(what.substr(what.find(':') + 1), 1);
+      if (std::atoi(argv[k + 1]) <= 0)
+        throw std::runtime_error(std::string("spp must be positive, got '") + argv[k + 1] + "'");
+    }
     const Scene s = file == "box" ? default_scene(compiled_metals()) : load_scene_file(file, compiled_metals());
 
     const std::string key = (file == "box" ? std::string("box") : nk::sha256_file(file)) + " " + argv[2] + "x" +
