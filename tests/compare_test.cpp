@@ -28,7 +28,7 @@ TEST(Compare, SeveralIntegratorsInOneRunAgainstOneBaseline) {
   std::string out;
   ASSERT_EQ(
       run(std::string(NKRENDER_EXE) + " compare --width 16 --height 16 --spp 4,8 --grid-spp 8 --reference-spp 1024 " +
-              "--crop 4,4,8,8 --threads 1 --integrator path,bdpt --out " + dir.path,
+              "--crop 4,4,8,8 --threads 1 --integrator path,bdpt --capitulum-random rotate --out " + dir.path,
           dir, out),
       0)
       << out;
@@ -38,6 +38,7 @@ TEST(Compare, SeveralIntegratorsInOneRunAgainstOneBaseline) {
   const nlohmann::json r = nlohmann::json::parse(nk::test::read_file(dir / "results.json"));
   EXPECT_EQ(r["baseline"], "random");
   EXPECT_EQ(r["integrators"], nlohmann::json({"path", "bdpt"}));
+  EXPECT_EQ(r["capitulum_randomisation"], "rotate");
   // The reference's MSE as compare estimates it: the baseline's at the lowest spp, scaled to the reference's.
   const double mse_ref = std::pow(r["results"]["4"]["random"]["rmse"].get<double>(), 2) * 4 / 1024;
   EXPECT_NEAR(r["reference_rmse_estimate"].get<double>(), std::sqrt(mse_ref), 1e-12);

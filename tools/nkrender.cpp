@@ -22,6 +22,14 @@
 
 namespace {
 
+// --capitulum-random's values (checked by CLI11 before this is called).
+nkr::CapitulumRandomisation randomisation(const std::string& name) {
+  return name == "rotate"   ? nkr::CapitulumRandomisation::rotate
+         : name == "offset" ? nkr::CapitulumRandomisation::offset
+         : name == "none"   ? nkr::CapitulumRandomisation::none
+                            : nkr::CapitulumRandomisation::rotate_jitter;
+}
+
 std::atomic<bool> g_interrupted{false};
 extern "C" void on_sigint(int) { g_interrupted.store(true); }
 
@@ -148,6 +156,13 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->capture_default_str()
       ->check(CLI::IsMember({"path", "bdpt", "path+light"}));
+  std::string compare_randomise = "rotate-jitter";
+  compare
+      ->add_option("--capitulum-random", compare_randomise,
+                   "the capitulum's randomisation per pixel (capitulum and capitulum-sobol): rotate-jitter, rotate, "
+                   "offset, none")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"rotate-jitter", "rotate", "offset", "none"}));
   compare->add_option("--out", co.out, "output folder")->capture_default_str();
   compare
       ->add_option("--structured-2d", co.sampler_options.structured_2d,
@@ -168,6 +183,7 @@ int main(int argc, char** argv) {
     std::signal(SIGINT, SIG_DFL);  // compare writes each result atomically; Ctrl-C just stops it
     try {
       if (crop.size() == 4) co.crop = {crop[0], crop[1], crop[2], crop[3]};
+      co.sampler_options.capitulum = randomisation(compare_randomise);
       co.integrators.clear();
       for (const auto& name : compare_integrators) co.integrators.push_back(nkr::parse_integrator(name));
       if (std::find(co.spp.begin(), co.spp.end(), co.grid_spp) == co.spp.end()) co.spp.push_back(co.grid_spp);
@@ -180,10 +196,7 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
-  rs.sampler_options.capitulum = randomise == "rotate"   ? nkr::CapitulumRandomisation::rotate
-                                 : randomise == "offset" ? nkr::CapitulumRandomisation::offset
-                                 : randomise == "none"   ? nkr::CapitulumRandomisation::none
-                                                         : nkr::CapitulumRandomisation::rotate_jitter;
+  rs.sampler_options.capitulum = randomisation(randomise);
   rs.integrator.method = nkr::parse_integrator(integrator);
 
   try {

@@ -245,6 +245,19 @@ int run_compare(const CompareOptions& o, const nkr::Scene& scene) {
       {"results", results},
       {"reference_rmse_estimate", std::sqrt(mse_ref)},
       {"rmse_slope_vs_spp", slopes},
+      {"capitulum_randomisation",
+       [&] {
+         switch (o.sampler_options.capitulum) {
+           case nkr::CapitulumRandomisation::rotate:
+             return "rotate";
+           case nkr::CapitulumRandomisation::offset:
+             return "offset";
+           case nkr::CapitulumRandomisation::none:
+             return "none";
+           default:
+             return "rotate-jitter";
+         }
+       }()},
       {"structured_dimensions", {{"2d", o.sampler_options.structured_2d}, {"1d", o.sampler_options.structured_1d}}},
       {"efficiency",
        "efficiency_ratio_to_random = (MSE_baseline × CPU s_baseline) / (MSE × CPU s), MSE corrected for the "
