@@ -16,12 +16,7 @@ namespace {
 namespace fs = std::filesystem;
 using nk::test::ScratchDir;
 
-int run(const std::string& command, const ScratchDir& dir, std::string& output) {
-  const std::string log = dir / "log.txt";
-  const int s = std::system((command + " > " + log + " 2>&1").c_str());
-  output = nk::test::read_file(log);
-  return WIFEXITED(s) ? WEXITSTATUS(s) : -1;
-}
+const auto run = &nk::test::run_capturing;  // exit status, and what the command printed
 
 TEST(Compare, SeveralIntegratorsInOneRunAgainstOneBaseline) {
   ScratchDir dir("compare");

@@ -30,13 +30,7 @@ nk::Vec3 lab_to_xyz(double l, double a, double b, const nk::Vec3& white) {
   return {white[0] * finv(fx), white[1] * finv(fy), white[2] * finv(fz)};
 }
 
-// Runs a command, returning its exit status and (through `output`) what it printed on stdout and stderr.
-int run(const std::string& command, const ScratchDir& dir, std::string& output) {
-  const std::string log = dir / "log.txt";
-  const int s = std::system((command + " > " + log + " 2>&1").c_str());
-  output = nk::test::read_file(log);
-  return WIFEXITED(s) ? WEXITSTATUS(s) : -1;
-}
+const auto run = &nk::test::run_capturing;  // exit status, and what the command printed
 
 std::vector<float> read_map_exr(const std::string& path, int& w, int& h, std::string& quantity) {
   Imf::InputFile file(path.c_str());

@@ -1,9 +1,11 @@
 // Helpers shared by the tests: the data root and scratch files.
 #pragma once
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -56,6 +58,15 @@ inline std::string write_file(const std::string& dir, const std::string& name, c
 inline std::string read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Runs a shell command, returning its exit status and (through `output`) what it printed on stdout and
+// stderr, captured in `dir`.
+inline int run_capturing(const std::string& command, const std::string& dir, std::string& output) {
+  const std::string log = dir + "/log.txt";
+  const int s = std::system((command + " > " + log + " 2>&1").c_str());
+  output = read_file(log);
+  return WIFEXITED(s) ? WEXITSTATUS(s) : -1;
 }
 
 // A catalog of the source catalog's entries named in `names` (and, if asked, its first coated entry),

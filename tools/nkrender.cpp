@@ -22,14 +22,6 @@
 
 namespace {
 
-// --capitulum-random's values (checked by CLI11 before this is called).
-nkr::CapitulumRandomisation randomisation(const std::string& name) {
-  return name == "rotate"   ? nkr::CapitulumRandomisation::rotate
-         : name == "offset" ? nkr::CapitulumRandomisation::offset
-         : name == "none"   ? nkr::CapitulumRandomisation::none
-                            : nkr::CapitulumRandomisation::rotate_jitter;
-}
-
 std::atomic<bool> g_interrupted{false};
 extern "C" void on_sigint(int) { g_interrupted.store(true); }
 
@@ -105,7 +97,7 @@ int main(int argc, char** argv) {
                  "path (path tracing with next-event estimation), bdpt (bidirectional: converges on caustics) or "
                  "path+light (only the path-tracing and light-tracing strategies of bdpt: cheaper, caustics too)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"path", "bdpt", "path+light"}));
+      ->check(CLI::IsMember(nkr::integrator_names()));
   app.add_option("--sampler", rs.sampler, "sampling strategy")
       ->capture_default_str()
       ->check(CLI::IsMember(nkr::sampler_names()));
@@ -113,7 +105,7 @@ int main(int argc, char** argv) {
   app.add_option("--capitulum-random", randomise,
                  "capitulum randomisation per pixel: rotate-jitter, rotate, offset, none")
       ->capture_default_str()
-      ->check(CLI::IsMember({"rotate-jitter", "rotate", "offset", "none"}));
+      ->check(CLI::IsMember(nkr::capitulum_randomisation_names()));
   app.add_option("--fresnel", fresnel,
                  "conductor Fresnel: the compiled LUT, the full spectral integral per hit, or an engine's cheap model "
                  "with parameters from the LUT: schlick (F0), f82 (F82-tint: F0 and the LUT at 81.8 deg, cos 1/7)")
@@ -155,14 +147,14 @@ int main(int argc, char** argv) {
                    "sampler, all relative to random sampling with the first; the reference is path traced)")
       ->delimiter(',')
       ->capture_default_str()
-      ->check(CLI::IsMember({"path", "bdpt", "path+light"}));
+      ->check(CLI::IsMember(nkr::integrator_names()));
   std::string compare_randomise = "rotate-jitter";
   compare
       ->add_option("--capitulum-random", compare_randomise,
                    "the capitulum's randomisation per pixel (capitulum and capitulum-sobol): rotate-jitter, rotate, "
                    "offset, none")
       ->capture_default_str()
-      ->check(CLI::IsMember({"rotate-jitter", "rotate", "offset", "none"}));
+      ->check(CLI::IsMember(nkr::capitulum_randomisation_names()));
   compare->add_option("--out", co.out, "output folder")->capture_default_str();
   compare
       ->add_option("--structured-2d", co.sampler_options.structured_2d,
@@ -183,7 +175,7 @@ int main(int argc, char** argv) {
     std::signal(SIGINT, SIG_DFL);  // compare writes each result atomically; Ctrl-C just stops it
     try {
       if (crop.size() == 4) co.crop = {crop[0], crop[1], crop[2], crop[3]};
-      co.sampler_options.capitulum = randomisation(compare_randomise);
+      co.sampler_options.capitulum = nkr::parse_capitulum_randomisation(compare_randomise);
       co.integrators.clear();
       for (const auto& name : compare_integrators) co.integrators.push_back(nkr::parse_integrator(name));
       if (std::find(co.spp.begin(), co.spp.end(), co.grid_spp) == co.spp.end()) co.spp.push_back(co.grid_spp);
@@ -196,7 +188,7 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
-  rs.sampler_options.capitulum = randomisation(randomise);
+  rs.sampler_options.capitulum = nkr::parse_capitulum_randomisation(randomise);
   rs.integrator.method = nkr::parse_integrator(integrator);
 
   try {

@@ -245,19 +245,7 @@ int run_compare(const CompareOptions& o, const nkr::Scene& scene) {
       {"results", results},
       {"reference_rmse_estimate", std::sqrt(mse_ref)},
       {"rmse_slope_vs_spp", slopes},
-      {"capitulum_randomisation",
-       [&] {
-         switch (o.sampler_options.capitulum) {
-           case nkr::CapitulumRandomisation::rotate:
-             return "rotate";
-           case nkr::CapitulumRandomisation::offset:
-             return "offset";
-           case nkr::CapitulumRandomisation::none:
-             return "none";
-           default:
-             return "rotate-jitter";
-         }
-       }()},
+      {"capitulum_randomisation", nkr::capitulum_randomisation_name(o.sampler_options.capitulum)},
       {"structured_dimensions", {{"2d", o.sampler_options.structured_2d}, {"1d", o.sampler_options.structured_1d}}},
       {"efficiency",
        "efficiency_ratio_to_random = (MSE_baseline × CPU s_baseline) / (MSE × CPU s), MSE corrected for the "

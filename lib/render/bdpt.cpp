@@ -101,8 +101,6 @@ float pdf(const Context& c, const Vertex& v, const Vertex* prev, const Vertex& n
   return to_area(p, v, next);
 }
 
-float power_heuristic(float a, float b) { return a * a / (a * a + b * b); }
-
 // Cosines at both ends over the squared distance (the geometry term; shading normals at surfaces).
 float geometry(const Vertex& a, const Vertex& b) {
   const V3 d = b.p - a.p;

@@ -6,10 +6,6 @@
 #include "scratches.h"
 
 namespace nkr {
-namespace {
-float power_heuristic(float a, float b) { return a * a / (a * a + b * b); }
-}  // namespace
-
 const char* integrator_name(IntegratorSettings::Method m) {
   switch (m) {
     case IntegratorSettings::Method::bdpt:
@@ -19,6 +15,11 @@ const char* integrator_name(IntegratorSettings::Method m) {
     default:
       return "path";
   }
+}
+
+const std::vector<std::string>& integrator_names() {
+  static const std::vector<std::string> names{"path", "bdpt", "path+light"};
+  return names;
 }
 
 IntegratorSettings::Method parse_integrator(const std::string& name) {

@@ -67,15 +67,6 @@ uint32_t permute_index(uint32_t i, uint32_t l, uint32_t p) {
 
 namespace {
 
-// Both 32-bit halves of x bit-reversed in place, in the steps one reversal takes (Sobol's two dimensions at once).
-uint64_t reverse_bits_halves(uint64_t x) {
-  x = ((x & 0x0000ffff0000ffffull) << 16) | ((x >> 16) & 0x0000ffff0000ffffull);
-  x = ((x & 0x00ff00ff00ff00ffull) << 8) | ((x >> 8) & 0x00ff00ff00ff00ffull);
-  x = ((x & 0x0f0f0f0f0f0f0f0full) << 4) | ((x >> 4) & 0x0f0f0f0f0f0f0f0full);
-  x = ((x & 0x3333333333333333ull) << 2) | ((x >> 2) & 0x3333333333333333ull);
-  return ((x & 0x5555555555555555ull) << 1) | ((x >> 1) & 0x5555555555555555ull);
-}
-
 uint32_t reverse_bits(uint32_t x) {
   x = (x << 16) | (x >> 16);
   x = ((x & 0x00ff00ffu) << 8) | ((x & 0xff00ff00u) >> 8);
@@ -114,15 +105,22 @@ float radical_inverse(uint32_t base, uint32_t i) {
   return static_cast<float>(std::min(r, 1.0 - 0x1p-53));
 }
 
-// Owen-scrambled Sobol (0, 2) point j, seed s. owen_scramble(x) is reverse(laine_karras(reverse(x))); the two
-// dimensions are built reversed already (reverse(van der Corput(j)) = j), which saves four of six bit reversals.
-P2 sobol_point(uint32_t j, uint64_t s) {
-  return {to_unit(reverse_bits(laine_karras(j, static_cast<uint32_t>(s >> 32)))),
-          to_unit(reverse_bits(laine_karras(sobol_dim1_reversed(j), static_cast<uint32_t>(mix64(s)))))};
+// The two dimensions' scramble seeds from the sampler's seed s.
+uint32_t sobol_seed0(uint64_t s) { return static_cast<uint32_t>(s >> 32); }
+uint32_t sobol_seed1(uint64_t s) { return static_cast<uint32_t>(mix64(s)); }
+
+// Owen-scrambled Sobol (0, 2) point j, given its second dimension d1 = sobol_dim1_reversed(j). owen_scramble(x) is
+// reverse(laine_karras(reverse(x))); the two dimensions are built reversed already (reverse(van der Corput(j)) =
+// j), which saves four of six bit reversals.
+P2 sobol_point(uint32_t j, uint32_t d1, uint32_t seed0, uint32_t seed1) {
+  return {to_unit(reverse_bits(laine_karras(j, seed0))), to_unit(reverse_bits(laine_karras(d1, seed1)))};
 }
 // Point i with its index scrambled too (the per-call path), and the first N points in order (the tables: a
 // prefix of a (0, 2)-sequence, which the shuffle pads).
-P2 sobol_point_shuffled(uint32_t i, uint64_t s) { return sobol_point(owen_scramble(i, static_cast<uint32_t>(s)), s); }
+P2 sobol_point_shuffled(uint32_t i, uint64_t s) {
+  const uint32_t j = owen_scramble(i, static_cast<uint32_t>(s));
+  return sobol_point(j, sobol_dim1_reversed(j), sobol_seed0(s), sobol_seed1(s));
+}
 
 // Prefix XORs of the second dimension's direction numbers (bit-reversed): kSobolSteps[m] = v_0 ^ ... ^ v_m.
 constexpr std::array<uint32_t, 32> sobol_steps() {
@@ -137,12 +135,11 @@ constexpr std::array<uint32_t, 32> kSobolSteps = sobol_steps();
 // dimension changes by the XOR of those bits' direction numbers: one table read per point instead of a loop
 // over the bits of i (sobol_dim1_reversed).
 void sobol_fill(P2* out, uint32_t n, uint64_t s) {
-  const uint32_t s0 = static_cast<uint32_t>(s >> 32), s1 = static_cast<uint32_t>(mix64(s));
+  const uint32_t s0 = sobol_seed0(s), s1 = sobol_seed1(s);
   uint32_t d1 = 0;
   for (uint32_t i = 0; i < n; ++i) {
     if (i > 0) d1 ^= kSobolSteps[__builtin_ctz(i)];
-    const uint64_t r = reverse_bits_halves(static_cast<uint64_t>(laine_karras(i, s0)) << 32 | laine_karras(d1, s1));
-    out[i] = {to_unit(static_cast<uint32_t>(r >> 32)), to_unit(static_cast<uint32_t>(r))};
+    out[i] = sobol_point(i, d1, s0, s1);
   }
 }
 
@@ -367,6 +364,32 @@ class CapitulumSampler final : public PaddedSampler {
 };
 
 }  // namespace
+
+const char* capitulum_randomisation_name(CapitulumRandomisation r) {
+  switch (r) {
+    case CapitulumRandomisation::rotate:
+      return "rotate";
+    case CapitulumRandomisation::offset:
+      return "offset";
+    case CapitulumRandomisation::none:
+      return "none";
+    default:
+      return "rotate-jitter";
+  }
+}
+
+const std::vector<std::string>& capitulum_randomisation_names() {
+  static const std::vector<std::string> names{"rotate-jitter", "rotate", "offset", "none"};
+  return names;
+}
+
+CapitulumRandomisation parse_capitulum_randomisation(const std::string& name) {
+  for (auto r : {CapitulumRandomisation::rotate_jitter, CapitulumRandomisation::rotate, CapitulumRandomisation::offset,
+                 CapitulumRandomisation::none})
+    if (name == capitulum_randomisation_name(r)) return r;
+  throw std::invalid_argument("unknown capitulum randomisation '" + name +
+                              "': expected rotate-jitter, rotate, offset or none");
+}
 
 const std::vector<std::string>& sampler_names() {
   static const std::vector<std::string> names{"random", "stratified", "sobol",

@@ -68,6 +68,11 @@ enum class CapitulumRandomisation {
   none,           // the bare spiral: the same points in every pixel (shows the aliasing randomisation prevents)
 };
 
+// By name: "rotate-jitter", "rotate", "offset", "none"; parse throws std::invalid_argument naming them.
+const char* capitulum_randomisation_name(CapitulumRandomisation r);
+const std::vector<std::string>& capitulum_randomisation_names();
+CapitulumRandomisation parse_capitulum_randomisation(const std::string& name);
+
 // The order a capitulum set is visited in: natural (i = 0 ... N−1, inside out) or bit-reversed, whose
 // prefixes spread over the whole disk.
 enum class VisitOrder { natural, bit_reversed };
