@@ -1,5 +1,9 @@
 // `nkrender compare` end to end: every integrator asked for, with every sampler, against one reference, and
 // the efficiency figures recomputed here from the times and errors it reports.
+#include <ImfHeader.h>
+#include <ImfInputFile.h>
+#include <ImfIntAttribute.h>
+#include <ImfStringAttribute.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -54,6 +58,17 @@ TEST(Compare, SeveralIntegratorsInOneRunAgainstOneBaseline) {
           << name << " at " << spp;
       EXPECT_GT(e["paths_per_cpu_second"].get<double>(), 0);
     }
+  }
+  // Each image says what it is: its integrator, sampler, spp and seed, and its colour space's chromaticities.
+  {
+    Imf::InputFile exr((dir / "sobol_bdpt_8spp.exr").c_str());
+    const Imf::Header& h = exr.header();
+    EXPECT_EQ(h.typedAttribute<Imf::StringAttribute>("nkrender_integrator").value(), "bdpt");
+    EXPECT_EQ(h.typedAttribute<Imf::StringAttribute>("nkrender_sampler").value(), "sobol");
+    EXPECT_EQ(h.typedAttribute<Imf::StringAttribute>("nkrender_capitulum_randomisation").value(), "rotate");
+    EXPECT_EQ(h.typedAttribute<Imf::IntAttribute>("nkrender_spp").value(), 8);
+    EXPECT_NE(h.findTypedAttribute<Imf::StringAttribute>("nkrender_color_space"), nullptr);
+    EXPECT_NE(h.find("chromaticities"), h.end());
   }
   const std::string md = nk::test::read_file(dir / "efficiency.md");
   EXPECT_NE(md.find("\npath:\n"), std::string::npos) << md;

@@ -1,5 +1,8 @@
 #include "sampler_comparison.h"
 
+#include <ImfIntAttribute.h>
+#include <ImfStringAttribute.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -11,14 +14,30 @@
 
 #include "gnuplot.h"
 #include "atomic_file.h"
+#include "color_space.h"
 #include "image_io.h"
 #include "progress.h"
 #include "sha256.h"
 
 namespace {
 
-void write_pair(const std::string& base, const nkr::Image& img) {
-  nk::write_exr_rgb(base + ".exr", Imf::Header(img.width, img.height), img.rgb);
+// An EXR header that says what the image is: linear RGB in the metals' space (chromaticities), and the render's
+// settings, as `nkrender` writes them.
+Imf::Header render_header(const nkr::Scene& scene, const nkr::RenderSettings& rs) {
+  const nk::ColorSpace cs = nk::color_space(scene.metals.color_space());
+  Imf::Header h = nk::exr_header(rs.width, rs.height, cs);
+  h.insert("nkrender_color_space", Imf::StringAttribute(cs.name + " (linear)"));
+  h.insert("nkrender_spp", Imf::IntAttribute(rs.spp));
+  h.insert("nkrender_sampler", Imf::StringAttribute(rs.sampler));
+  h.insert("nkrender_capitulum_randomisation",
+           Imf::StringAttribute(nkr::capitulum_randomisation_name(rs.sampler_options.capitulum)));
+  h.insert("nkrender_integrator", Imf::StringAttribute(nkr::integrator_name(rs.integrator.method)));
+  h.insert("nkrender_seed", Imf::StringAttribute(std::to_string(rs.seed)));
+  return h;
+}
+
+void write_pair(const std::string& base, const nkr::Image& img, const Imf::Header& h) {
+  nk::write_exr_rgb(base + ".exr", h, img.rgb);
   nk::write_png_srgb(base + ".png", img.width, img.height, img.rgb);
 }
 
@@ -51,7 +70,7 @@ nkr::Image reference(const CompareOptions& o, const nkr::Scene& scene) {
   nkr::Progress bar("reference ");
   nkr::Image img = nkr::render(scene, rs, stats, std::ref(bar));
   bar.finish();
-  nk::write_exr_rgb(path, Imf::Header(img.width, img.height), img.rgb);
+  nk::write_exr_rgb(path, render_header(scene, rs), img.rgb);
   return img;
 }
 
@@ -117,7 +136,7 @@ int run_compare(const CompareOptions& o, const nkr::Scene& scene) {
       std::printf("%-26s %5d %12.6f %12.6f %9.2f %9.2f %10.3f\n", en.key.c_str(), spp, e, rel, stats.seconds,
                   stats.cpu_seconds, e / base_rmse);
       std::string file = en.sampler + suffix(en.integrator) + "_" + std::to_string(spp) + "spp";
-      write_pair(o.out + "/" + file, img);
+      write_pair(o.out + "/" + file, img, render_header(scene, rs));
       if (spp == o.grid_spp) {
         grid_images[en.integrator].push_back(img);
         char buf[128];
