@@ -1,9 +1,11 @@
 #include "environment.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "image_io.h"
+#include "input_error.h"
 
 namespace nkr {
 
@@ -154,6 +156,14 @@ float EnvironmentMap::pdf(V3 d) const {
 EnvironmentMap load_environment_map(const std::string& path, float rotation_deg, float intensity) {
   int width = 0, height = 0;
   std::vector<float> rgb = nk::read_exr_rgb(path, width, height);
+  for (size_t i = 0; i < rgb.size(); ++i)  // radiance: a NaN, an infinity or a negative value is a broken map
+    if (!(rgb[i] >= 0) || !std::isfinite(rgb[i])) {
+      const size_t px = i / 3;
+      throw nk::InputError(path, 0,
+                           "texel at row " + std::to_string(px / width) + ", column " + std::to_string(px % width) +
+                               " has " + "RGB"[i % 3] + " = " + std::to_string(rgb[i]) +
+                               ": expected finite, non-negative radiance");
+    }
   return EnvironmentMap(width, height, std::move(rgb), rotation_deg, intensity);
 }
 

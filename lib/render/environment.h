@@ -85,7 +85,8 @@ class EnvironmentMap {
 // them, never the mean).
 inline float luminance(V3 c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; }
 
-// Reads an RGB OpenEXR lat-long map (nk::read_exr_rgb); throws naming the file.
+// Reads an RGB OpenEXR lat-long map (nk::read_exr_rgb); throws naming the file, and for a texel that is NaN,
+// infinite or negative, its row and column (the constructor, for generated maps, clamps those to zero).
 EnvironmentMap load_environment_map(const std::string& path, float rotation_deg, float intensity);
 
 }  // namespace nkr

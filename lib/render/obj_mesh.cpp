@@ -1,12 +1,28 @@
 #include "obj_mesh.h"
 
+#include <ostream>
+#include <filesystem>
+
 #include "input_error.h"
 #include "text_fields.h"
 
 namespace nkr {
+namespace {
+bool degenerate(const Triangle& t) {
+  const float area2 = length(cross(t.b - t.a, t.c - t.a));
+  return !(area2 > 0) || !std::isfinite(area2);
+}
+}  // namespace
 
-std::vector<Triangle> load_obj(const std::string& path, int material, float scale, V3 translate) {
+std::vector<Triangle> load_obj(const std::string& path, int material, float scale, V3 translate,
+                               std::ostream* warnings) {
+  std::error_code ec;
+  if (const auto bytes = std::filesystem::file_size(path, ec); !ec && bytes > kMaxObjBytes)
+    throw nk::InputError(
+        path, 0,
+        "file of " + std::to_string(bytes) + " bytes: at most " + std::to_string(kMaxObjBytes) + " bytes are read");
   const auto lines = nk::read_text_lines(path);
+  long dropped = 0;
   std::vector<V3> v, vn;
   std::vector<Triangle> tris;
   auto numbers3 = [&](const std::vector<std::string>& f, int ln) {
@@ -15,6 +31,7 @@ std::vector<Triangle> load_obj(const std::string& path, int material, float scal
       auto x = nk::parse_number(f[k + 1]);
       if (!x) throw nk::InputError(path, ln, "expected a number, got '" + f[k + 1] + "'");
       c[k] = static_cast<float>(*x);
+      if (!std::isfinite(c[k])) throw nk::InputError(path, ln, "expected a finite number, got '" + f[k + 1] + "'");
     }
     return V3{c[0], c[1], c[2]};
   };
@@ -60,11 +77,22 @@ std::vector<Triangle> load_obj(const std::string& path, int material, float scal
           t.smooth = true, t.na = vn[n0], t.nb = vn[n1], t.nc = vn[n2];
           t.ta = t.tb = t.tc = t.b - t.a;
         }
+        if (degenerate(t)) {
+          ++dropped;
+          continue;
+        }
+        if (tris.size() == kMaxTriangles)
+          throw nk::InputError(path, ln, "more than " + std::to_string(kMaxTriangles) + " triangles");
         tris.push_back(t);
       }
     }
   }
-  if (tris.empty()) throw nk::InputError(path, 0, "no faces: expected 'v' and 'f' lines");
+  if (dropped > 0 && warnings)  // one line for the whole file: a scanned mesh can hold thousands of slivers
+    *warnings << "warning: " << path << ": dropped " << dropped << " degenerate (zero-area) triangle"
+              << (dropped == 1 ? "" : "s") << "\n";
+  if (tris.empty())
+    throw nk::InputError(path, 0,
+                         dropped > 0 ? "every face is degenerate (zero area)" : "no faces: expected 'v' and 'f' lines");
   return tris;
 }
 

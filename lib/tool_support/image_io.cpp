@@ -50,11 +50,20 @@ void write_exr_file(const std::string& tmp, Imf::Header header, const std::vecto
   }
 }
 
-std::vector<float> read_exr_rgb(const std::string& path, int& width, int& height) {
+std::vector<float> read_exr_rgb(const std::string& path, int& width, int& height, long long max_pixels) {
   try {
     Imf::InputFile file(path.c_str());
     const auto box = file.header().dataWindow();
-    width = box.max.x - box.min.x + 1, height = box.max.y - box.min.y + 1;
+    const long long w = static_cast<long long>(box.max.x) - box.min.x + 1,
+                    h = static_cast<long long>(box.max.y) - box.min.y + 1;
+    if (w <= 0 || h <= 0 || w > max_pixels / h)  // before allocating: a header can claim any size
+      throw std::runtime_error("image of " + std::to_string(w) + " x " + std::to_string(h) +
+                               " pixels: expected at least 1 x 1 and at most " + std::to_string(max_pixels) +
+                               " pixels");
+    for (const char* c : {"R", "G", "B"})
+      if (!file.header().channels().findChannel(c))
+        throw std::runtime_error(std::string("no ") + c + " channel: expected an RGB image");
+    width = static_cast<int>(w), height = static_cast<int>(h);
     std::vector<float> rgb(static_cast<size_t>(width) * height * 3);
     Imf::FrameBuffer fb;
     const size_t px = 3 * sizeof(float),

@@ -20,8 +20,13 @@ void write_exr_rgb(const std::string& path, Imf::Header header, const std::vecto
 void write_exr_file(const std::string& file, Imf::Header header, const std::vector<float>& rgb,
                     const std::string& path);
 
-// Reads an RGB OpenEXR image (any pixel type) into linear float RGB; throws naming the file.
-std::vector<float> read_exr_rgb(const std::string& path, int& width, int& height);
+// The largest image read: 2^27 pixels (1.5 GB of float RGB), checked against the header before allocating.
+constexpr long long kMaxImagePixels = 1LL << 27;
+
+// Reads an RGB OpenEXR image (any pixel type) into linear float RGB; throws naming the file, also for an image
+// of more than `max_pixels` pixels or one without R, G and B channels.
+std::vector<float> read_exr_rgb(const std::string& path, int& width, int& height,
+                                long long max_pixels = kMaxImagePixels);
 
 // sRGB encoding of a linear value (IEC 61966-2-1).
 float srgb_encode(float linear);
