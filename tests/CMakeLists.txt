@@ -8,7 +8,10 @@ target_link_libraries(nkc_tests PRIVATE nkcore nk_microfacet GTest::gtest_main)
 target_include_directories(nkc_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/templates)  # nk_lut.h as nkc writes it
 target_compile_definitions(nkc_tests PRIVATE
   NKC_EXE="$<TARGET_FILE:nkc>" NKRENDER_EXE="$<TARGET_FILE:nkrender>" EXAMPLE_EXE="$<TARGET_FILE:example_lookup>" TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-target_sources(nkc_tests PRIVATE readme_test.cpp)
+target_sources(nkc_tests PRIVATE readme_test.cpp docs_test.cpp)
+# docs_test runs every tool's --help against the option lists in docs/.
+target_compile_definitions(nkc_tests PRIVATE NKENV_EXE="$<TARGET_FILE:nkenv>" NKSAMPLING_EXE="$<TARGET_FILE:nksampling>")
+add_dependencies(nkc_tests nkenv nksampling)
 target_link_libraries(nkc_tests PRIVATE nkrender_core)  # the report's parts: gnuplot, the crop grid
 add_dependencies(nkc_tests nkc nkrender example_lookup luts)
 # Every test is bounded: the slowest take a few seconds in Release, a few times that under ASan + UBSan.

@@ -1,6 +1,7 @@
-// The README's numbers are the compiler's: its catalog table (F0 per metal) and its cheap-model table
-// (CIEDE2000 of each model) are checked against generated/manifest.json, at the precision they print, so
-// the documentation cannot drift from what `nkc compile` makes.
+// The documentation's numbers are the compiler's: the catalog table (F0 per metal, docs/catalog.md), the
+// cheap-model table (CIEDE2000 of each model, docs/studies/cheap_models.md) and the coatings table
+// (docs/nkc.md) are checked against generated/manifest.json, at the precision they print, so the
+// documentation cannot drift from what `nkc compile` makes.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -29,9 +30,9 @@ std::vector<std::string> cells(const std::string& line) {
   return out;
 }
 
-// The body rows of the README table whose header line starts with `header`.
-std::vector<std::vector<std::string>> table(const std::string& header) {
-  std::istringstream in(test::read_file(std::string(NKC_SOURCE_DIR) + "/README.md"));
+// The body rows of the table in `page` (relative to the source tree) whose header line starts with `header`.
+std::vector<std::vector<std::string>> table(const std::string& page, const std::string& header) {
+  std::istringstream in(test::read_file(std::string(NKC_SOURCE_DIR) + "/" + page));
   std::string line;
   while (std::getline(in, line) && line.rfind(header, 0) != 0) {
   }
@@ -43,7 +44,7 @@ std::vector<std::vector<std::string>> table(const std::string& header) {
 
 json manifest() { return json::parse(test::read_file(std::string(NKC_SOURCE_DIR) + "/generated/manifest.json")); }
 
-// The manifest's bare metals by `key` ("name" or "display_name"); names the README leaves out are reported.
+// The manifest's bare metals by `key` ("name" or "display_name"); names a table leaves out are reported.
 // Coated materials have a table of their own (checked below).
 std::map<std::string, json> by(const json& m, const char* key) {
   std::map<std::string, json> out;
@@ -60,23 +61,23 @@ void expect_every_material_has_a_row(const std::map<std::string, json>& material
     for (const auto& row : rows) found |= !row.empty() && row[0] == name;
     if (!found) missing += " " + name;
   }
-  EXPECT_TRUE(missing.empty()) << "compiled but not in the README's table:" << missing;
+  EXPECT_TRUE(missing.empty()) << "compiled but not in the table:" << missing;
 }
 
 // A number printed with `decimals` decimals stands for the value it rounds from.
 void expect_printed(const std::string& printed, double value, int decimals, const std::string& where) {
   EXPECT_NEAR(std::stod(printed), value, 0.5 * std::pow(10.0, -decimals) + 1e-9)
-      << where << ": README says " << printed << ", manifest " << value;
+      << where << ": the docs say " << printed << ", manifest " << value;
 }
 
 TEST(Readme, CatalogTableF0IsTheManifests) {
-  const auto rows = table("| metal | dataset | F0 (linear sRGB) |");
-  ASSERT_FALSE(rows.empty()) << "the README's catalog table is gone";
+  const auto rows = table("docs/catalog.md", "| metal | dataset | F0 (linear sRGB) |");
+  ASSERT_FALSE(rows.empty()) << "docs/catalog.md's catalog table is gone";
   const auto materials = by(manifest(), "name");
   expect_every_material_has_a_row(materials, rows);
   for (const auto& row : rows) {
     ASSERT_GE(row.size(), 3u);
-    ASSERT_TRUE(materials.count(row[0])) << row[0] << " is in the README but not compiled";
+    ASSERT_TRUE(materials.count(row[0])) << row[0] << " is in the table but not compiled";
     const json& mat = materials.at(row[0]);
     EXPECT_EQ("nk/" + row[1], mat["source"].get<std::string>()) << row[0];
     std::istringstream f0(row[2]);
@@ -104,14 +105,14 @@ void expect_model_cell(const std::string& cell, const json& error, const std::st
 }
 
 TEST(Readme, CheapModelTableIsTheManifests) {
-  const auto rows = table("| metal | Schlick (F0 from the LUT) |");
-  ASSERT_FALSE(rows.empty()) << "the README's cheap-model table is gone";
+  const auto rows = table("docs/studies/cheap_models.md", "| metal | Schlick (F0 from the LUT) |");
+  ASSERT_FALSE(rows.empty()) << "docs/studies/cheap_models.md's cheap-model table is gone";
   const auto materials = by(manifest(), "display_name");
   expect_every_material_has_a_row(materials, rows);
   const char* models[4] = {"schlick", "f82_tint", "rgb_projected_ior", "rgb_sampled_ior"};
   for (const auto& row : rows) {
     ASSERT_EQ(row.size(), 5u) << row[0];
-    ASSERT_TRUE(materials.count(row[0])) << row[0] << " is in the README but not compiled";
+    ASSERT_TRUE(materials.count(row[0])) << row[0] << " is in the table but not compiled";
     const json& mat = materials.at(row[0]);
     for (int k = 0; k < 4; ++k)
       expect_model_cell(row[k + 1], mat["models"][models[k]]["error"], row[0] + " " + models[k]);
@@ -120,8 +121,8 @@ TEST(Readme, CheapModelTableIsTheManifests) {
 
 // "| anodised_titanium | TiO2 (Sarkar) over ti.nk | 0–300 nm | 33 × 129 | 0.332 |": the coatings table.
 TEST(Readme, CoatingTableIsTheManifests) {
-  const auto rows = table("| material | film over substrate | range | size (μ × d) | worst ΔE00 |");
-  ASSERT_FALSE(rows.empty()) << "the README's coatings table is gone";
+  const auto rows = table("docs/nkc.md", "| material | film over substrate | range | size (μ × d) | worst ΔE00 |");
+  ASSERT_FALSE(rows.empty()) << "docs/nkc.md's coatings table is gone";
   int coated = 0;
   const json m = manifest();
   for (const json& mat : m["materials"]) {
@@ -132,7 +133,7 @@ TEST(Readme, CoatingTableIsTheManifests) {
     const std::vector<std::string>* row = nullptr;
     for (const auto& r : rows)
       if (!r.empty() && r[0] == name) row = &r;
-    ASSERT_NE(row, nullptr) << name << " is coated but not in the README's coatings table";
+    ASSERT_NE(row, nullptr) << name << " is coated but not in docs/nkc.md's coatings table";
     ASSERT_EQ(row->size(), 5u) << name;
     EXPECT_EQ((*row)[3], std::to_string(f["mu_count"].get<int>()) + " × " + std::to_string(f["d_count"].get<int>()))
         << name;
