@@ -259,6 +259,23 @@ TEST(Docs, EveryCommandHasAnOptionsList) {
                                         << "': add <!-- options: " << command << " --> ... <!-- end options -->";
 }
 
+// The README's example scene (its first ```json block) loads and renders.
+TEST(Docs, ReadmeSceneRenders) {
+  const std::string readme = test::read_file(kSource + "/README.md");
+  const size_t begin = readme.find("```json\n"), end = readme.find("```", begin + 8);
+  ASSERT_NE(begin, std::string::npos) << "README.md has no ```json scene";
+  test::ScratchDir dir("docs_scene");
+  const std::string scene = test::write_file(dir, "scene.json", readme.substr(begin + 8, end - begin - 8));
+  std::string out;
+  EXPECT_EQ(test::run_capturing(
+                std::string(NKRENDER_EXE) + " " + scene + " --width 16 --height 12 --spp 2 -q -o " + (dir / "render"),
+                dir, out),
+            0)
+      << "README.md's scene does not render:\n"
+      << out;
+  EXPECT_TRUE(fs::exists(dir / "render.exr")) << out;
+}
+
 // GitHub's heading anchors: lower case, punctuation dropped, spaces to '-', repeats suffixed "-1", "-2".
 std::set<std::string> anchors(const std::string& path) {
   std::set<std::string> out;
