@@ -259,6 +259,35 @@ TEST(Docs, EveryCommandHasAnOptionsList) {
                                         << "': add <!-- options: " << command << " --> ... <!-- end options -->";
 }
 
+// The keywords of nkc_add_luts as docs/using-the-luts.md spells its signature, "nkc_add_luts(<target> CATALOG
+// <file> [OUTPUT_DIR <dir>] ...)", are those cmake/nkc_add_luts.cmake parses (cmake_parse_arguments).
+std::set<std::string> upper_words(const std::string& text) {
+  std::set<std::string> out;
+  const std::regex word(R"(\b[A-Z][A-Z0-9]*(_[A-Z0-9]+)*\b)");
+  for (std::sregex_iterator i(text.begin(), text.end(), word), end; i != end; ++i) out.insert((*i)[0].str());
+  return out;
+}
+
+TEST(Docs, NkcAddLutsSignatureIsTheFunctions) {
+  const std::string doc = test::read_file(kSource + "/docs/using-the-luts.md");
+  const size_t begin = doc.find("`nkc_add_luts(<target>"), end = doc.find(")`", begin);
+  ASSERT_NE(begin, std::string::npos) << "docs/using-the-luts.md: no `nkc_add_luts(<target> ...)` signature";
+  std::set<std::string> documented = upper_words(doc.substr(begin, end - begin));
+  for (const char* value : {"D65", "E", "A"}) documented.erase(value);  // ILLUMINANT's values
+  const std::string cmake = test::read_file(kSource + "/cmake/nkc_add_luts.cmake");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(cmake, m, std::regex(R"re(cmake_parse_arguments\(PARSE_ARGV 1 NKC "" "([A-Z_;]+)")re")))
+      << "cmake/nkc_add_luts.cmake: its cmake_parse_arguments line changed shape";
+  std::set<std::string> parsed;
+  for (const auto& k : split(m[1].str(), ';')) parsed.insert(k);
+  for (const auto& k : parsed)
+    EXPECT_TRUE(documented.count(k)) << "docs/using-the-luts.md: nkc_add_luts signature is missing " << k
+                                     << ", which cmake/nkc_add_luts.cmake accepts";
+  for (const auto& k : documented)
+    EXPECT_TRUE(parsed.count(k)) << "docs/using-the-luts.md: nkc_add_luts signature lists " << k
+                                 << ", which cmake/nkc_add_luts.cmake does not accept";
+}
+
 // The README's example scene (its first ```json block) loads and renders.
 TEST(Docs, ReadmeSceneRenders) {
   const std::string readme = test::read_file(kSource + "/README.md");
