@@ -60,10 +60,10 @@ std::vector<Option> help_options(const std::string& help) {
   std::vector<Option> out;
   std::istringstream in(help);
   std::string line;
-  while (std::getline(in, line) && line != "Options:") {
+  while (std::getline(in, line) && line != "Options:" && line != "OPTIONS:") {  // CLI11 2.3; 2.4 shouts
   }
   const std::regex first(R"(^  (-[^ ]+)(.*)$)"), choices(R"(^ [A-Z]+:\{([^}]*)\})"),
-      dflt(R"(=([^ ].*?)( {2,}|$| [a-z(]))");
+      dflt(R"(=([^ ].*?)( {2,}|$| [A-Za-z(]))");
   while (std::getline(in, line) && !line.empty()) {
     std::smatch m;
     if (!std::regex_match(line, m, first)) continue;  // a description's continuation
@@ -203,7 +203,7 @@ std::vector<std::string> subcommands(const std::string& help) {
   std::vector<std::string> out;
   std::istringstream in(help);
   std::string line;
-  while (std::getline(in, line) && line != "Subcommands:") {
+  while (std::getline(in, line) && line != "Subcommands:" && line != "SUBCOMMANDS:") {
   }
   while (std::getline(in, line) && !line.empty())
     if (line.rfind("  ", 0) == 0 && line[2] != ' ') out.push_back(split(trim(line), ' ')[0]);
