@@ -121,8 +121,10 @@ std::map<std::string, OptionList> docs_option_lists() {
         list = nullptr;
       } else if (list && line.rfind("| `-", 0) == 0) {  // a row (not the header or the |---| line)
         const auto cells = split(line.substr(1), '|');
-        if (cells.size() < 4) ADD_FAILURE() << rel << ":" << number << ": an options row needs 4 columns: " << line;
-        if (cells.size() < 4) continue;
+        if (cells.size() < 4) {
+          ADD_FAILURE() << rel << ":" << number << ": an options row needs 4 columns: " << line;
+          continue;
+        }
         Option o;
         for (std::sregex_iterator i(cells[0].begin(), cells[0].end(), name), end; i != end; ++i)
           o.names.push_back((*i)[2].str());
