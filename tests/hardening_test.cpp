@@ -11,7 +11,9 @@
 #include "environment.h"
 #include "image_io.h"
 #include "input_error.h"
+#include "metals.h"
 #include "obj_mesh.h"
+#include "scene_file.h"
 #include "test_support.h"
 
 namespace nkr {
@@ -104,6 +106,62 @@ TEST(Hardening, ObjNonFiniteCoordinateNamesTheLine) {
   const std::string e = error_of([&] { load_obj(path, 0, 1, {}); });
   EXPECT_EQ(e, path + ":2: expected a finite number, got '1e39'");
 }
+
+struct BadScene {
+  const char* name;
+  const char* object;  // the one object of the scene
+  const char* expect;  // the error after the file name
+};
+void PrintTo(const BadScene& b, std::ostream* os) { *os << b.name; }
+class SceneValue : public testing::TestWithParam<BadScene> {};
+
+TEST_P(SceneValue, IsRefusedNamingItsJsonPathAndTheRule) {
+  const std::string text = std::string(R"({"camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "fov": 40},
+    "objects": [)") + GetParam().object +
+                           "]}";
+  const std::string e = error_of([&] { load_scene_text("bad.json", text, compiled_metals()); });
+  EXPECT_EQ(e, std::string("bad.json: ") + GetParam().expect);
+}
+INSTANTIATE_TEST_SUITE_P(
+    Hardening, SceneValue,
+    testing::Values(
+        BadScene{
+            "negative_albedo",
+            R"({"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": {"type": "diffuse", "albedo": [0.5, -0.1, 0.5]}})",
+            "objects[0].material.albedo[1]: expected a reflectance in [0, 1], got -0.1"},
+        BadScene{
+            "albedo_above_one",
+            R"({"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": {"type": "diffuse", "albedo": [1.5, 0.5, 0.5]}})",
+            "objects[0].material.albedo[0]: expected a reflectance in [0, 1], got 1.5"},
+        BadScene{
+            "infinite_emission",
+            R"({"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": {"type": "diffuse", "emission": [1e39, 0, 0]}})",
+            "objects[0].material.emission: expected three finite numbers (as floats)"},
+        BadScene{
+            "negative_emission",
+            R"({"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": {"type": "diffuse", "emission": [1, -1, 0]}})",
+            "objects[0].material.emission: expected non-negative radiance"},
+        BadScene{
+            "zero_area_quad",
+            R"({"type": "quad", "corner": [0, 0, 0], "u": [0, 0, 0], "v": [1, 0, 0], "material": {"type": "diffuse"}})",
+            "objects[0]: expected a quad of non-zero area: 'u' and 'v' must be non-zero and not parallel"},
+        BadScene{
+            "parallel_quad",
+            R"({"type": "quad", "corner": [0, 0, 0], "u": [1, 0, 0], "v": [-2, 0, 0], "material": {"type": "diffuse"}})",
+            "objects[0]: expected a quad of non-zero area: 'u' and 'v' must be non-zero and not parallel"},
+        BadScene{
+            "film_on_a_bare_metal",
+            R"({"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": {"metal": "gold", "film_nm": 100}})",
+            "objects[0].material.metal: 'gold' has no film: compile a catalog entry with \"film\" to coat it"},
+        BadScene{
+            "film_out_of_range",
+            R"({"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": {"metal": "anodised_titanium", "film_nm": 301}})",
+            "objects[0].material.film_nm: expected a thickness in the compiled range 0.000000-300.000000 nm"},
+        BadScene{
+            "ramp_ends_coincide",
+            R"({"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": {"metal": "anodised_titanium", "film_ramp": {"from": [0, 1, 0], "to": [0, 1, 0], "thickness_nm": [0, 100]}}})",
+            "objects[0].material.film_ramp.to: expected a point other than 'from'"}),
+    [](const auto& i) { return std::string(i.param.name); });
 
 }  // namespace
 }  // namespace nkr

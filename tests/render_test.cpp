@@ -238,7 +238,7 @@ TEST(Render, DegenerateScenesNeverProduceNanOrInf) {
   }
   EXPECT_GT(sum, 0.0);
   const Scene s = load_scene_file(kScenes + "degenerate.json", compiled_metals());
-  EXPECT_EQ(s.lights.size(), 2u);  // the zero-area lamp is not a light
+  EXPECT_EQ(s.lights.size(), 2u);  // the lamp quad and the lamp sphere (a zero-area quad is now refused)
 }
 
 TEST(Render, DefaultSceneIsLitAndColoured) {

@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include <fmt/format.h>
+
 #include "input_error.h"
 #include "json_file.h"
 #include "mesh_generators.h"
@@ -55,7 +57,9 @@ struct Reader {
     const json& a = j[key];
     if (!a.is_array() || a.size() != 3 || !a[0].is_number() || !a[1].is_number() || !a[2].is_number())
       fail(at(where, key), "expected an array of three numbers [x, y, z]");
-    return {a[0].get<float>(), a[1].get<float>(), a[2].get<float>()};
+    const V3 v{a[0].get<float>(), a[1].get<float>(), a[2].get<float>()};
+    if (!finite(v)) fail(at(where, key), "expected three finite numbers (as floats)");
+    return v;
   }
   // "segments": [a, b], integers of at least 3, a × b bounded so that a typo cannot ask for gigabytes.
   std::array<int, 2> segments(const json& j, const std::string& where, std::array<int, 2> fallback) const {
@@ -130,6 +134,10 @@ Material parse_material(const Reader& r, const json& j, const std::string& where
   if (type == "diffuse") {
     r.only(j, where, {"type", "albedo", "emission"});
     m.albedo = r.vec(j, where, "albedo", V3{0.8f, 0.8f, 0.8f});
+    for (int c = 0; c < 3; ++c)  // a reflectance: above 1 a surface would create energy, below 0 absorb negatively
+      if (!(m.albedo[c] >= 0 && m.albedo[c] <= 1))
+        r.fail(where + ".albedo[" + std::to_string(c) + "]",
+               "expected a reflectance in [0, 1], got " + fmt::format("{}", m.albedo[c]));
   } else if (type == "conductor") {
     r.only(j, where, {"type", "metal", "roughness", "scratches", "emission", "film_nm", "film_ramp"});
     m.type = MaterialType::conductor;
@@ -238,7 +246,10 @@ Scene load_scene_text(const std::string& path, const std::string& text, MetalLib
       s.spheres.push_back({r.vec(o, where, "center"), radius, material});
     } else if (type == "quad") {
       r.only(o, where, {"type", "corner", "u", "v", "material"});
-      s.quads.emplace_back(r.vec(o, where, "corner"), r.vec(o, where, "u"), r.vec(o, where, "v"), material);
+      const V3 u = r.vec(o, where, "u"), v = r.vec(o, where, "v");
+      if (!(length(cross(u, v)) > 0))
+        r.fail(where, "expected a quad of non-zero area: 'u' and 'v' must be non-zero and not parallel");
+      s.quads.emplace_back(r.vec(o, where, "corner"), u, v, material);
     } else if (type == "mesh") {
       r.only(o, where, {"type", "file", "scale", "translate", "material"});
       const std::string file = (dir / r.string(o, where, "file")).string();
