@@ -41,12 +41,12 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 enable_testing()
 # Layout and allowed dependencies: README.md, "Layout".
-foreach(concept util datasets color optics tool_support nkc microfacet film multiscatter compensation gpu)
+foreach(concept util datasets color optics tool_support nkc microfacet film multiscatter compensation gpu outputs)
   add_subdirectory(lib/${concept})
 endforeach()
 
 add_executable(nkc tools/nkc.cpp)
-target_link_libraries(nkc PRIVATE nkcore CLI11::CLI11 nk_compensation)
+target_link_libraries(nkc PRIVATE nk_outputs CLI11::CLI11 nk_compensation)
 
 # Compile the catalog at build time when the datasets are present; otherwise build against the
 # committed generated/. Outputs regenerate only when the catalog, a dataset or nkc changes.
@@ -119,7 +119,7 @@ if(PROJECT_IS_TOP_LEVEL)
   # Benchmarks: `cmake --build build --target bench` builds them; scripts/bench.sh runs them.
   find_package(benchmark REQUIRED)
   add_executable(nk_bench EXCLUDE_FROM_ALL bench/nk_bench.cpp)
-  target_link_libraries(nk_bench PRIVATE nkrender_lib benchmark::benchmark)
+  target_link_libraries(nk_bench PRIVATE nkrender_lib nk_outputs benchmark::benchmark)
   target_compile_definitions(nk_bench PRIVATE NKC_EXE="$<TARGET_FILE:nkc>" NKRENDER_EXE="$<TARGET_FILE:nkrender>")
   add_dependencies(nk_bench nkc nkrender)
   add_custom_target(bench DEPENDS nk_bench)

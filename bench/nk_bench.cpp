@@ -14,6 +14,7 @@
 #include "data_path.h"
 #include "dataset.h"
 #include "metals.h"
+#include "outputs.h"
 #include "rough_tables.h"
 #include "renderer.h"
 

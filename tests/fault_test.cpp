@@ -108,13 +108,16 @@ TEST_F(FullDisk, CompileLeavesThePreviousOutputsIntact) {
   const Outcome measured = run_tool(compile + probe / "small" + " --angles 8");
   ASSERT_EQ(measured.status, 0) << measured.output;
   if (!mount_tmpfs(kib_on_tmpfs(probe / "small") + 64)) GTEST_SKIP() << "cannot mount a small tmpfs here (not root?)";
-  const Outcome small = run_tool(compile + dir_ + " --angles 8");  // the small set fits
+  // The output folder inside the mount: it is swapped with a staging sibling, which must be on the tmpfs too.
+  const std::string out = dir_ + "/out";
+  const Outcome small = run_tool(compile + out + " --angles 8");  // the small set fits
   ASSERT_EQ(small.status, 0) << small.output;
-  const auto before = snapshot(dir_);
-  const Outcome r = run_tool(compile + dir_);  // the full one does not
+  const auto before = snapshot(out);
+  const Outcome r = run_tool(compile + out);  // the full one does not
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.output.find("No space left on device"), std::string::npos) << r.output;
-  EXPECT_EQ(snapshot(dir_), before);  // byte for byte, and no temporaries left behind
+  EXPECT_EQ(snapshot(out), before);  // byte for byte, and no temporaries left behind
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator{}), 1);  // no staging folder beside it
 }
 
 TEST_F(FullDisk, RenderLeavesThePreviousImageIntact) {
@@ -190,6 +193,209 @@ TEST(Faults, SigintWritesThePartialImageUnderItsOwnName) {
   EXPECT_EQ(test::read_file(base + ".png"), complete);  // the previous complete image is untouched
   for (const auto& f : fs::directory_iterator(dir.path))
     EXPECT_EQ(f.path().string().find(".tmp."), std::string::npos) << f.path();
+}
+
+// Nothing of a compile in `dir` but the folder itself: no temporary inside it, no staging folder beside it.
+void expect_no_temporaries(const std::string& out) {
+  for (const auto& f : fs::directory_iterator(out))
+    EXPECT_EQ(f.path().filename().string().find(".tmp."), std::string::npos) << f.path();
+  for (const auto& f : fs::directory_iterator(fs::path(out).parent_path())) {
+    const std::string name = f.path().filename().string();
+    EXPECT_TRUE(name.find(".tmp.") == std::string::npos && name.find(".old.") == std::string::npos) << f.path();
+  }
+}
+
+// A coated entry whose film cannot be compiled fails its material: every failure reported, exit 1, nothing
+// written (the previous outputs byte for byte), no temporaries. Before, nkc printed "compiled coated", then
+// crashed in rough_csv on the half-built material, leaving *.tmp.* files.
+void expect_film_failure(const std::string& name, const std::string& film_json, const std::string& message,
+                         const std::function<void(const test::ScratchDir&)>& prepare = {}) {
+  REQUIRE_DATA();
+  const test::ScratchDir dir("film_" + name);
+  if (prepare) prepare(dir);
+  const std::string out = dir / "out";
+  ASSERT_EQ(run_tool(nkc_gold(dir, "--angles 16 --out " + out)).status, 0);
+  const auto before = snapshot(out);
+  const std::string catalog = test::write_file(
+      dir, "coated.json",
+      R"({"materials": [{"name": "gold", "dataset": "nk/freesnell/au.nk"}, {"name": "unobtainium", "dataset": "nk/freesnell/deleted.nk"},
+          {"name": "coated", "dataset": "nk/freesnell/ti.nk", "film": )" +
+          film_json + "}]}");
+  const Outcome r = run_tool(std::string(NKC_EXE) + " compile --angles 16 --catalog " + catalog + " --cie " +
+                             NKC_SOURCE_DIR + "/cie/catalog.json --out " + out);
+  EXPECT_EQ(r.status, 1) << r.output;
+  const size_t line = r.output.find("nkc: error: coated: ");  // the file as found: a path of this machine
+  ASSERT_NE(line, std::string::npos) << r.output;
+  EXPECT_NE(r.output.substr(line, r.output.find('\n', line) - line).find(message), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("nkc: error: unobtainium: nk/freesnell/deleted.nk: not found"), std::string::npos)
+      << r.output;  // every failure, not only the first
+  EXPECT_NE(r.output.find("2 of 3 materials failed; nothing was written"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("compiled coated"), std::string::npos) << r.output;
+  EXPECT_EQ(snapshot(out), before);
+  expect_no_temporaries(out);
+}
+
+TEST(Faults, MissingFilmDatasetFailsItsMaterial) {
+  expect_film_failure("missing", R"({"dataset": "nk/refractiveindex/missing.yml", "thickness_nm": [0, 300]})",
+                      "nk/refractiveindex/missing.yml: not found in the data search path");
+}
+
+TEST(Faults, FilmDatasetOutsideTheDataRootThatIsNoDataset) {
+  const std::string outside = fs::temp_directory_path() / ("nkc_test_outside_" + std::to_string(::getpid()));
+  expect_film_failure("outside", R"({"dataset": ")" + outside + R"(/notes.txt"})",
+                      outside + "/notes.txt: unknown dataset format", [&](const test::ScratchDir&) {
+                        fs::create_directories(outside);
+                        test::write_file(outside, "notes.txt", "not a dataset\n");
+                      });
+  fs::remove_all(outside);
+}
+
+TEST(Faults, UnparsableFilmDatasetFailsItsMaterial) {
+  expect_film_failure("unparsable", R"({"dataset": "film.yml"})", "film.yml:4: expected 3 numbers per row, got 2",
+                      [](const test::ScratchDir& dir) {
+                        test::write_file(dir, "film.yml",
+                                         "DATA:\n  - type: tabulated nk\n    data: |\n        0.5 oops\n");
+                      });
+}
+
+// A film measured over 496-620 nm only: its resampling onto 380-850 nm fails (extrapolation is an error).
+TEST(Faults, FilmDatasetNotCoveringTheGridFailsItsMaterial) {
+  expect_film_failure("short", R"({"dataset": "short.nk"})",
+                      "short.nk: covers 495.94-619.92 nm but 360-830 nm is needed", [](const test::ScratchDir& dir) {
+                        test::write_file(dir, "short.nk", "; a short film\n eV\tn\tk\n2.0\t1.5\t0.0\n2.5\t1.5\t0.0\n");
+                      });
+}
+
+// Every option of nkc compile outside its range: refused before anything is compiled, naming the option and
+// the range, exit code non-zero, the output folder not even created.
+TEST(Faults, CompileOptionsOutOfRangeAreRefusedNamingTheRange) {
+  struct Case {
+    std::string args, message;
+  };
+  const std::vector<Case> cases{
+      {"--angles 1", "--angles: Value 1 not in range 2 to 1048576"},
+      {"--angles 2000000", "--angles: Value 2000000 not in range 2 to 1048576"},
+      {"--rough-size 1,32", "--rough-size: Value 1 not in range 2 to 512"},
+      {"--rough-size 32,100000", "--rough-size: Value 100000 not in range 2 to 512"},
+      {"--step 0.01", "--step: Value 0.01 not in range 0.100000 to 470.000000"},
+      {"--step 1000", "--step: Value 1000 not in range 0.100000 to 470.000000"},
+      {"--step 7", "--step must divide 470 nm"},
+      {"--ambient-ior 0", "--ambient-ior: Value 0 not in range"},
+      {"--ambient-ior 100", "--ambient-ior: Value 100 not in range 0.000000 to 10.000000"},
+      {"--threads -1", "--threads: Value -1 not in range 0 to 1024"},
+      {"--threads 100000", "--threads: Value 100000 not in range 0 to 1024"},
+      {"--param sine", "--param: sine not in {cos,theta}"},
+      {"--space adobe", "--space: adobe not in {srgb,rec2020,acescg}"},
+      {"--interpolate cubic", "--interpolate: cubic not in {wavelength,energy}"},
+      {"--extrapolate linear", "--extrapolate: linear not in {none,clamp}"},
+      {"--illuminant F2", "F2"},
+      {"--depfile /nonexistent/folder/x.d", "--depfile: folder /nonexistent/folder does not exist"},
+  };
+  const test::ScratchDir dir("options");
+  for (const Case& c : cases) {
+    const Outcome r = run_tool(nkc_gold(dir, "--out " + dir / "out " + c.args));
+    EXPECT_NE(r.status, 0) << c.args;
+    EXPECT_NE(r.status, 139) << c.args;
+    EXPECT_NE(r.output.find(c.message), std::string::npos) << c.args << ": " << r.output;
+    EXPECT_FALSE(fs::exists(dir / "out")) << c.args;
+  }
+}
+
+// What a killed run leaves (a staging folder beside the outputs, old-style temporaries inside them) is
+// removed by the next run, even one that fails; a live process's staging folder is left alone.
+TEST(Faults, StaleTemporariesOfAKilledRunAreRemoved) {
+  REQUIRE_DATA();
+  const test::ScratchDir dir("stale");
+  const std::string out = dir / "out";
+  ASSERT_EQ(run_tool(nkc_gold(dir, "--angles 16 --out " + out)).status, 0);
+  const auto before = snapshot(out);
+  const pid_t dead = 999999999;  // above Linux's largest pid: no such process
+  fs::create_directories(out + ".tmp." + std::to_string(dead));
+  test::write_file(out + ".tmp." + std::to_string(dead), "gold.h", "half");
+  test::write_file(out, "gold.h.tmp." + std::to_string(dead), "half");
+  fs::create_directories(out + ".tmp." + std::to_string(::getpid()));                   // a live one: this test's
+  const Outcome r = run_tool(nkc_gold(dir, "--angles 16 --out " + out + " --step 7"));  // fails after the parse
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_FALSE(fs::exists(out + ".tmp." + std::to_string(dead)));
+  EXPECT_TRUE(fs::exists(out + ".tmp." + std::to_string(::getpid())));
+  fs::remove(out + ".tmp." + std::to_string(::getpid()));
+  EXPECT_EQ(snapshot(out), before);
+  expect_no_temporaries(out);
+}
+
+// nkc with its output silenced, as a child; pid as nkc's (sh execs it).
+pid_t launch(const std::string& command) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    if (!freopen("/dev/null", "w", stdout) || !freopen("/dev/null", "w", stderr)) _exit(126);
+    execl("/bin/sh", "sh", "-c", ("exec " + command).c_str(), nullptr);
+    _exit(127);
+  }
+  return pid;
+}
+
+// Waits (up to 20 s) until nkc `pid` has begun writing (its staging folder beside `out` exists); false if it
+// exited first.
+bool wait_for_staging(pid_t pid, const std::string& out) {
+  const std::string stage = out + ".tmp." + std::to_string(pid);
+  for (int i = 0; i < 200000; ++i) {
+    if (fs::exists(stage)) return true;
+    int status;
+    if (::waitpid(pid, &status, WNOHANG) == pid) return false;
+    ::usleep(100);
+  }
+  return false;
+}
+
+// SIGKILL at many points of nkc's writes (from the staging folder's creation to past the swap): the folder
+// then holds exactly the old outputs or exactly the new (a user's own file kept either way), never a mix,
+// never a temporary; the next run clears the staging folder a kill left beside it.
+TEST(Faults, KilledDuringItsWritesTheFolderIsOldOrNew) {
+  REQUIRE_DATA();
+  const test::ScratchDir dir("killed");
+  const std::string out = dir / "out", fresh = dir / "fresh";
+  const std::string old_run = nkc_gold(dir, "--angles 8 --out " + out),
+                    new_run = nkc_gold(dir, "--angles 16 --out " + out);
+  ASSERT_EQ(run_tool(nkc_gold(dir, "--angles 16 --out " + fresh)).status, 0);  // what the new outputs are
+  ASSERT_EQ(run_tool(old_run).status, 0);
+  test::write_file(out, "notes.txt", "a user's own file\n");
+  const auto old_set = snapshot(out);
+  auto new_set = snapshot(fresh);
+  new_set["notes.txt"] = "a user's own file\n";
+  ASSERT_NE(old_set, new_set);
+  // How long the writes take, staging folder to exit, unkilled.
+  const pid_t probe = launch(new_run);
+  ASSERT_TRUE(wait_for_staging(probe, out));
+  const auto start = std::chrono::steady_clock::now();
+  int status = 0;
+  ::waitpid(probe, &status, 0);
+  const double writes_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+  ASSERT_EQ(snapshot(out), new_set);
+  ASSERT_EQ(run_tool(old_run).status, 0);
+  int saw_old = 0, saw_new = 0;
+  for (int k = 0; k <= 12; ++k) {  // kills spread over 0 to 1.2 times the writes
+    const pid_t pid = launch(new_run);
+    if (wait_for_staging(pid, out)) {
+      ::usleep(static_cast<useconds_t>(writes_us * k / 10));
+      ::kill(pid, SIGKILL);
+    }
+    ::waitpid(pid, &status, 0);
+    const auto now = snapshot(out);
+    EXPECT_TRUE(now == old_set || now == new_set) << "killed " << k << "/10 of the writes in: a mix";
+    saw_old += now == old_set, saw_new += now == new_set;
+    for (const auto& f : fs::directory_iterator(out))
+      EXPECT_EQ(f.path().filename().string().find(".tmp."), std::string::npos) << f.path();
+    if (now == new_set) {  // back to the old set for the next kill
+      ASSERT_EQ(run_tool(old_run).status, 0);
+      ASSERT_EQ(snapshot(out), old_set);
+    }
+  }
+  EXPECT_GT(saw_old, 0);  // kills before the swap
+  EXPECT_GT(saw_new, 0);  // and after it
+  RecordProperty("kills_before_swap", saw_old), RecordProperty("kills_after_swap", saw_new);
+  ASSERT_EQ(run_tool(new_run).status, 0);
+  EXPECT_EQ(snapshot(out), new_set);
+  expect_no_temporaries(out);
 }
 
 }  // namespace

@@ -17,6 +17,7 @@ struct Gold {
   Recipe r;
   Colorimetry c;
   MaterialLut m;
+  RoughTables rough;
   std::vector<FresnelMedium> media;
   AlbedoTables albedo;
   Gold()
@@ -25,7 +26,7 @@ struct Gold {
     m = compile_material({"gold", "Gold", "nk/freesnell/au.nk", "", {}}, test::data("nk/freesnell/au.nk"), c, r);
     media = media_on_grid(m.nk, r.ambient_ior);
     albedo = albedo_tables(r);
-    m.rough = compile_rough(media, m.rgb, r, c, make_albedo_grid(r.rough_mu, r.rough_r), albedo);
+    rough = compile_rough(media, m.rgb, r, c, make_albedo_grid(r.rough_mu, r.rough_r), albedo);
   }
   static Recipe recipe() {
     Recipe r;
@@ -54,7 +55,7 @@ TEST(RoughTables, GoldAlbedoFromTheLutEqualsThePerWavelengthIntegral) {
       std::vector<double> per_l(g.media.size(), 0.0);
       for (size_t l = 0; l < g.media.size(); ++l)
         for (size_t n = 0; n < q.weight.size(); ++n) per_l[l] += q.weight[n] * g.media[l].reflectance(q.cos_h[n]);
-      const Vec3 exact = g.rgb_of(per_l), table = g.m.rough.e_f[i * 32 + j];
+      const Vec3 exact = g.rgb_of(per_l), table = g.rough.e_f[i * 32 + j];
       for (int c = 0; c < 3; ++c) EXPECT_NEAR(table[c], exact[c], 2e-4) << "r " << r << " mu " << mu;
     }
 }
@@ -63,7 +64,7 @@ TEST(RoughTables, TheMirrorRowIsTheLut) {
   REQUIRE_DATA();
   const Gold g;
   for (int j = 0; j < 32; ++j)
-    for (int c = 0; c < 3; ++c) EXPECT_NEAR(g.m.rough.e_f[j][c], lut_at(g.m.rgb, g.r.param, j / 31.0)[c], 1e-12);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(g.rough.e_f[j][c], lut_at(g.m.rgb, g.r.param, j / 31.0)[c], 1e-12);
 }
 
 // F_avg is linear in R: its colour equals the per-wavelength averages' colour. F_ms is not linear: the
@@ -81,17 +82,17 @@ TEST(RoughTables, FavgAndFmsPerWavelength) {
     f_avg[l] = s;
   }
   const Vec3 favg_rgb = g.rgb_of(f_avg);
-  for (int c = 0; c < 3; ++c) EXPECT_NEAR(g.m.rough.f_avg[c], favg_rgb[c], 1e-6);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(g.rough.f_avg[c], favg_rgb[c], 1e-6);
   const double e_avg = g.albedo.e_avg.back();  // r = 1
   EXPECT_NEAR(e_avg, 0.409, 0.002);
   std::vector<double> fms(f_avg.size());
   for (size_t l = 0; l < f_avg.size(); ++l) fms[l] = f_avg[l] * f_avg[l] * e_avg / (1 - f_avg[l] * (1 - e_avg));
   const Vec3 expected = g.rgb_of(fms);
-  for (int c = 0; c < 3; ++c) EXPECT_NEAR(g.m.rough.f_ms.back()[c], expected[c], 1e-6);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(g.rough.f_ms.back()[c], expected[c], 1e-6);
   // Gold's red F_ms from the RGB F_avg overshoots: engines' shortcut is visibly off (ΔE00 > 5 at r = 1).
-  EXPECT_GT(g.m.rough.f_ms_de.back(), 5.0);
-  EXPECT_NEAR(g.m.rough.f_ms_rgb.back()[0],
-              g.m.rough.f_avg[0] * g.m.rough.f_avg[0] * e_avg / (1 - g.m.rough.f_avg[0] * (1 - e_avg)), 1e-12);
+  EXPECT_GT(g.rough.f_ms_de.back(), 5.0);
+  EXPECT_NEAR(g.rough.f_ms_rgb.back()[0],
+              g.rough.f_avg[0] * g.rough.f_avg[0] * e_avg / (1 - g.rough.f_avg[0] * (1 - e_avg)), 1e-12);
 }
 
 // Bilinear interpolation of the shipped 32 × 32 tables, at random points against the exact values. Linear
@@ -112,7 +113,7 @@ TEST(RoughTables, BilinearWithinTwoThousandths) {
     }
     for (int c = 0; c < 3; ++c) {
       std::vector<double> channel;
-      for (const Vec3& v : g.m.rough.e_f) channel.push_back(v[c]);
+      for (const Vec3& v : g.rough.e_f) channel.push_back(v[c]);
       worst = std::max(worst, std::abs(bilinear(channel, 32, 32, mu, r) - exact[c]));
     }
   }

@@ -11,6 +11,7 @@
 
 #include "compensation_report.h"
 #include "compile_catalog.h"
+#include "outputs.h"
 #include "data_path.h"
 #include "dataset.h"
 #include "input_error.h"
@@ -20,6 +21,7 @@ namespace {
 int run_compile(nk::CompileSettings s) {
   s.catalog = nk::locate_default(s.catalog);
   s.cie_catalog = nk::locate_default(s.cie_catalog);
+  nk::remove_stale_staging(s.out_dir);  // what a killed earlier run left, whether this one succeeds or not
   const auto start = std::chrono::steady_clock::now();
   const nk::CompileResult r =
       nk::compile_catalog(s, [](const std::string& name) { std::fprintf(stderr, "nkc: compiled %s\n", name.c_str()); });
@@ -102,7 +104,7 @@ int main(int argc, char** argv) {
   compile->add_option("--out", s.out_dir, "output folder")->capture_default_str();
   compile->add_option("--angles", s.angles, "LUT entries from normal to grazing")
       ->capture_default_str()
-      ->check(CLI::Range(2, 1 << 20));
+      ->check(CLI::Range(2, nk::kMaxAngles));
   compile->add_option("--param", param, "LUT spacing: uniform in cos theta, or in theta")
       ->capture_default_str()
       ->check(CLI::IsMember({"cos", "theta"}));
@@ -113,27 +115,34 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"srgb", "rec2020", "acescg"}));
   compile->add_option("--ambient-ior", s.ambient_ior, "real index of the medium light arrives from (1.33: water)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::PositiveNumber)
+      ->check(CLI::Range(0.0, nk::kMaxAmbientIor));
   compile->add_option("--step", s.grid.step_nm, "wavelength step of the integral in nm (must divide 470)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(nk::kMinStepNm, 470.0));
   compile->add_option("--interpolate", interp, "resample n, k linearly in wavelength or in photon energy")
       ->capture_default_str()
       ->check(CLI::IsMember({"wavelength", "energy"}));
   compile->add_option("--extrapolate", extrap, "outside a dataset's range: none (error) or clamp (hold end values)")
       ->capture_default_str()
       ->check(CLI::IsMember({"none", "clamp"}));
-  compile->add_option("--depfile", s.depfile,
-                      "also write a Make/Ninja depfile: the manifest depends on every file read");
+  compile
+      ->add_option("--depfile", s.depfile, "also write a Make/Ninja depfile: the manifest depends on every file read")
+      ->check(CLI::Validator(
+          [](const std::string& p) {
+            const auto dir = std::filesystem::absolute(p).parent_path();
+            return std::filesystem::is_directory(dir) ? std::string() : "folder " + dir.string() + " does not exist";
+          },
+          "FILE in an existing folder"));
   std::vector<int> rough_size{s.rough_mu, s.rough_r};
   compile->add_option("--rough-size", rough_size, "rough-metal tables: entries along mu and along r (alpha = r^2)")
       ->delimiter(',')
       ->expected(2)
       ->capture_default_str()
-      ->check(CLI::Range(2, 4096));
+      ->check(CLI::Range(2, nk::kMaxRoughEntries));
   compile->add_option("--threads", s.threads, "worker threads (0: all cores); outputs do not depend on it")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, 1024));
 
   std::string info_file, info_data_dir;
   auto* info = app.add_subcommand("info", "describe a dataset: unit, range, rows, citation, a few rows");

@@ -15,7 +15,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "lut.h"
+#include "colorimetry.h"
 #include "spectral_grid.h"
 #include "thin_film.h"
 

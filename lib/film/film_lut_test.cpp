@@ -1,6 +1,7 @@
 // The coated metal's 2D LUT on measured data: its limits (the bare metal at d = 0 and under an invisible film),
 // energy, exactness at the nodes, the thickness count's ΔE00 guarantee, and independence of the thread count.
 #include "film_lut.h"
+#include "lut.h"  // the bare LUT, to compare a zero-thickness film against
 
 #include <gtest/gtest.h>
 

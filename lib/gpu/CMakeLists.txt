@@ -1,8 +1,8 @@
 # GPU and engine outputs of nkc (half-float EXR and KTX2 textures, GLSL and HLSL includes, MaterialX presets),
-# written by write_outputs beside the C++ headers; and their tests against nk_lut.h over generated/.
+# the emit stage's "gpu" output (lib/outputs); and their tests against nk_lut.h over generated/.
 add_library(nk_gpu STATIC gpu_outputs.cpp gpu_textures.cpp ktx2.cpp shader_includes.cpp mtlx_presets.cpp)
 target_include_directories(nk_gpu PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(nk_gpu PUBLIC nkcore)  # CompileResult, StagedWrites; nkcore links nk_gpu back (static libraries)
+target_link_libraries(nk_gpu PUBLIC nkcore nk_tool_support)  # CompileResult, StagedWrites; exr_header
 
 add_executable(gpu_tests gpu_test.cpp)
 target_include_directories(gpu_tests PRIVATE ${PROJECT_SOURCE_DIR}/generated)

@@ -13,7 +13,7 @@ void write_gpu_outputs(StagedWrites& files, const std::string& out_dir, const Co
   }
   files.write_text(out("nk_lut.glsl"), glsl_include(r));
   files.write_text(out("nk_lut.hlsl"), hlsl_include(r));
-  for (const MaterialLut& m : r.materials)
+  for (const CompiledMaterial& m : r.materials)
     if (!m.film) files.write_text(out(m.entry.name + ".mtlx"), mtlx_preset(m, r.recipe));
 }
 

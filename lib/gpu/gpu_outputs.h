@@ -11,6 +11,7 @@
 
 #include "atomic_file.h"
 #include "compile_catalog.h"
+#include "recipe_attributes.h"
 #include "texture_layout.h"
 
 namespace nk::gpu {
@@ -19,7 +20,7 @@ namespace nk::gpu {
 struct Texture {
   std::string name;  // file stem, e.g. "metals_lut_half"
   Image image;
-  std::vector<std::pair<std::string, std::string>> attributes;  // in order; written into the EXR and the KTX2
+  std::vector<Attribute> attributes;  // written into the EXR (typed) and the KTX2 (as text)
   std::string rows_key;  // the attribute listing what each row or block is ("nkc_materials", "nkc_blocks"), if any
   std::vector<std::string> rows;
 };
@@ -33,9 +34,10 @@ std::string ktx2_bytes(const Texture& t, const std::string& space);
 
 std::string glsl_include(const CompileResult& r);
 std::string hlsl_include(const CompileResult& r);
-std::string mtlx_preset(const MaterialLut& m, const Recipe& s);
+std::string mtlx_preset(const CompiledMaterial& m, const Recipe& s);
 
-// Stages every file above into `files` (the compile's StagedWrites: all or nothing).
+// Stages every file above into `files` (the compile's StagedWrites: all or nothing); the emit stage's "gpu"
+// output (lib/outputs).
 void write_gpu_outputs(StagedWrites& files, const std::string& out_dir, const CompileResult& r);
 
 // The shader-side identifier of a material: NK_ROW_GOLD for "gold" (upper case, non-alphanumerics as _).

@@ -13,6 +13,7 @@
 #include "gpu_outputs.h"
 #include "image_io.h"
 #include "ktx2.h"
+#include "recipe_attributes.h"
 
 namespace nk::gpu {
 
@@ -23,17 +24,17 @@ constexpr const char* kSampling =
     "mipmaps); "
     "linear values: upload as a float format (RGBA16F), never as sRGB; row 0 is texture coordinate v = 0 (no flip)";
 
-std::vector<std::pair<std::string, std::string>> common(const CompileResult& r) {
-  return {{"nkc_sampling", kSampling},
-          {"nkc_color_space", r.recipe.space + " (linear)"},
-          {"nkc_illuminant", r.recipe.illuminant},
-          {"nkc_observer", r.recipe.observer}};
+// How to sample every texture, and the recipe it was compiled with (the same attributes as metals.exr's).
+std::vector<Attribute> common(const CompileResult& r) {
+  std::vector<Attribute> a{{"nkc_sampling", kSampling}};
+  for (Attribute& x : recipe_attributes(r.recipe)) a.push_back(std::move(x));
+  return a;
 }
 
 Texture lut_texture(const CompileResult& r) {
   const Recipe& s = r.recipe;
   Texture t{"metals_lut_half", {s.angles, static_cast<int>(r.materials.size()), {}}, {}, "nkc_materials", {}};
-  for (const MaterialLut& m : r.materials) {
+  for (const CompiledMaterial& m : r.materials) {
     t.rows.push_back(m.entry.name);
     for (const Vec3& v : m.rgb)
       for (double x : v) t.image.rgb.push_back(static_cast<float>(x));
@@ -58,7 +59,7 @@ Texture rough_texture(const CompileResult& r) {
   Texture t{"metals_rough_half", {a.mu_count, a.r_count * blocks, {}}, {}, "nkc_blocks", {"ggx_albedo"}};
   for (double e : a.e)
     for (int c = 0; c < 3; ++c) t.image.rgb.push_back(static_cast<float>(e));
-  for (const MaterialLut& m : r.materials) {
+  for (const CompiledMaterial& m : r.materials) {
     t.rows.push_back(m.entry.name);
     for (const Vec3& v : m.rough.e_f)
       for (double x : v) t.image.rgb.push_back(static_cast<float>(x));
@@ -81,7 +82,7 @@ Texture rough_texture(const CompileResult& r) {
   return t;
 }
 
-Texture film_texture(const MaterialLut& m, const CompileResult& r) {
+Texture film_texture(const CompiledMaterial& m, const CompileResult& r) {
   const FilmTables& f = *m.film;
   Texture t{m.entry.name + "_film_half", {f.axes.mu_count, f.axes.d_count, {}}, {}, "", {}};
   for (const Vec3& v : f.rgb)
@@ -109,7 +110,7 @@ Texture film_texture(const MaterialLut& m, const CompileResult& r) {
 std::vector<Texture> gpu_textures(const CompileResult& r) {
   if (r.materials.empty()) throw std::runtime_error("no materials to write");
   std::vector<Texture> out{lut_texture(r), rough_texture(r)};
-  for (const MaterialLut& m : r.materials)
+  for (const CompiledMaterial& m : r.materials)
     if (m.film) out.push_back(film_texture(m, r));
   return out;
 }
@@ -119,7 +120,7 @@ void write_half_exr(const std::string& file, const std::string& path, const Text
   std::vector<Imath::half> px(t.image.rgb.size());
   for (size_t i = 0; i < px.size(); ++i) px[i] = Imath::half(t.image.rgb[i]);  // round to nearest even
   Imf::Header header = nk::exr_header(w, h, cs);
-  for (const auto& [key, value] : t.attributes) header.insert(key, Imf::StringAttribute(value));
+  insert_exr_attributes(header, t.attributes);
   if (!t.rows.empty()) header.insert(t.rows_key, Imf::StringVectorAttribute(t.rows));
   for (const char* ch : {"R", "G", "B"}) header.channels().insert(ch, Imf::Channel(Imf::HALF));
   try {
@@ -146,7 +147,8 @@ std::string ktx2_bytes(const Texture& t, const std::string& space) {
     for (int c = 0; c < 3; ++c) rgba.push_back(Imath::half(t.image.rgb[i + c]).bits());
     rgba.push_back(Imath::half(1.0f).bits());
   }
-  std::vector<std::pair<std::string, std::string>> kv = t.attributes;
+  std::vector<std::pair<std::string, std::string>> kv;
+  for (const Attribute& a : t.attributes) kv.emplace_back(a.key, attribute_text(a));
   kv.emplace_back("KTXorientation", "rd");  // x to the right, y down: row 0 first, as in the EXR
   kv.emplace_back("KTXwriter", "nkc");
   if (!t.rows.empty()) {

@@ -51,7 +51,7 @@ std::string color3(const Vec3& v) { return fmt::format("{:.6f}, {:.6f}, {:.6f}",
 
 }  // namespace
 
-std::string mtlx_preset(const MaterialLut& m, const Recipe& s) {
+std::string mtlx_preset(const CompiledMaterial& m, const Recipe& s) {
   const F82Tint& f = m.models.f82;
   const ModelError& e = m.models.f82_error;
   bool outside = false;

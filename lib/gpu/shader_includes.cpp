@@ -72,7 +72,7 @@ std::string include_text(const CompileResult& r, const Dialect& d) {
   o += "\n// <name>_film_half: NK_FILM_SIZE_<NAME> = (angle entries, thickness entries); angle entry i at cos theta = "
        "(1 - i/(n-1))^2,\n"
        "// thickness entry j at d = NK_FILM_RANGE_NM_<NAME>.x + j/(m-1) (y - x) nm.\n";
-  for (const MaterialLut& m : r.materials) {
+  for (const CompiledMaterial& m : r.materials) {
     if (!m.film) continue;
     const FilmAxes& f = m.film->axes;
     o += fmt::format("#define NK_FILM_SIZE_{0} {1}({2}, {3})\n#define NK_FILM_RANGE_NM_{0} {4}({5:.1f}, {6:.1f})\n",

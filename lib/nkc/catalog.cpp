@@ -65,4 +65,10 @@ Catalog load_catalog(const std::string& path) {
   return c;
 }
 
+void relabel_dataset(NkTable& t, const std::string& path, const std::string& as) {
+  t.source = as;
+  for (std::string& w : t.warnings)
+    if (w.compare(0, path.size(), path) == 0) w = as + w.substr(path.size());
+}
+
 }  // namespace nk

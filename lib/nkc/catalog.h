@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "lut.h"
+#include "nk_table.h"
 
 namespace nk {
 
@@ -31,5 +32,9 @@ struct Catalog {
 };
 
 Catalog load_catalog(const std::string& path);
+
+// The outputs name a dataset by its catalog path `as`, never by this machine's absolute `path` (its
+// warnings included).
+void relabel_dataset(NkTable& t, const std::string& path, const std::string& as);
 
 }  // namespace nk

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "input_error.h"
+#include "text_format.h"
 
 namespace nk {
 namespace fs = std::filesystem;
@@ -25,10 +26,12 @@ std::string relative_to(const std::string& path, const std::string& dir) {
 }  // namespace
 
 std::string to_string(AngleParam p) { return p == AngleParam::cos_theta ? "uniform-cos-theta" : "uniform-theta"; }
-std::string to_string(Interpolation i) {
+const char* interpolation_name(Interpolation i) {
   return i == Interpolation::wavelength ? "linear-in-wavelength" : "linear-in-energy";
 }
-std::string to_string(Extrapolation e) { return e == Extrapolation::error ? "none" : "clamp"; }
+const char* extrapolation_name(Extrapolation e) { return e == Extrapolation::error ? "none" : "clamp"; }
+std::string to_string(Interpolation i) { return interpolation_name(i); }
+std::string to_string(Extrapolation e) { return extrapolation_name(e); }
 
 AngleParam angle_param_from_string(const std::string& s) {
   if (s == "uniform-cos-theta" || s == "cos") return AngleParam::cos_theta;
@@ -49,12 +52,19 @@ Extrapolation extrapolation_from_string(const std::string& s) {
 }
 
 void validate(const Recipe& r) {
-  if (r.angles < 2) throw std::invalid_argument("--angles must be at least 2, got " + std::to_string(r.angles));
-  if (!(r.ambient_ior > 0) || !std::isfinite(r.ambient_ior))
-    throw std::invalid_argument("--ambient-ior must be a positive number");
-  if (r.rough_mu < 2 || r.rough_r < 2 || r.rough_mu > 4096 || r.rough_r > 4096)
-    throw std::invalid_argument("--rough-size must be at least 2 and at most 4096 entries per axis, got " +
-                                std::to_string(r.rough_mu) + "," + std::to_string(r.rough_r));
+  if (r.angles < 2 || r.angles > kMaxAngles)
+    throw std::invalid_argument("--angles must be in [2, " + std::to_string(kMaxAngles) + "], got " +
+                                std::to_string(r.angles));
+  if (!(r.ambient_ior > 0) || !(r.ambient_ior <= kMaxAmbientIor))
+    throw std::invalid_argument("--ambient-ior must be in (0, " + fmt::format("{}", kMaxAmbientIor) + "], got " +
+                                fmt::format("{}", r.ambient_ior));
+  if (r.rough_mu < 2 || r.rough_r < 2 || r.rough_mu > kMaxRoughEntries || r.rough_r > kMaxRoughEntries)
+    throw std::invalid_argument("--rough-size must be in [2, " + std::to_string(kMaxRoughEntries) +
+                                "] entries per axis, got " + std::to_string(r.rough_mu) + "," +
+                                std::to_string(r.rough_r));
+  if (!(r.grid.step_nm >= kMinStepNm))
+    throw std::invalid_argument("--step must be at least " + fmt::format("{}", kMinStepNm) + " nm, got " +
+                                fmt::format("{}", r.grid.step_nm));
   const WavelengthGrid& g = r.grid;
   const double steps = (g.end_nm - g.start_nm) / g.step_nm;
   if (!(g.step_nm > 0) || !(g.end_nm > g.start_nm) || std::abs(steps - std::round(steps)) > 1e-9)

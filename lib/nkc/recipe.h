@@ -27,13 +27,21 @@ struct Recipe {
   std::string cie_catalog = "cie/catalog.json";  // observer and illuminants
 };
 
+// The largest recipe nkc compiles: with the whole catalog, a few GB at most.
+constexpr int kMaxAngles = 1 << 20;      // LUT entries
+constexpr int kMaxRoughEntries = 512;    // rough-table entries per axis (512 × 512 per metal)
+constexpr double kMinStepNm = 0.1;       // the integral's wavelength step (4701 wavelengths over 380-850 nm)
+constexpr double kMaxAmbientIor = 10.0;  // the ambient medium's real index
+
 // White is always Bradford-adapted from the illuminant's integrated white to the space's white.
 constexpr const char* kWhiteHandling =
     "Bradford adaptation from the illuminant's integrated white to the space's white";
 
-std::string to_string(AngleParam);     // "uniform-cos-theta", "uniform-theta"
-std::string to_string(Interpolation);  // "linear-in-wavelength", "linear-in-energy"
-std::string to_string(Extrapolation);  // "none", "clamp"
+std::string to_string(AngleParam);              // "uniform-cos-theta", "uniform-theta"
+std::string to_string(Interpolation);           // "linear-in-wavelength", "linear-in-energy"
+std::string to_string(Extrapolation);           // "none", "clamp"
+const char* interpolation_name(Interpolation);  // the same spellings, as static strings (nklut::Metadata's)
+const char* extrapolation_name(Extrapolation);
 // The inverse of to_string; also takes the command line's short names (cos, theta; wavelength, energy).
 // Throws std::invalid_argument listing the spellings for anything else.
 AngleParam angle_param_from_string(const std::string&);

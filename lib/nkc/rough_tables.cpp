@@ -1,8 +1,10 @@
 #include "rough_tables.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "ciede2000.h"
+#include "lut.h"
 
 namespace nk {
 

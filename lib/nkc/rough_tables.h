@@ -3,10 +3,27 @@
 #pragma once
 #include <vector>
 
-#include "compile_catalog.h"
+#include "colorimetry.h"
+#include "fresnel.h"
 #include "ggx_albedo.h"
+#include "recipe.h"
 
 namespace nk {
+
+// E(μ, r) and E_avg(r) for F = 1, on the recipe's rough grid: one table for every metal.
+struct AlbedoTables {
+  int mu_count = 0, r_count = 0;
+  std::vector<double> e, e_avg;
+};
+
+// The rough-metal tables of one metal (lib/microfacet; axes as in nklut::GgxAlbedo).
+struct RoughTables {
+  std::vector<Vec3> e_f;   // r_count × mu_count: single-scatter albedo with the metal's Fresnel
+  Vec3 f_avg;              // 2 ∫ F μ dμ
+  std::vector<Vec3> f_ms;  // per r: Kulla-Conty colour computed per wavelength, then integrated (exact for the model)
+  std::vector<Vec3> f_ms_rgb;   // per r: the same from the RGB F_avg, as engines compute it
+  std::vector<double> f_ms_de;  // per r: CIEDE2000 between the two
+};
 
 // The LUT at cos θ by linear interpolation in double (the index maths of nklut::lookup).
 Vec3 lut_at(const std::vector<Vec3>& lut, AngleParam p, double cos_theta);

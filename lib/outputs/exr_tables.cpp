@@ -1,5 +1,6 @@
-// generated/metals.exr: every LUT as one row of an RGB float32 OpenEXR image (width N), the row names and
-// the compile settings as header attributes, and the colour space's chromaticities so viewers show it right.
+// The float32 OpenEXR tables, each with the recipe's attributes and the colour space's chromaticities (so
+// viewers show it right): metals.exr, every LUT as one row (width N); metals_rough.exr, the albedo and each
+// metal's E_F as blocks; <name>_film.exr, a coated material's (angle × thickness) table.
 #include <ImfDoubleAttribute.h>
 #include <ImfHeader.h>
 #include <ImfIntAttribute.h>
@@ -7,10 +8,14 @@
 #include <ImfStringAttribute.h>
 #include <ImfStringVectorAttribute.h>
 
-#include "compile_catalog.h"
+#include <filesystem>
+
 #include "image_io.h"
+#include "outputs.h"
+#include "recipe_attributes.h"
 
 namespace nk {
+namespace {
 
 void write_exr_atlas(const std::string& file, const std::string& path, const CompileResult& r) {
   const Recipe& s = r.recipe;
@@ -30,21 +35,12 @@ void write_exr_atlas(const std::string& file, const std::string& path, const Com
   header.insert(
       "nkc_layout",
       Imf::StringAttribute("row y = material nkc_materials[y]; column x = LUT entry x, 0 normal to N-1 grazing"));
-  header.insert("nkc_parametrisation", Imf::StringAttribute(to_string(s.param)));
-  header.insert("nkc_angles", Imf::IntAttribute(s.angles));
-  header.insert("nkc_illuminant", Imf::StringAttribute(s.illuminant));
-  header.insert("nkc_color_space", Imf::StringAttribute(s.space));
-  header.insert("nkc_ambient_ior", Imf::DoubleAttribute(s.ambient_ior));
-  header.insert("nkc_interpolation", Imf::StringAttribute(to_string(s.interpolation)));
-  header.insert("nkc_extrapolation", Imf::StringAttribute(to_string(s.extrapolation)));
-  header.insert("nkc_observer", Imf::StringAttribute(s.observer));
-  header.insert("nkc_wavelength_grid_nm",
-                Imf::StringAttribute(std::to_string(s.grid.start_nm) + " " + std::to_string(s.grid.end_nm) + " " +
-                                     std::to_string(s.grid.step_nm)));
+  insert_exr_attributes(header, recipe_attributes(s));
   write_exr_file(file, header, pixels, path);
 }
 
-void write_film_exr(const std::string& file, const std::string& path, const MaterialLut& m, const CompileResult& r) {
+void write_film_exr(const std::string& file, const std::string& path, const CompiledMaterial& m,
+                    const CompileResult& r) {
   const FilmTables& f = *m.film;
   std::vector<float> pixels;
   for (const Vec3& v : f.rgb)
@@ -61,8 +57,7 @@ void write_film_exr(const std::string& file, const std::string& path, const Mate
           "(1 - x/(width-1))^2 (uniform in sqrt(mu): x = 0 normal incidence, x = width-1 grazing); linear RGB"));
   header.insert("nkc_thickness_min_nm", Imf::DoubleAttribute(f.axes.d_min_nm));
   header.insert("nkc_thickness_max_nm", Imf::DoubleAttribute(f.axes.d_max_nm));
-  header.insert("nkc_color_space", Imf::StringAttribute(r.recipe.space));
-  header.insert("nkc_illuminant", Imf::StringAttribute(r.recipe.illuminant));
+  insert_exr_attributes(header, recipe_attributes(r.recipe));
   write_exr_file(file, header, pixels, path);
 }
 
@@ -95,9 +90,23 @@ void write_rough_exr(const std::string& file, const std::string& path, const Com
                 Imf::StringAttribute("GGX (Trowbridge-Reitz), height-correlated Smith G2, single scattering"));
   header.insert("nkc_mu_count", Imf::IntAttribute(a.mu_count));
   header.insert("nkc_r_count", Imf::IntAttribute(a.r_count));
-  header.insert("nkc_color_space", Imf::StringAttribute(r.recipe.space));
-  header.insert("nkc_illuminant", Imf::StringAttribute(r.recipe.illuminant));
+  insert_exr_attributes(header, recipe_attributes(r.recipe));
   write_exr_file(file, header, pixels, path);
+}
+
+}  // namespace
+
+void write_exr_tables(StagedWrites& files, const std::string& dir, const CompileResult& r) {
+  auto out = [&](const std::string& name) { return (std::filesystem::path(dir) / name).string(); };
+  const auto exr = [&](const std::string& name, const auto& write) {
+    files.write(out(name), [&](const std::string& tmp) { write(tmp, out(name)); });
+  };
+  exr("metals.exr", [&](const std::string& tmp, const std::string& path) { write_exr_atlas(tmp, path, r); });
+  exr("metals_rough.exr", [&](const std::string& tmp, const std::string& path) { write_rough_exr(tmp, path, r); });
+  for (const CompiledMaterial& m : r.materials)
+    if (m.film)
+      exr(m.entry.name + "_film.exr",
+          [&](const std::string& tmp, const std::string& path) { write_film_exr(tmp, path, m, r); });
 }
 
 }  // namespace nk
