@@ -290,10 +290,15 @@ TEST(Faults, CompileOptionsOutOfRangeAreRefusedNamingTheRange) {
       {"--extrapolate linear", "--extrapolate: linear not in {none,clamp}"},
       {"--illuminant F2", "F2"},
       {"--depfile /nonexistent/folder/x.d", "--depfile: folder /nonexistent/folder does not exist"},
+      {"--data-dir /nonexistent/data", "--data-dir: Directory does not exist: /nonexistent/data"},
+      {"--catalog /nonexistent/catalog.json", "/nonexistent/catalog.json: cannot open file for reading"},
+      {"--cie /nonexistent/cie.json", "/nonexistent/cie.json: cannot open file for reading"},
   };
   const test::ScratchDir dir("options");
   for (const Case& c : cases) {
-    const Outcome r = run_tool(nkc_gold(dir, "--out " + dir / "out " + c.args));
+    const bool catalogs = c.args.rfind("--catalog", 0) == 0 || c.args.rfind("--cie", 0) == 0;  // instead of gold's
+    const std::string args = "--out " + dir / "out " + c.args;
+    const Outcome r = run_tool(catalogs ? std::string(NKC_EXE) + " compile " + args : nkc_gold(dir, args));
     EXPECT_NE(r.status, 0) << c.args;
     EXPECT_NE(r.status, 139) << c.args;
     EXPECT_NE(r.output.find(c.message), std::string::npos) << c.args << ": " << r.output;

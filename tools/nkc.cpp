@@ -100,7 +100,8 @@ int main(int argc, char** argv) {
   compile->add_option("--catalog", s.catalog, "material catalog (JSON)")->capture_default_str();
   compile->add_option("--cie", s.cie_catalog, "colorimetry catalog (JSON): observer and illuminants")
       ->capture_default_str();
-  compile->add_option("--data-dir", s.data_dir, "root of the datasets (first in the search path)");
+  compile->add_option("--data-dir", s.data_dir, "root of the datasets (first in the search path)")
+      ->check(CLI::ExistingDirectory);
   compile->add_option("--out", s.out_dir, "output folder")->capture_default_str();
   compile->add_option("--angles", s.angles, "LUT entries from normal to grazing")
       ->capture_default_str()
