@@ -306,6 +306,25 @@ TEST(Faults, CompileOptionsOutOfRangeAreRefusedNamingTheRange) {
   }
 }
 
+// A catalog whose tables would take more than a few GB (here 100 metals at a million angles) is refused
+// before anything is compiled, saying how much and which options to lower.
+TEST(Faults, ACompileAskingForTooMuchMemoryIsRefused) {
+  const test::ScratchDir dir("too_big");
+  nlohmann::json catalog = {{"materials", nlohmann::json::array()}};
+  for (int i = 0; i < 100; ++i)
+    catalog["materials"].push_back({{"name", "gold" + std::to_string(i)}, {"dataset", "nk/freesnell/au.nk"}});
+  const std::string path = test::write_file(dir, "big.json", catalog.dump());
+  const Outcome r =
+      run_tool(std::string(NKC_EXE) + " compile --catalog " + path + " --angles 1048576 --out " + dir / "out");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("big.json: 100 materials at --angles 1048576 and --rough-size 32,32 would need about 5.0 "
+                          "GB of tables, above the 4 GB nkc allows"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(r.output.find("compiled"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
 // What a killed run leaves (a staging folder beside the outputs, old-style temporaries inside them) is
 // removed by the next run, even one that fails; a live process's staging folder is left alone.
 TEST(Faults, StaleTemporariesOfAKilledRunAreRemoved) {

@@ -51,6 +51,20 @@ void add_warnings(const CompiledMaterial& m, std::vector<std::string>& out) {
                   " were filled by clamping");
 }
 
+// About what a compile's tables hold at their largest (each material's LUT and rough tables in double, float
+// and half copies, a coated one's film table at its caps): no input may ask for more than kMaxTableBytes.
+constexpr double kMaxTableBytes = 4e9;
+void check_size(const Catalog& c, const Recipe& s) {
+  double bytes = 0;
+  for (const CatalogEntry& e : c.materials)
+    bytes += 48.0 * s.angles + 48.0 * s.rough_mu * s.rough_r + (e.film ? 48.0 * kFilmMaxMu * kFilmMaxD : 0);
+  if (bytes > kMaxTableBytes)
+    throw std::invalid_argument(fmt::format(
+        "{}: {} materials at --angles {} and --rough-size {},{} would need about {:.1f} GB of tables, above the {:.0f} "
+        "GB nkc allows: lower --angles or --rough-size, or split the catalog",
+        c.path, c.materials.size(), s.angles, s.rough_mu, s.rough_r, bytes / 1e9, kMaxTableBytes / 1e9));
+}
+
 }  // namespace
 
 CompiledMaterial::CompiledMaterial(MaterialLut lut, RoughTables r, std::optional<FilmTables> f)
@@ -84,6 +98,7 @@ CompileResult compile_catalog(const CompileSettings& s, const std::function<void
   validate(s);
   const auto roots = data_search_path(s.data_dir);
   const Catalog catalog = load_catalog(s.catalog);
+  check_size(catalog, s);
   CompileResult r{s, load_colorimetry(s.cie_catalog, roots, s.grid, s.illuminant, color_space(s.space)), {}, {}, {}, {},
                   {}};
   r.recipe.observer = r.colorimetry.observer.name;

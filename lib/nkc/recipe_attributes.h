@@ -35,5 +35,7 @@ struct LutIdentity {
 
 // The nklut::Metadata of a LUT compiled by `r`. It points into `id` and `r`, which must outlive it.
 nklut::Metadata lut_metadata(const LutIdentity& id, const Recipe& r);
+nklut::Metadata lut_metadata(LutIdentity&&, const Recipe&) = delete;  // it would point into a temporary
+nklut::Metadata lut_metadata(const LutIdentity&, Recipe&&) = delete;
 
 }  // namespace nk
