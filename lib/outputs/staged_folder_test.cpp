@@ -71,5 +71,22 @@ TEST(StagedFolder, CreatesAMissingFolderAndRefusesFilesElsewhere) {
   EXPECT_EQ(entries(dir / "new"), 1u);
 }
 
+// `nkc compile --out .`: the working directory is not swapped away from under the process (its files are
+// replaced one by one instead), so that the folder the user is in still shows the outputs.
+TEST(StagedFolder, TheWorkingDirectoryIsWrittenInPlace) {
+  const test::ScratchDir dir("staged_cwd");
+  const fs::path before = fs::current_path();
+  fs::current_path(dir.path);
+  {
+    StagedWrites files(".");
+    files.write_text("./a.txt", "a");
+    files.commit();
+  }
+  EXPECT_EQ(test::read_file("a.txt"), "a");  // read through the working directory: the same folder
+  EXPECT_TRUE(fs::equivalent(fs::current_path(), dir.path));
+  fs::current_path(before);
+  EXPECT_EQ(entries(dir.path), 1u);
+}
+
 }  // namespace
 }  // namespace nk

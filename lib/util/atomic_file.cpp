@@ -4,6 +4,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -51,6 +52,14 @@ void link_tree(const fs::path& from, const fs::path& to) {
   }
 }
 
+// Whether `dir` is this process's working directory or one of its ancestors.
+bool holds_working_directory(const fs::path& dir) {
+  std::error_code ec;
+  const fs::path d = fs::weakly_canonical(dir, ec), cwd = fs::current_path(ec);
+  if (ec || d.empty()) return false;
+  return std::mismatch(d.begin(), d.end(), cwd.begin(), cwd.end()).first == d.end();
+}
+
 }  // namespace
 
 void write_text_file(const std::string& file, const std::string& text, const std::string& path) {
@@ -65,11 +74,12 @@ void write_text_file(const std::string& file, const std::string& text, const std
 StagedWrites::StagedWrites(const std::string& folder) {
   std::error_code ec;
   fs::path f = fs::path(folder).lexically_normal();
-  if (f.has_filename() == false) f = f.parent_path();  // "out/" is "out"
-  if (fs::is_symlink(f)) f = fs::canonical(f);         // replace the folder the link names, not the link
+  if (!f.has_filename()) f = f.parent_path();   // "out/" is "out"
+  if (fs::is_symlink(f)) f = fs::canonical(f);  // replace the folder the link names, not the link
   if (fs::exists(f) && !fs::is_directory(f)) throw std::runtime_error(folder + ": cannot create the output folder");
   fs::create_directories(f.parent_path().empty() ? "." : f.parent_path(), ec);
   remove_stale_staging(f.string());
+  if (holds_working_directory(f)) return;  // a process's working folder cannot be swapped: file by file
   folder_ = f.string();
   stage_ = folder_ + suffix();
   fs::remove_all(stage_, ec);

@@ -28,7 +28,8 @@ void write_text_file(const std::string& file, const std::string& text, const std
 // folder's other entries are hard-linked beside them (a user's unrelated files are kept), and commit() swaps
 // the two folders with one rename (Linux renameat2 RENAME_EXCHANGE; where a filesystem lacks it, the old
 // folder is moved aside first, so that for an instant the folder is absent, never mixed). A run killed
-// before that leaves only the sibling, which remove_stale_staging deletes.
+// before that leaves only the sibling, which remove_stale_staging deletes. A folder that is the process's
+// working directory (or holds it) cannot be swapped from under it: it is then written as StagedWrites() does.
 class StagedWrites {
  public:
   StagedWrites() = default;
