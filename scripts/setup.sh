@@ -5,7 +5,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 packages=(cmake g++ make pkg-config libopenexr-dev openexr nlohmann-json3-dev libcli11-dev
           libyaml-cpp-dev libgtest-dev libbenchmark-dev libssl-dev libpng-dev zlib1g-dev gnuplot-nox libfmt-dev
-          ninja-build glslang-tools python3 dpkg-dev file)  # the last five: the package tests, the shader compile, cpack -G DEB
+          ninja-build glslang-tools python3 dpkg-dev file  # the package tests, the shader compile, cpack -G DEB
+          libegl-dev libgles-dev libgl1-mesa-dri)          # the shaders run on Mesa (tests/gles)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
