@@ -4,6 +4,9 @@
 // linear (bilinear) filtering, CLAMP_TO_EDGE, one level. Texel centres sit on the table's entries: entry i of an
 // n-texel axis is at (i + 0.5)/n, so a fractional entry index t maps to (t + 0.5)/n and the hardware interpolates
 // entries floor(t) and floor(t) + 1 exactly as nk_lut.h's lookups do; the edges are never sampled beyond.
+// The two atlases (metals_lut_half: a row per material; metals_rough_half: a block per material) are read texel by
+// texel and blended here instead: a filtered read at a row's exact centre can still take 1/256 of the next row, another
+// material (measured on Mesa's llvmpipe; the sub-texel weight is quantised), while the film tables are one table each.
 // Compile: illuminant D65, CIE 1931 2-degree standard observer, 1024 entries uniform-cos-theta.
 #ifndef NK_LUT_GLSL
 #define NK_LUT_GLSL
@@ -101,20 +104,27 @@
 #define NK_FILM_SIZE_SILICA_ON_SILVER ivec2(65, 257)
 #define NK_FILM_RANGE_NM_SILICA_ON_SILVER vec2(0.0, 500.0)
 
-// Texture coordinate of a material's row at cos theta (clamped to [0, 1]; NaN gives grazing).
-vec2 nk_lut_uv(float cos_theta, int row) {
+// The fractional entry index t in [0, NK_LUT_ENTRIES - 1] at cos theta (clamped to [0, 1]; NaN gives grazing).
+float nk_lut_t(float cos_theta) {
   float c = clamp(cos_theta, 0.0, 1.0);
 #if NK_LUT_UNIFORM_THETA
-  float t = acos(c) * (2.0 / 3.14159265358979) * float(NK_LUT_ENTRIES - 1);
+  return acos(c) * (2.0 / 3.14159265358979) * float(NK_LUT_ENTRIES - 1);
 #else
-  float t = (1.0 - c) * float(NK_LUT_ENTRIES - 1);
+  return (1.0 - c) * float(NK_LUT_ENTRIES - 1);
 #endif
-  return vec2((t + 0.5) / float(NK_LUT_ENTRIES), (float(row) + 0.5) / float(NK_LUT_ROWS));
 }
 
-// Reflectance (linear RGB) of material `row` (NK_ROW_<NAME>) at cos theta: nklut::lookup on the GPU.
+// Texture coordinate of a material's row at cos theta, for a filtered read of its own.
+vec2 nk_lut_uv(float cos_theta, int row) {
+  return vec2((nk_lut_t(cos_theta) + 0.5) / float(NK_LUT_ENTRIES), (float(row) + 0.5) / float(NK_LUT_ROWS));
+}
+
+// Reflectance (linear RGB) of material `row` (NK_ROW_<NAME>) at cos theta: nklut::lookup on the GPU, entries
+// floor(t) and floor(t) + 1 of the row blended with weight t - floor(t), as nk_lut.h does.
 vec3 nk_lut(sampler2D lut, int row, float cos_theta) {
-  return textureLod(lut, nk_lut_uv(cos_theta, row), 0.0).rgb;
+  float t = nk_lut_t(cos_theta);
+  int i = min(int(t), NK_LUT_ENTRIES - 2);
+  return mix(texelFetch(lut, ivec2(i, row), 0).rgb, texelFetch(lut, ivec2(i + 1, row), 0).rgb, t - float(i));
 }
 
 // Texture coordinate in block `block` of the rough tables at (mu, r), both clamped to [0, 1].
@@ -124,14 +134,26 @@ vec2 nk_rough_uv(float mu, float r, int block) {
   return vec2((tm + 0.5) / float(NK_ROUGH_MU), (float(block * NK_ROUGH_R) + tr + 0.5) / float(NK_ROUGH_R * NK_ROUGH_BLOCKS));
 }
 
+// Block `block` of the rough tables at (mu, r), both clamped: the four texels around it blended as nk_lut.h's
+// bilinear does, so that no filtered read reaches into the next block.
+vec3 nk_rough_texel(sampler2D rough, int block, float mu, float r) {
+  float tm = clamp(mu, 0.0, 1.0) * float(NK_ROUGH_MU - 1);
+  float tr = clamp(r, 0.0, 1.0) * float(NK_ROUGH_R - 1);
+  int j = min(int(tm), NK_ROUGH_MU - 2), i = min(int(tr), NK_ROUGH_R - 2);
+  int y = block * NK_ROUGH_R + i;
+  vec3 lo = mix(texelFetch(rough, ivec2(j, y), 0).rgb, texelFetch(rough, ivec2(j + 1, y), 0).rgb, tm - float(j));
+  vec3 hi = mix(texelFetch(rough, ivec2(j, y + 1), 0).rgb, texelFetch(rough, ivec2(j + 1, y + 1), 0).rgb, tm - float(j));
+  return mix(lo, hi, tr - float(i));
+}
+
 // E(mu, r): directional albedo of the single-scatter GGX lobe for F = 1 (nklut::ggx_albedo).
 float nk_ggx_albedo(sampler2D rough, float mu, float r) {
-  return textureLod(rough, nk_rough_uv(mu, r, NK_BLOCK_GGX_ALBEDO), 0.0).r;
+  return nk_rough_texel(rough, NK_BLOCK_GGX_ALBEDO, mu, r).r;
 }
 
 // E_F(mu, r) of metal `block` (NK_BLOCK_<NAME>): its single-scatter albedo with its exact Fresnel (the split-sum DFG term).
 vec3 nk_rough_ef(sampler2D rough, int block, float mu, float r) {
-  return textureLod(rough, nk_rough_uv(mu, r, block), 0.0).rgb;
+  return nk_rough_texel(rough, block, mu, r);
 }
 
 // Texture coordinate in a coated material's film table at cos theta and thickness d_nm (both clamped);

@@ -2,7 +2,8 @@
 // (EGL surfaceless, llvmpipe), the half-float textures uploaded as lib/gpu/README.md tells users (RGBA16F, linear
 // filtering, CLAMP_TO_EDGE, one level, row 0 first), nk_lut, nk_rough_ef, nk_ggx_albedo and nk_film evaluated by a
 // fragment shader at random points into a float framebuffer, and the readback compared with nk_lut.h's C++ lookups
-// on the float tables. The wrong uploads a user could make (v flipped, a half-texel shift, an sRGB format) must fail.
+// on the float tables. The wrong uploads a user could make (v flipped, an sRGB format) and a half-texel shift in a
+// filtered read must fail.
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
 #include <GLES3/gl32.h>
@@ -51,8 +52,7 @@ class Gles {
     eglBindAPI(EGL_OPENGL_ES_API);
     const EGLint context_attribs[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 2, EGL_NONE};
     EGLContext c = eglCreateContext(d, config, EGL_NO_CONTEXT, context_attribs);
-    if (c == EGL_NO_CONTEXT || !eglMakeCurrent(d, EGL_NO_SURFACE, EGL_NO_SURFACE, c))
-      return "no OpenGL ES 3.2 context";
+    if (c == EGL_NO_CONTEXT || !eglMakeCurrent(d, EGL_NO_SURFACE, EGL_NO_SURFACE, c)) return "no OpenGL ES 3.2 context";
     return "";
   }
   std::string why_;
@@ -222,16 +222,16 @@ Worst check_lut(Upload how, const std::function<std::string(std::string)>& mutat
     for (float d : {std::fabs(a.r - b.r), std::fabs(a.g - b.g), std::fabs(a.b - b.b)}) step.push_back(d);
   }
   const GLuint t = upload("metals_lut_half.exr", how);
-  const auto gpu = run(include_text(mutate),
-                       "int row = min(NK_LUT_ROWS - 1, int(p.x * float(NK_LUT_ROWS))); v = nk_lut(t0, row, p.y);", pts,
-                       {t});
+  const auto gpu =
+      run(include_text(mutate),
+          "int row = min(NK_LUT_ROWS - 1, int(p.x * float(NK_LUT_ROWS))); v = nk_lut(t0, row, p.y);", pts, {t});
   glDeleteTextures(1, &t);
   return worst(gpu, ref, step, pts);
 }
 
-#define REQUIRE_GLES()                                                                               \
-  if (!Gles::get().ok())                                                                             \
-  GTEST_FAIL() << "no OpenGL ES 3.2 on Mesa (" << Gles::get().why()                                 \
+#define REQUIRE_GLES()                                              \
+  if (!Gles::get().ok())                                            \
+  GTEST_FAIL() << "no OpenGL ES 3.2 on Mesa (" << Gles::get().why() \
                << "): scripts/setup.sh installs libegl-dev, libgles-dev and libgl1-mesa-dri"
 
 TEST(Gles, LutReadsBackWithinHalfPrecisionOfTheCppLookup) {
@@ -241,20 +241,10 @@ TEST(Gles, LutReadsBackWithinHalfPrecisionOfTheCppLookup) {
   std::printf("nk_lut: worst error %.3f of the allowed (%s), %d values over\n", w.ratio, w.where.c_str(), w.over);
 }
 
-TEST(Gles, LutTestCatchesAFlippedVAHalfTexelShiftAndAnSrgbUpload) {
+TEST(Gles, LutTestCatchesAFlippedVAndAnSrgbUpload) {
   REQUIRE_GLES();
   EXPECT_GT(check_lut(Upload::flipped_v).ratio, 10.0);
   EXPECT_GT(check_lut(Upload::srgb8).ratio, 10.0);
-  // A user who samples at t/n instead of the texel centre (t + 0.5)/n.
-  EXPECT_GT(check_lut(Upload::documented,
-                      [](std::string s) {
-                        const std::string centre = "(t + 0.5) / float(NK_LUT_ENTRIES)";
-                        const size_t at = s.find(centre);
-                        EXPECT_NE(at, std::string::npos);
-                        return s.replace(at, centre.size(), "t / float(NK_LUT_ENTRIES)");
-                      })
-                .ratio,
-            10.0);
 }
 
 // nk_ggx_albedo (block 0) and nk_rough_ef (material block) at (μ, r) = (y, z) against nk_lut.h's bilinear.
@@ -282,47 +272,68 @@ TEST(Gles, RoughTablesReadBackWithinHalfPrecisionOfTheCppLookup) {
   const GLuint t = upload("metals_rough_half.exr");
   const std::string row = "int m = min(NK_LUT_ROWS - 1, int(p.x * float(NK_LUT_ROWS)));";
   const Worst e = worst(run(include_text(), "v = vec3(nk_ggx_albedo(t0, p.y, p.z));", pts, {t}), ref_e, step_e, pts);
-  const Worst ef = worst(run(include_text(), row + " v = nk_rough_ef(t0, m + 1, p.y, p.z);", pts, {t}), ref_ef,
-                         step_ef, pts);
+  const Worst ef =
+      worst(run(include_text(), row + " v = nk_rough_ef(t0, m + 1, p.y, p.z);", pts, {t}), ref_ef, step_ef, pts);
   glDeleteTextures(1, &t);
   EXPECT_LT(e.ratio, 1.0) << e.where;
   EXPECT_LT(ef.ratio, 1.0) << ef.where;
   std::printf("nk_ggx_albedo: worst %.3f of the allowed; nk_rough_ef: %.3f\n", e.ratio, ef.ratio);
 }
 
-// nk_film at (cos θ, d) = (y, d_min + z (d_max − d_min)) for every coated material, against nklut::lookup_film.
+// nk_film at (cos θ, d) = (y, d_min + z (d_max − d_min)) for one coated material, against nklut::lookup_film.
+Worst check_film(const nklut::Lut& lut, uint32_t seed, const std::function<std::string(std::string)>& mutate = {}) {
+  const nklut::FilmLut& f = *lut.film;
+  const auto pts = random_points(2048, seed);
+  std::vector<float> ref, step;
+  for (size_t i = 0; i < pts.size() / 4; ++i) {
+    const float c = pts[i * 4 + 1], d = static_cast<float>(f.d_min_nm + pts[i * 4 + 2] * (f.d_max_nm - f.d_min_nm));
+    const float dd = static_cast<float>((f.d_max_nm - f.d_min_nm) / (f.d_count - 1));
+    const nklut::Rgb a = nklut::lookup_film(f, c, d), b = nklut::lookup_film(f, c, d - dd);
+    // Along the angle axis the entries are uniform in √cos θ: one entry back is (√c + 1/(n−1))².
+    const float sc = std::min(1.0f, std::sqrt(c) + 1.0f / (f.mu_count - 1));
+    const nklut::Rgb e = nklut::lookup_film(f, sc * sc, d);
+    for (float v : {a.r, a.g, a.b}) ref.push_back(v);
+    for (float s : {std::fabs(a.r - b.r) + std::fabs(a.r - e.r), std::fabs(a.g - b.g) + std::fabs(a.g - e.g),
+                    std::fabs(a.b - b.b) + std::fabs(a.b - e.b)})
+      step.push_back(s);
+  }
+  std::string upper = lut.meta.name;
+  for (char& ch : upper) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+  const GLuint t = upload(std::string(lut.meta.name) + "_film_half.exr");
+  const std::string body = "vec2 range = NK_FILM_RANGE_NM_" + upper + "; v = nk_film(t0, p.y, range.x + p.z * " +
+                           "(range.y - range.x), NK_FILM_SIZE_" + upper + ", range);";
+  const Worst w = worst(run(include_text(mutate), body, pts, {t}), ref, step, pts);
+  glDeleteTextures(1, &t);
+  return w;
+}
+
 TEST(Gles, FilmTablesReadBackWithinHalfPrecisionOfTheCppLookup) {
   REQUIRE_GLES();
   int coated = 0;
   for (const nklut::Lut* lut : nklut::catalog) {
     if (!lut->film) continue;
-    ++coated;
-    const nklut::FilmLut& f = *lut->film;
-    const auto pts = random_points(2048, 3 + coated);
-    std::vector<float> ref, step;
-    for (size_t i = 0; i < pts.size() / 4; ++i) {
-      const float c = pts[i * 4 + 1], d = static_cast<float>(f.d_min_nm + pts[i * 4 + 2] * (f.d_max_nm - f.d_min_nm));
-      const float dd = static_cast<float>((f.d_max_nm - f.d_min_nm) / (f.d_count - 1));
-      const nklut::Rgb a = nklut::lookup_film(f, c, d), b = nklut::lookup_film(f, c, d - dd);
-      // Along the angle axis the entries are uniform in √cos θ: one entry back is (√c + 1/(n−1))².
-      const float sc = std::min(1.0f, std::sqrt(c) + 1.0f / (f.mu_count - 1));
-      const nklut::Rgb e = nklut::lookup_film(f, sc * sc, d);
-      for (float v : {a.r, a.g, a.b}) ref.push_back(v);
-      for (float s : {std::fabs(a.r - b.r) + std::fabs(a.r - e.r), std::fabs(a.g - b.g) + std::fabs(a.g - e.g),
-                      std::fabs(a.b - b.b) + std::fabs(a.b - e.b)})
-        step.push_back(s);
-    }
-    std::string upper = lut->meta.name;
-    for (char& ch : upper) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-    const GLuint t = upload(std::string(lut->meta.name) + "_film_half.exr");
-    const std::string body = "vec2 range = NK_FILM_RANGE_NM_" + upper + "; v = nk_film(t0, p.y, range.x + p.z * " +
-                             "(range.y - range.x), NK_FILM_SIZE_" + upper + ", range);";
-    const Worst w = worst(run(include_text(), body, pts, {t}), ref, step, pts);
-    glDeleteTextures(1, &t);
+    const Worst w = check_film(*lut, 3 + ++coated);
     EXPECT_LT(w.ratio, 1.0) << lut->meta.name << ": " << w.where;
     std::printf("nk_film %s: worst %.3f of the allowed\n", lut->meta.name, w.ratio);
   }
   EXPECT_GE(coated, 1);
+}
+
+// The film tables are read through the hardware filter: a user who samples at t/n instead of the texel centre
+// (t + 0.5)/n is caught.
+TEST(Gles, FilmTestCatchesAHalfTexelShift) {
+  REQUIRE_GLES();
+  const nklut::Lut* coated = nullptr;
+  for (const nklut::Lut* lut : nklut::catalog)
+    if (lut->film && !coated) coated = lut;
+  ASSERT_NE(coated, nullptr);
+  const Worst w = check_film(*coated, 3, [](std::string s) {
+    const std::string centre = "(ti + 0.5) / float(size.x)";
+    const size_t at = s.find(centre);
+    EXPECT_NE(at, std::string::npos);
+    return at == std::string::npos ? s : s.replace(at, centre.size(), "ti / float(size.x)");
+  });
+  EXPECT_GT(w.ratio, 10.0) << w.where;
 }
 
 }  // namespace
