@@ -30,8 +30,9 @@ int main(int argc, char** argv) {
     if (w <= 0 || h <= 0 || spp < 2) throw std::runtime_error("width and height must be positive, spp ≥ 2");
     const Scene s = file == "box" ? default_scene(compiled_metals()) : load_scene_file(file, compiled_metals());
     IntegratorSettings is;
-    is.method = parse_integrator(argc > 5 ? argv[5] : "bdpt");
-    if (is.method == IntegratorSettings::Method::path) throw std::runtime_error("expected bdpt or path+light");
+    is.name = argc > 5 ? argv[5] : "bdpt";
+    if (is.name != "bdpt" && is.name != "path+light") throw std::runtime_error("expected bdpt or path+light");
+    const Strategies strategies = is.name == "bdpt" ? Strategies::all : Strategies::path_and_light;
     auto sampler = make_sampler("random", 1);
     std::map<std::pair<int, int>, double> variance, mean;
     std::vector<Splat> splats;
@@ -45,7 +46,7 @@ int main(int argc, char** argv) {
           const P2 pixel = sampler->next2(), lens = sampler->next2();
           const Ray ray = s.camera.ray((x + pixel.x) / w, (y + pixel.y) / h, aspect, lens);
           record.clear(), splats.clear();
-          bdpt_radiance(s, ray, *sampler, is, w, h, splats, &record);
+          bdpt_radiance(s, ray, *sampler, is, w, h, splats, &record, strategies);
           for (const StrategyRecord& r : record) {
             const double l = (r.l.x + r.l.y + r.l.z) / 3;
             auto& sum = sums[{r.s, r.t}];
@@ -64,7 +65,7 @@ int main(int argc, char** argv) {
     for (const auto& [st, v] : variance) order.push_back({v, st});
     std::sort(order.rbegin(), order.rend());
     std::printf("%s, %d × %d, %d spp, %s: variance of the pixel mean per strategy (luminance, summed over pixels)\n",
-                file.c_str(), w, h, spp, integrator_name(is.method));
+                file.c_str(), w, h, spp, is.name.c_str());
     std::printf("%8s %8s %12s %12s %8s\n", "s", "t", "mean", "variance", "share");
     double shown = 0;
     for (const auto& [v, st] : order) {

@@ -30,7 +30,7 @@ RenderSettings settings(int w, int h, int spp, const std::string& integrator, ui
                         const std::string& sampler) {
   RenderSettings rs;
   rs.width = w, rs.height = h, rs.spp = spp, rs.seed = seed, rs.threads = 2, rs.sampler = sampler;
-  rs.integrator.method = parse_integrator(integrator);
+  rs.integrator.name = integrator;
   return rs;
 }
 
@@ -70,10 +70,10 @@ int main(int argc, char** argv) {
     const int w = std::atoi(argv[2]), h = std::atoi(argv[3]), ref_spp = std::atoi(argv[4]);
     if (w <= 0 || h <= 0 || ref_spp < 2)
       throw std::runtime_error("width and height must be positive, reference spp ≥ 2");
-    parse_integrator(argv[5]);
+    make_integrator({argv[5]});              // throws naming the known integrators
     for (int k = 6; k + 1 < argc; k += 2) {  // every render's arguments checked before the long reference
       const std::string what = argv[k];
-      parse_integrator(what.substr(0, what.find(':')));
+      make_integrator({what.substr(0, what.find(':'))});
       if (what.find(':') != std::string::npos) make_sampler(what.substr(what.find(':') + 1), 1);
       if (std::atoi(argv[k + 1]) <= 0)
         throw std::runtime_error(std::string("spp must be positive, got '") + argv[k + 1] + "'");

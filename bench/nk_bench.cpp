@@ -173,7 +173,7 @@ void BM_RenderSampler(benchmark::State& state, const char* integrator, const cha
   const nkr::Scene scene = nkr::default_scene(nkr::compiled_metals());
   nkr::RenderSettings rs;
   rs.width = 128, rs.height = 128, rs.spp = 16, rs.threads = 1, rs.sampler = sampler;
-  rs.integrator.method = nkr::parse_integrator(integrator);
+  rs.integrator.name = integrator;
   double cpu = 0;
   long long paths = 0;
   for (auto _ : state) {

@@ -17,16 +17,14 @@ namespace {
 
 const std::string kScenes = std::string(TESTS_DIR) + "/scenes/";
 
-using Method = IntegratorSettings::Method;
-
-RenderSettings settings(int w, int h, int spp, Method m, uint64_t seed = 1) {
+RenderSettings settings(int w, int h, int spp, const std::string& integrator, uint64_t seed = 1) {
   RenderSettings rs;
   rs.width = w, rs.height = h, rs.spp = spp, rs.seed = seed, rs.threads = 2;
-  rs.integrator.method = m;
+  rs.integrator.name = integrator;
   return rs;
 }
 RenderSettings settings(int w, int h, int spp, bool bdpt, uint64_t seed = 1) {
-  return settings(w, h, spp, bdpt ? Method::bdpt : Method::path, seed);
+  return settings(w, h, spp, std::string(bdpt ? "bdpt" : "path"), seed);
 }
 
 Image render_scene(const Scene& s, const RenderSettings& rs) {
@@ -180,7 +178,7 @@ TEST(Bdpt, ConvergesToThePathTracersImageOnTheBuiltInBox) {
 // The block test of the built-in box, for any scene: 8 × 8 block means of BDPT and path tracing agree within
 // the noise that four renders of each show (four, not two: with one degree of freedom per variance estimate
 // the statistic's tail is too heavy to test).
-void expect_same_image(const Scene& s, int n, int spp_path, int spp_bdpt, Method m = Method::bdpt) {
+void expect_same_image(const Scene& s, int n, int spp_path, int spp_bdpt, const std::string& m = "bdpt") {
   const int b = 8, k = 4;
   std::vector<Image> p, q;
   for (int i = 0; i < k; ++i) {
@@ -235,8 +233,8 @@ TEST(Bdpt, CausticConvergesWithFarLessVarianceThanPathTracing) {
   // The floor under the glass sphere sees the light only through the glass. Path tracing finds those paths
   // when a diffuse bounce happens to hit the 20 cm light through the sphere; BDPT traces them from the light
   // (light tracing, t = 1, which path+light keeps).
-  for (Method m : {Method::bdpt, Method::path_light}) {
-    SCOPED_TRACE(integrator_name(m));
+  for (const std::string m : {"bdpt", "path+light"}) {
+    SCOPED_TRACE(m);
     const Scene s = load_scene_file(kScenes + "caustic.json", compiled_metals());
     const int w = 32, h = 32;
     const Image p1 = render_scene(s, settings(w, h, 64, false, 1)), p2 = render_scene(s, settings(w, h, 64, false, 2));
@@ -262,17 +260,16 @@ TEST(Bdpt, PathPlusLightUsesOnlyPathAndLightTracingAndConvergesToThePathTracer) 
   Scene s = default_scene(compiled_metals());
   s.materials[s.spheres[1].material].roughness = 0.6f;
   s.materials[s.spheres[2].material].scratches = 40;
-  expect_same_image(s, 32, 128, 48, Method::path_light);
+  expect_same_image(s, 32, 128, 48, "path+light");
   auto sampler = make_sampler("random", 7);
   std::vector<Splat> splats;
   std::vector<StrategyRecord> record;
-  IntegratorSettings is;
-  is.method = Method::path_light;
+  const IntegratorSettings is;
   for (int i = 0; i < 256; ++i) {
     sampler->start(8, 8, i, 256);
     const P2 pixel = sampler->next2(), lens = sampler->next2();
     bdpt_radiance(s, s.camera.ray((8 + pixel.x) / 16, (8 + pixel.y) / 16, 1.0f, lens), *sampler, is, 16, 16, splats,
-                  &record);
+                  &record, Strategies::path_and_light);
   }
   std::set<std::pair<int, int>> seen;
   for (const StrategyRecord& r : record) {

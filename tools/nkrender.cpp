@@ -53,7 +53,7 @@ void write_image(const std::string& base, const nkr::Image& img, const nkr::Rend
   }
   h.insert("nkrender_spp", Imf::IntAttribute(rs.spp));
   h.insert("nkrender_sampler", Imf::StringAttribute(rs.sampler));
-  h.insert("nkrender_integrator", Imf::StringAttribute(nkr::integrator_name(rs.integrator.method)));
+  h.insert("nkrender_integrator", Imf::StringAttribute(rs.integrator.name));
   h.insert("nkrender_fresnel", Imf::StringAttribute(fresnel));
   h.insert("nkrender_multiscatter", Imf::StringAttribute(multiscatter));
   h.insert("nkrender_seed", Imf::StringAttribute(std::to_string(rs.seed)));
@@ -176,8 +176,7 @@ int main(int argc, char** argv) {
     try {
       if (crop.size() == 4) co.crop = {crop[0], crop[1], crop[2], crop[3]};
       co.sampler_options.capitulum = nkr::parse_capitulum_randomisation(compare_randomise);
-      co.integrators.clear();
-      for (const auto& name : compare_integrators) co.integrators.push_back(nkr::parse_integrator(name));
+      co.integrators = compare_integrators;
       if (std::find(co.spp.begin(), co.spp.end(), co.grid_spp) == co.spp.end()) co.spp.push_back(co.grid_spp);
       nkr::MetalLibrary metals = nkr::compiled_metals();
       const nkr::Scene scene = co.scene_file.empty() ? nkr::default_scene(std::move(metals))
@@ -189,7 +188,7 @@ int main(int argc, char** argv) {
     }
   }
   rs.sampler_options.capitulum = nkr::parse_capitulum_randomisation(randomise);
-  rs.integrator.method = nkr::parse_integrator(integrator);
+  rs.integrator.name = integrator;
 
   try {
     nkr::MetalLibrary metals = manifest.empty() ? nkr::compiled_metals() : nkr::load_manifest_metals(manifest);

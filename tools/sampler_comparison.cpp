@@ -31,7 +31,7 @@ Imf::Header render_header(const nkr::Scene& scene, const nkr::RenderSettings& rs
   h.insert("nkrender_sampler", Imf::StringAttribute(rs.sampler));
   h.insert("nkrender_capitulum_randomisation",
            Imf::StringAttribute(nkr::capitulum_randomisation_name(rs.sampler_options.capitulum)));
-  h.insert("nkrender_integrator", Imf::StringAttribute(nkr::integrator_name(rs.integrator.method)));
+  h.insert("nkrender_integrator", Imf::StringAttribute(rs.integrator.name));
   h.insert("nkrender_seed", Imf::StringAttribute(std::to_string(rs.seed)));
   return h;
 }
@@ -82,22 +82,17 @@ namespace {
 // tracer ("sobol") and "integrator:sampler" under the others ("bdpt:sobol").
 struct Entry {
   std::string key, sampler;
-  nkr::IntegratorSettings::Method integrator;
+  std::string integrator;
 };
 
 std::vector<Entry> entries(const CompareOptions& o) {
   std::vector<Entry> v;
   for (auto m : o.integrators)
-    for (const auto& name : nkr::sampler_names())
-      v.push_back(
-          {m == nkr::IntegratorSettings::Method::path ? name : nkr::integrator_name(m) + std::string(":") + name, name,
-           m});
+    for (const auto& name : nkr::sampler_names()) v.push_back({m == "path" ? name : m + ":" + name, name, m});
   return v;
 }
 
-std::string suffix(nkr::IntegratorSettings::Method m) {
-  return m == nkr::IntegratorSettings::Method::path ? "" : std::string("_") + nkr::integrator_name(m);
-}
+std::string suffix(const std::string& m) { return m == "path" ? "" : "_" + m; }
 
 }  // namespace
 
@@ -108,8 +103,8 @@ int run_compare(const CompareOptions& o, const nkr::Scene& scene) {
   const std::vector<Entry> all = entries(o);
   const std::string base = all.front().key;  // random sampling with the first integrator: every ratio's baseline
   nlohmann::json results = nlohmann::json::object();
-  std::map<nkr::IntegratorSettings::Method, std::vector<nkr::Image>> grid_images;
-  std::map<nkr::IntegratorSettings::Method, std::vector<std::string>> labels;
+  std::map<std::string, std::vector<nkr::Image>> grid_images;
+  std::map<std::string, std::vector<std::string>> labels;
   std::printf("%-26s %5s %12s %12s %9s %9s %10s\n", "integrator:sampler", "spp", "RMSE", "relMSE", "time s", "CPU s",
               "RMSE/base");
   for (int spp : o.spp) {
@@ -119,13 +114,13 @@ int run_compare(const CompareOptions& o, const nkr::Scene& scene) {
       rs.width = o.width, rs.height = o.height, rs.spp = spp, rs.threads = o.threads, rs.seed = o.seed,
       rs.sampler = en.sampler;
       rs.sampler_options = o.sampler_options;
-      rs.integrator.method = en.integrator;
+      rs.integrator.name = en.integrator;
       nkr::RenderStats stats;
       const nkr::Image img = nkr::render(scene, rs, stats);
       const double e = nkr::rmse(img, ref), rel = nkr::relative_mse(img, ref);
       if (en.key == base) base_rmse = e;
       results[std::to_string(spp)][en.key] = {
-          {"integrator", nkr::integrator_name(en.integrator)},
+          {"integrator", en.integrator},
           {"sampler", en.sampler},
           {"rmse", e},
           {"relmse", rel},
@@ -177,7 +172,7 @@ int run_compare(const CompareOptions& o, const nkr::Scene& scene) {
   std::printf("equal-time efficiency, 1 / (MSE x CPU time), relative to %s:\n", base.c_str());
   int below_noise = 0;
   for (auto m : o.integrators) {
-    md += std::string("\n") + nkr::integrator_name(m) + ":\n\n| spp |";
+    md += "\n" + m + ":\n\n| spp |";
     for (const auto& name : nkr::sampler_names()) md += " " + name + " |";
     md += "\n|---|";
     for (size_t k = 0; k < nkr::sampler_names().size(); ++k) md += "---|";
@@ -255,7 +250,7 @@ int run_compare(const CompareOptions& o, const nkr::Scene& scene) {
       {"integrators",
        [&] {
          std::vector<std::string> v;
-         for (auto m : o.integrators) v.push_back(nkr::integrator_name(m));
+         for (auto m : o.integrators) v.push_back(m);
          return v;
        }()},
       {"baseline", base},

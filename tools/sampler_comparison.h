@@ -22,7 +22,7 @@ struct CompareOptions {
   nkr::SamplerOptions sampler_options;  // e.g. how many dimensions are structured (the per-dimension study)
   // The compared renders' integrators, each with every sampler; the reference is always path traced (its
   // cache key does not change). Every ratio is to random sampling with the first integrator.
-  std::vector<nkr::IntegratorSettings::Method> integrators{nkr::IntegratorSettings::Method::path};
+  std::vector<std::string> integrators{"path"};  // registered integrator names
 };
 
 // Equal-time efficiency, 1 / (MSE × time), of a render relative to a baseline's, both MSEs corrected for

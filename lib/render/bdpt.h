@@ -9,22 +9,15 @@
 // (weight 1); an environment map, found by camera paths escaping (s = 0) and by next-event estimation (s = 1),
 // weighed against each other by the power heuristic as in the path tracer. Light subpaths never start on the
 // environment (pbrt's would, from a disk around the scene), so caustics lit by the environment alone are
-// still path-traced.
+// still path-traced. The vertices, walks, densities and MIS weights are in path_vertex.h.
 #pragma once
-#include <cstdint>
-#include <map>
-#include <mutex>
+#include <memory>
 #include <vector>
 
-#include "integrator.h"
+#include "path_vertex.h"
+#include "pixel_integrator.h"
 
 namespace nkr {
-
-// A light-tracing contribution to pixel `pixel` (y · width + x); the image adds the sum over a pixel / spp.
-struct Splat {
-  uint32_t pixel;
-  V3 l;
-};
 
 // For tests: one strategy's MIS-weighted contribution.
 struct StrategyRecord {
@@ -36,22 +29,15 @@ struct StrategyRecord {
 // with t ≥ 2 are returned, the t = 1 ones appended to `splats`. Never NaN or Inf (a non-finite strategy
 // contributes zero). `record`, when given, receives every non-zero strategy.
 V3 bdpt_radiance(const Scene& s, const Ray& ray, Sampler& sampler, const IntegratorSettings& settings, int width,
-                 int height, std::vector<Splat>& splats, std::vector<StrategyRecord>* record = nullptr);
+                 int height, std::vector<Splat>& splats, std::vector<StrategyRecord>* record = nullptr,
+                 Strategies strategies = Strategies::all);
 
-// The splat image, summed in tile order whatever order the tiles finish in, so that it (float addition
-// included) does not depend on the thread count. Tiles that finish early wait in `pending_` until every
-// tile before them is in.
-class SplatFilm {
- public:
-  SplatFilm(int width, int height) : sum_(static_cast<size_t>(width) * height * 3, 0.0) {}
-  void submit(int tile, std::vector<Splat> splats);        // thread-safe
-  const std::vector<double>& sum() const { return sum_; }  // rgb per pixel, row-major
+// The sample layout bdpt_radiance draws from (sampler.h): the camera subpath's dimensions where the path
+// tracer has them, the light subpath's after every camera-side one.
+SampleLayout bdpt_layout(const IntegratorSettings& settings);
 
- private:
-  std::mutex mutex_;
-  std::map<int, std::vector<Splat>> pending_;
-  int next_ = 0;
-  std::vector<double> sum_;
-};
+// The integrators "bdpt" (every strategy) and "path+light" (path tracing with next-event estimation, s ≤ 1,
+// and light tracing, t = 1, weighed among themselves).
+std::unique_ptr<Integrator> make_bdpt(const IntegratorSettings& settings, Strategies strategies);
 
 }  // namespace nkr

@@ -1,31 +1,72 @@
-// Unidirectional path tracing: next-event estimation on the area lights, combined with BSDF sampling by
-// multiple importance sampling (power heuristic, Veach 1997 §9.2), Russian roulette after a few bounces.
+// The integrator seam: an Integrator renders a whole image, so one that works in iterations (a light pass
+// into a photon grid, then a camera pass) fits as well as a per-pixel one (pixel_integrator.h: the shared
+// tile loop). Integrators are made by name from one registry: the built-in ones are listed in integrator.cpp,
+// and any other file can add one with an IntegratorRegistrar (a test does: tests/extra_integrator_test.cpp).
 #pragma once
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "image.h"
 #include "sampler.h"
 #include "scene.h"
 
 namespace nkr {
 
 struct IntegratorSettings {
-  int max_depth = 8;  // bounces
-  int rr_depth = 3;   // Russian roulette starts after this many bounces
-  // bdpt: bidirectional, every strategy; path_light: the same code with only the strategies s ≤ 1 (path
-  // tracing with next-event estimation) and t = 1 (light tracing), weighed among themselves (bdpt.h).
-  enum class Method { path, bdpt, path_light } method = Method::path;
+  std::string name = "path";  // a registered integrator: path, bdpt, path+light, ... (integrator_names())
+  int max_depth = 8;          // bounces
+  int rr_depth = 3;           // Russian roulette starts after this many bounces
+};
+
+struct RenderSettings {
+  int width = 512, height = 512, spp = 64;
+  uint64_t seed = 1;
+  int threads = 0;  // 0: all cores
+  std::string sampler = "random";
+  SamplerOptions sampler_options;
+  IntegratorSettings integrator;
+};
+
+struct RenderStats {
+  double seconds = 0;
+  double cpu_seconds = 0;  // summed over the worker threads
+  long long paths = 0;
+  bool interrupted = false;
+};
+
+// `progress(done, total)` is called from the calling thread a few times a second; `cancel` stops the render
+// (the image then holds what was finished so far, the rest black).
+using ProgressFn = std::function<void(int, int)>;
+
+class Integrator {
+ public:
+  virtual ~Integrator() = default;
+  // Deterministic: the image is a function of the scene and the settings (the seed included), whatever the
+  // thread count.
+  virtual Image render(const Scene& scene, const RenderSettings& settings, RenderStats& stats,
+                       const ProgressFn& progress, const std::atomic<bool>* cancel) const = 0;
 };
 
 // Veach 1997 §9.2.4: the weight of a sample drawn with density a against another strategy's density b.
 inline float power_heuristic(float a, float b) { return a * a / (a * a + b * b); }
 
-// The integrators by name: "path", "bdpt", "path+light"; parse throws std::invalid_argument naming them.
-const char* integrator_name(IntegratorSettings::Method m);
-const std::vector<std::string>& integrator_names();
-IntegratorSettings::Method parse_integrator(const std::string& name);
-
-// Radiance along the camera ray; never NaN or Inf (a non-finite estimate is replaced by zero).
-V3 radiance(const Scene& s, Ray ray, Sampler& sampler, const IntegratorSettings& settings);
+// The registry. A factory gets the integrator settings (its name included).
+using IntegratorFactory = std::function<std::unique_ptr<Integrator>(const IntegratorSettings&)>;
+// Throws std::logic_error if the name is taken.
+void register_integrator(const std::string& name, IntegratorFactory factory);
+// Registers at static initialisation: `static const IntegratorRegistrar kMine("mine", make_mine);` in the
+// integrator's own file (linked into the program, not only into a static library nothing references).
+struct IntegratorRegistrar {
+  IntegratorRegistrar(const std::string& name, IntegratorFactory factory) {
+    register_integrator(name, std::move(factory));
+  }
+};
+// Throws std::invalid_argument naming the registered integrators ("unknown integrator 'x': expected path, ...").
+std::unique_ptr<Integrator> make_integrator(const IntegratorSettings& settings);
+std::vector<std::string> integrator_names();  // in registration order, the built-in ones first
 
 }  // namespace nkr

@@ -158,47 +158,48 @@ namespace {
 class PaddedSampler : public Sampler {
  public:
   PaddedSampler(uint64_t seed, SamplerOptions o) : opt_(o), seed_(seed) {}
-  void start(int px, int py, int index, int count) override {
+
+ protected:
+  void start_sample(int px, int py, int index, int count) override {
     if (px != px_ || py != py_ || static_cast<uint32_t>(count) != n_) {  // a new pixel: its tables are made on demand
-      px_ = px, py_ = py, n_ = static_cast<uint32_t>(count), built1_ = built2_ = 0;
+      px_ = px, py_ = py, n_ = static_cast<uint32_t>(count);
+      std::fill(built1_.begin(), built1_.end(), 0), std::fill(built2_.begin(), built2_.end(), 0);
       pixel_ =
           mix64(seed_ ^ mix64((static_cast<uint64_t>(static_cast<uint32_t>(py)) << 32) | static_cast<uint32_t>(px)));
     }
-    index_ = static_cast<uint32_t>(index), dim1_ = 0, dim2_ = 0, stride_ = n_;
+    index_ = static_cast<uint32_t>(index), stride_ = n_;
     point_tables();
     tail_ = Pcg32(pixel_, index_);
   }
-
- protected:
-  float next1_slow() override {
-    if (dim1_ >= opt_.structured_1d) return tail_.uniform();
+  float slow1(uint32_t d) override {
+    if (d >= opt_.structured_1d || d >= SampleLayout::kUnstructured) return tail_.uniform();
     if (n_ <= opt_.max_table) {  // the first sample to reach this dimension in this pixel makes its table
-      build1(dim1_);
+      build1(d);
       point_tables();
-      return next1();
+      return table1_[d * stride_];
     }
-    const uint64_t s = seed1(dim1_++);
+    const uint64_t s = seed1(d);
     const uint32_t i = opt_.pad ? permute_index(index_, n_, static_cast<uint32_t>(s)) : index_;
     return (static_cast<float>(i) + uniform(s, i)) / static_cast<float>(n_) * 0x1.fffffep-1f;  // jittered strata
   }
-  P2 next2_slow() override {
-    if (dim2_ >= opt_.structured_2d) return {tail_.uniform(), tail_.uniform()};
+  P2 slow2(uint32_t d, Shape shape) override {
+    if (d >= opt_.structured_2d || d >= SampleLayout::kUnstructured) return {tail_.uniform(), tail_.uniform()};
+    if (shape == Shape::none) shape = d % 2 == 0 ? Shape::square : Shape::disk;  // untagged: the path tracer's
     if (n_ <= opt_.max_table) {
-      build2(dim2_);
+      build2(d, shape);
       point_tables();
-      return next2();
+      return table2_[d * stride_];
     }
-    const uint64_t s = seed2(dim2_++);
+    const uint64_t s = seed2(d);
     const uint32_t i = opt_.pad ? permute_index(index_, n_, static_cast<uint32_t>(s >> 32)) : index_;
-    return point(i, n_, s, dim2_ - 1);
+    return point(i, n_, s, shape);
   }
 
- protected:
-  // Point i of 2D dimension d's N-point set, whose randomisation is drawn from seed s.
-  virtual P2 point(uint32_t i, uint32_t n, uint64_t s, uint32_t d) const = 0;
+  // Point i of a 2D dimension's N-point set for a domain of this shape, its randomisation drawn from seed s.
+  virtual P2 point(uint32_t i, uint32_t n, uint64_t s, Shape shape) const = 0;
   // The whole set in index order; `rng` may replace the per-point hashes (same distribution, cheaper).
-  virtual void fill(P2* out, uint32_t n, uint64_t s, uint32_t d, Pcg32&) const {
-    for (uint32_t i = 0; i < n; ++i) out[i] = point(i, n, s, d);
+  virtual void fill(P2* out, uint32_t n, uint64_t s, Shape shape, Pcg32&) const {
+    for (uint32_t i = 0; i < n; ++i) out[i] = point(i, n, s, shape);
   }
   static float uniform(uint64_t s, uint64_t k) {
     return to_unit(static_cast<uint32_t>(mix64(s ^ mix64(k + 0x9e3779b97f4a7c15ull))));
@@ -206,37 +207,38 @@ class PaddedSampler : public Sampler {
   SamplerOptions opt_;
 
  private:
-  // Point the inline next1/next2 at this sample's entries of the tables made so far (tables may move).
+  // Point the inline at1/at2 at this sample's entries of the tables made so far (tables may move).
   void point_tables() {
     const bool tabled = n_ <= opt_.max_table;
-    ready1_ = tabled ? std::min(built1_, opt_.structured_1d) : 0,
-    ready2_ = tabled ? std::min(built2_, opt_.structured_2d) : 0;
+    ready1_ = built1_.data(), ready2_ = built2_.data();
+    ready1_count_ = tabled ? static_cast<uint32_t>(built1_.size()) : 0,
+    ready2_count_ = tabled ? static_cast<uint32_t>(built2_.size()) : 0;
     table1_ = table1v_.data() + index_, table2_ = table2v_.data() + index_;
   }
   uint64_t seed1(uint32_t d) const { return mix64(pixel_ ^ (0x1000000ull + d)); }
   uint64_t seed2(uint32_t d) const { return mix64(pixel_ ^ d); }
   // Dimension d's table, [d][sample]: the set in index order, then shuffled.
   template <class T>
-  T* table_row(std::vector<T>& table, uint32_t d) {
+  T* table_row(std::vector<T>& table, std::vector<uint8_t>& built, uint32_t d) {
     if (table.size() < static_cast<size_t>(d + 1) * n_) table.resize(static_cast<size_t>(d + 1) * n_);
+    if (built.size() < d + 1) built.resize(d + 1, 0);
+    built[d] = 1;
     return &table[static_cast<size_t>(d) * n_];
   }
   void build1(uint32_t d) {
-    float* out = table_row(table1v_, d);
+    float* out = table_row(table1v_, built1_, d);
     Pcg32 rng(seed1(d), d);
     const float scale = 0x1.fffffep-1f / static_cast<float>(n_);
     for (uint32_t i = 0; i < n_; ++i)
       out[i] = std::min((static_cast<float>(i) + rng.uniform()) * scale, 0x1.fffffep-1f);  // jittered strata
     if (opt_.pad) shuffle(out, n_, rng);
-    ++built1_;
   }
-  void build2(uint32_t d) {
-    P2* out = table_row(table2v_, d);
+  void build2(uint32_t d, Shape shape) {
+    P2* out = table_row(table2v_, built2_, d);
     const uint64_t s = seed2(d);
     Pcg32 rng(s, d);
-    fill(out, n_, s, d, rng);
+    fill(out, n_, s, shape, rng);
     if (opt_.pad) shuffle(out, n_, rng);
-    ++built2_;
   }
   template <class T>
   static void shuffle(T* a, uint32_t n, Pcg32& rng) {  // Fisher-Yates; the bound by multiply-shift (bias < n / 2³²)
@@ -245,10 +247,11 @@ class PaddedSampler : public Sampler {
 
   uint64_t seed_, pixel_ = 0;
   int px_ = -1, py_ = -1;
-  uint32_t index_ = 0, n_ = 0, built1_ = 0, built2_ = 0;
+  uint32_t index_ = 0, n_ = 0;
   std::vector<float> table1v_;  // [dimension][sample]
   std::vector<P2> table2v_;
-  Pcg32 tail_{0, 0};  // the dimensions past the structured ones
+  std::vector<uint8_t> built1_, built2_;  // [dimension]: made for this pixel
+  Pcg32 tail_{0, 0};                      // the dimensions past the structured ones
 };
 
 // √N × √N jittered strata (the nearest factorisation a × b of N, a ≤ b, for other N).
@@ -257,7 +260,7 @@ class StratifiedSampler final : public PaddedSampler {
   using PaddedSampler::PaddedSampler;
 
  private:
-  P2 point(uint32_t i, uint32_t n, uint64_t s, uint32_t) const override {
+  P2 point(uint32_t i, uint32_t n, uint64_t s, Shape) const override {
     uint32_t a = static_cast<uint32_t>(std::sqrt(static_cast<double>(n)));
     while (n % a) --a;
     const uint32_t b = n / a;
@@ -272,8 +275,8 @@ class SobolSampler final : public PaddedSampler {
   using PaddedSampler::PaddedSampler;
 
  private:
-  P2 point(uint32_t i, uint32_t, uint64_t s, uint32_t) const override { return sobol_point_shuffled(i, s); }
-  void fill(P2* out, uint32_t n, uint64_t s, uint32_t, Pcg32&) const override { sobol_fill(out, n, s); }
+  P2 point(uint32_t i, uint32_t, uint64_t s, Shape) const override { return sobol_point_shuffled(i, s); }
+  void fill(P2* out, uint32_t n, uint64_t s, Shape, Pcg32&) const override { sobol_fill(out, n, s); }
 };
 
 // Halton (2, 3) with a random Cranley-Patterson shift (toroidal).
@@ -282,7 +285,7 @@ class HaltonSampler final : public PaddedSampler {
   using PaddedSampler::PaddedSampler;
 
  private:
-  P2 point(uint32_t i, uint32_t, uint64_t s, uint32_t) const override {
+  P2 point(uint32_t i, uint32_t, uint64_t s, Shape) const override {
     float x = radical_inverse(2, i) + uniform(s, 0), y = radical_inverse(3, i) + uniform(s, 1);
     x -= std::floor(x), y -= std::floor(y);
     return {std::min(x, 0x1.fffffep-1f), std::min(y, 0x1.fffffep-1f)};
@@ -292,18 +295,18 @@ class HaltonSampler final : public PaddedSampler {
 // Capitulum: the sunflower (Vogel 1979) spiral on the disk, point i of N at radius √((i + ½)/N) and angle
 // i times the golden angle, randomised per pixel and dimension (see CapitulumRandomisation).
 //
-// With `sobol_squares` (the sampler "capitulum-sobol"), the 2D dimensions the path tracer uses on a square
-// (the even ones: the pixel, then each bounce's light position) come from Sobol's (0, 2)-sequence instead,
-// and the capitulum keeps the disk and hemisphere ones (the lens, each bounce's BSDF direction).
+// With `sobol_squares` (the sampler "capitulum-sobol"), the 2D dimensions used on a square (Shape::square:
+// the pixel, light positions) come from Sobol's (0, 2)-sequence instead, and the capitulum keeps the disk
+// and hemisphere ones (the lens, BSDF and emission directions).
 class CapitulumSampler final : public PaddedSampler {
  public:
   CapitulumSampler(uint64_t seed, SamplerOptions o, bool sobol_squares)
       : PaddedSampler(seed, o), sobol_squares_(sobol_squares) {}
 
  private:
-  bool sobol_square(uint32_t d) const { return sobol_squares_ && d % 2 == 0; }
-  P2 point(uint32_t i, uint32_t n, uint64_t s, uint32_t d) const override {
-    if (sobol_square(d)) return sobol_point_shuffled(i, s);
+  bool sobol_square(Shape shape) const { return sobol_squares_ && shape == Shape::square; }
+  P2 point(uint32_t i, uint32_t n, uint64_t s, Shape shape) const override {
+    if (sobol_square(shape)) return sobol_point_shuffled(i, s);
     if (opt_.order == VisitOrder::bit_reversed) i = bit_reversed_order(i, n);
     float jitter = 0.5f, rotation = 0;  // rotation in turns
     uint32_t k = i;                     // the spiral index that sets the angle
@@ -332,10 +335,10 @@ class CapitulumSampler final : public PaddedSampler {
   // The default randomisation in natural order, the whole set at once: the angle advances by the golden
   // angle per point (in double, so it drifts by under 1e-11 turns over 65536 points), the jitter is one
   // PCG32 step. Point i is the same random variable as point(i, n, s) gives.
-  void fill(P2* out, uint32_t n, uint64_t s, uint32_t d, Pcg32& rng) const override {
-    if (sobol_square(d)) return sobol_fill(out, n, s);
+  void fill(P2* out, uint32_t n, uint64_t s, Shape shape, Pcg32& rng) const override {
+    if (sobol_square(shape)) return sobol_fill(out, n, s);
     if (opt_.order != VisitOrder::natural || opt_.capitulum == CapitulumRandomisation::offset)
-      return PaddedSampler::fill(out, n, s, d, rng);
+      return PaddedSampler::fill(out, n, s, shape, rng);
     const bool jitter = opt_.capitulum == CapitulumRandomisation::rotate_jitter;
     double turns = opt_.capitulum == CapitulumRandomisation::none ? 0.0 : uniform(s, ~0ull);
     const float inv_n = 1 / static_cast<float>(n);
@@ -389,6 +392,33 @@ CapitulumRandomisation parse_capitulum_randomisation(const std::string& name) {
     if (name == capitulum_randomisation_name(r)) return r;
   throw std::invalid_argument("unknown capitulum randomisation '" + name +
                               "': expected rotate-jitter, rotate, offset or none");
+}
+
+Shape shape_of(Dim d) {
+  switch (d) {
+    case Dim::pixel:
+    case Dim::light_point:
+    case Dim::emit_point:
+      return Shape::square;
+    case Dim::lens:
+    case Dim::bsdf_dir:
+    case Dim::emit_dir:
+    case Dim::light_bsdf_dir:
+    case Dim::lens_point:
+      return Shape::disk;
+    default:
+      return Shape::none;  // 1D
+  }
+}
+
+const SampleLayout& SampleLayout::path_tracer() {
+  static const SampleLayout layout = [] {
+    SampleLayout l;
+    l[Dim::pixel] = {0, 0}, l[Dim::lens] = {1, 0}, l[Dim::light_point] = {2, 2}, l[Dim::bsdf_dir] = {3, 2};
+    l[Dim::light_pick] = {0, 3}, l[Dim::bsdf_pick] = {1, 3}, l[Dim::roulette] = {2, 3};
+    return l;
+  }();
+  return layout;
 }
 
 const std::vector<std::string>& sampler_names() {

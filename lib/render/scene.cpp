@@ -59,12 +59,14 @@ bool sample_light(const Scene& s, V3 x, float u_pick, P2 u, LightSample& out) {
   const int n = s.light_count();
   if (n == 0) return false;
   const int l = std::min(n - 1, static_cast<int>(u_pick * n));
+  out.pick = 1 / static_cast<float>(n);
   if (l == static_cast<int>(s.lights.size())) {  // the environment map, at infinity
     float pdf;
     if (!s.environment_map->sample(u, out.wi, out.le, pdf)) return false;
-    out.dist = 1e30f, out.pdf = pdf / n;
+    out.light = -1, out.dist = 1e30f, out.pdf = pdf / n;
     return true;
   }
+  out.light = l;
   const Light& light = s.lights[l];
   if (light.kind == Light::quad) {
     const Quad& q = s.quads[light.shape];
@@ -74,7 +76,8 @@ bool sample_light(const Scene& s, V3 x, float u_pick, P2 u, LightSample& out) {
     const V3 wi = d / dist;
     const float cos_l = -dot(q.n, wi);  // quads emit on the side their normal faces
     if (cos_l <= 0) return false;
-    out = {wi, dist, light.emission, dist2 / (cos_l * q.area * n)};
+    out.wi = wi, out.dist = dist, out.le = light.emission, out.pdf = dist2 / (cos_l * q.area * n);
+    out.p = x + wi * dist, out.n = q.n;
     return true;
   }
   // Spheres: uniform in the cone they subtend (pbrt-v3 §14.2.2), then the point where that ray meets them.
@@ -89,7 +92,8 @@ bool sample_light(const Scene& s, V3 x, float u_pick, P2 u, LightSample& out) {
     dist = h.t;
   else
     dist = dot(sp.c - x, wi);  // grazing the silhouette: take the tangent point
-  out = {wi, dist, light.emission, 1 / (2 * kPi * (1 - cos_max) * n)};
+  out.wi = wi, out.dist = dist, out.le = light.emission, out.pdf = 1 / (2 * kPi * (1 - cos_max) * n);
+  out.p = x + wi * dist, out.n = normalize(out.p - sp.c);
   return out.pdf > 0 && std::isfinite(out.pdf);
 }
 

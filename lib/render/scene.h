@@ -41,14 +41,20 @@ struct Scene {
   }
 };
 
-// A light sample seen from a point: direction, distance, radiance and solid-angle density.
+// A light sample seen from a point x: which light was picked and with what probability, the point on it,
+// direction, distance, radiance and solid-angle density. Integrators read the choice from here, never from
+// the random number that made it, so another selection rule cannot silently break their MIS weights.
 struct LightSample {
+  int light = -1;  // index into Scene::lights; -1: the environment map
+  float pick = 0;  // the probability of choosing this light
+  V3 p, n;         // the point on the light (x + wi · dist) and its normal there (area lights only)
   V3 wi;
   float dist;
   V3 le;
   float pdf;  // per unit solid angle, including the choice of the light
 };
 
+// Picks one of the light_count() lights uniformly with u_pick, then a point on it with u.
 bool sample_light(const Scene& s, V3 x, float u_pick, P2 u, LightSample& out);
 // Density with which sample_light would have produced direction wi from x, hitting light `l` at distance t.
 float light_pdf(const Scene& s, int l, V3 x, V3 wi, float t);

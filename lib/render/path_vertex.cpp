@@ -1,0 +1,291 @@
+#include "path_vertex.h"
+
+#include "bsdf.h"
+#include "surface_hit.h"
+#include "warp.h"
+
+namespace nkr {
+namespace {
+
+float light_area(const Scene& s, int l) {
+  const Light& light = s.lights[l];
+  if (light.kind == Light::quad) return s.quads[light.shape].area;
+  const float r = s.spheres[light.shape].r;
+  return 4 * kPi * r * r;
+}
+
+// Importance-carrying rays: shading normals make the adjoint BSDF differ from the BSDF (Veach 1997 §5.3,
+// eq. 5.19): the factor that importance (light paths) carries through a vertex, wo towards the light, wi the
+// new direction.
+float shading_correction(const Vertex& v, V3 wo, V3 wi) {
+  const float den = std::abs(dot(wo, v.ng)) * std::abs(dot(wi, v.ns));
+  return den > 0 ? std::abs(dot(wo, v.ns)) * std::abs(dot(wi, v.ng)) / den : 0;
+}
+
+// Ray origins are offset along the geometric normal to the side the ray leaves on, as in the path tracer.
+V3 offset(const Vertex& v, V3 d) {
+  if (v.type == Vertex::kCamera) return v.p;
+  return v.p + v.ng * (dot(d, v.ng) > 0 ? kRayEpsilon : -kRayEpsilon);
+}
+
+}  // namespace
+
+// A light chosen uniformly, then a uniform point on it.
+float pdf_light_origin(const Scene& s, int l) { return 1 / (static_cast<float>(s.lights.size()) * light_area(s, l)); }
+
+// A solid-angle density at `from` towards `to` as a density per unit area at `to` (pbrt-v3's ConvertDensity).
+float to_area(float pdf, const Vertex& from, const Vertex& to) {
+  const V3 d = to.p - from.p;
+  const float d2 = dot(d, d);
+  if (!(d2 > 0)) return 0;
+  if (to.type != Vertex::kCamera) pdf *= std::abs(dot(to.ng, d)) / std::sqrt(d2);
+  return pdf / d2;
+}
+
+// Emission leaves a light cosine-distributed about its normal (pdf cos θ / π).
+float pdf_emit(const Vertex& light, const Vertex& to) {
+  const V3 d = normalize(to.p - light.p);
+  const float c = dot(light.ng, d);
+  return c > 0 ? to_area(c / kPi, light, to) : 0;
+}
+
+// The BSDF f (no cosine) at surface vertex v for scattering between v.wo and wi (unit, world).
+V3 bsdf_f(const Scene& s, const Vertex& v, V3 wi, bool importance) {
+  if (v.delta || dot(wi, v.ng) <= 0) return {};  // every connectible BSDF here reflects only
+  if (v.m.type == MaterialType::diffuse) {       // Lambert without the frame: most vertices in a room are
+    if (!(dot(wi, v.ns) > 0 && dot(v.wo, v.ns) > 0)) return {};
+    const V3 f = v.m.albedo * (1 / kPi);
+    return importance ? f * shading_correction(v, v.wo, wi) : f;
+  }
+  const Frame frame(v.ns);
+  const V3 lo = frame.to_local(v.wo), li = frame.to_local(wi);
+  if (li.z <= 0) return {};
+  float pdf;
+  V3 f = eval_bsdf(v.m, s.metals, lo, li, pdf) / li.z;  // eval_bsdf is f cos θi
+  if (importance) f = f * shading_correction(v, v.wo, wi);
+  return f;
+}
+
+// Solid-angle density with which surface vertex v (reached from `prev`) samples direction wn (unit).
+float pdf_dir(const PathContext& c, const Vertex& v, const Vertex& prev, V3 wn) {
+  if (v.delta || dot(wn, v.ng) <= 0) return 0;
+  if (v.m.type == MaterialType::diffuse) {  // cos θ / π, as eval_bsdf has it, without the frame
+    const float cos = dot(wn, v.ns);
+    return cos > 0 && dot(prev.p - v.p, v.ns) > 0 ? cos / kPi : 0;
+  }
+  const Frame frame(v.ns);
+  float p = 0;
+  eval_bsdf(v.m, c.s.metals, frame.to_local(normalize(prev.p - v.p)), frame.to_local(wn), p);
+  return p;
+}
+
+// Density per unit area at `next` with which vertex v (reached from `prev`) samples next (pbrt-v3's Vertex::Pdf).
+float pdf(const PathContext& c, const Vertex& v, const Vertex* prev, const Vertex& next) {
+  if (v.type == Vertex::kLight) return pdf_emit(v, next);
+  const V3 wn = normalize(next.p - v.p);
+  const float p = v.type == Vertex::kCamera ? c.s.camera.pdf_dir(wn, c.aspect) : pdf_dir(c, v, *prev, wn);
+  return to_area(p, v, next);
+}
+
+// Cosines at both ends over the squared distance (the geometry term; shading normals at surfaces).
+float geometry(const Vertex& a, const Vertex& b) {
+  const V3 d = b.p - a.p;
+  const float d2 = dot(d, d);
+  if (!(d2 > 0)) return 0;
+  const V3 w = d / std::sqrt(d2);
+  auto cosine = [](const Vertex& v, V3 w) {
+    return v.type == Vertex::kCamera ? 1 : std::abs(dot(v.type == Vertex::kLight ? v.ng : v.ns, w));
+  };
+  return cosine(a, w) * cosine(b, w) / d2;
+}
+
+bool visible(const Scene& s, const Vertex& a, const Vertex& b) {
+  const V3 oa = offset(a, b.p - a.p), ob = offset(b, a.p - b.p), d = ob - oa;
+  const float dist = length(d);
+  return dist > 0 && !s.occluded({oa, d / dist}, dist * (1 - 1e-4f));
+}
+
+namespace {
+
+// The dimensions a walk draws at each vertex: the camera's and the light's subpaths have their own, so that
+// a structured sampler serves each vertex of each subpath from one set whatever the other's length.
+struct WalkDims {
+  Dim dir, pick, roulette;
+};
+constexpr WalkDims kCameraWalk{Dim::bsdf_dir, Dim::bsdf_pick, Dim::roulette};
+constexpr WalkDims kLightWalk{Dim::light_bsdf_dir, Dim::light_bsdf_pick, Dim::light_roulette};
+
+// Extends a subpath from path[n − 1] along `ray` (pbrt-v3's RandomWalk): beta is its throughput, pdf_dir the
+// solid-angle density of ray's direction. Returns the vertex count. Camera paths also collect the environment
+// they escape to: a uniform one with weight 1 (only they find it), a map weighed against next-event estimation
+// of it (light subpaths do not start on the environment, so s = 0 and s = 1 are its only strategies).
+int walk(const PathContext& c, Ray ray, Sampler& sampler, V3 beta, float pdf_dir, bool importance, Vertex* path, int n,
+         int max_n, V3& escaped) {
+  const Scene& s = c.s;
+  const WalkDims& dims = importance ? kLightWalk : kCameraWalk;
+  const float beta0 = max_component(beta);  // Russian roulette looks at the throughput relative to the start
+  int bounces = 0;
+  while (n < max_n) {
+    Hit h;
+    if (!s.intersect(ray, 1e30f, h)) {
+      if (importance) break;
+      if (s.environment_map) {
+        const Vertex& last = path[n - 1];
+        const float w =
+            last.type == Vertex::kCamera || last.delta ? 1 : power_heuristic(pdf_dir, environment_pdf(s, ray.d));
+        escaped += beta * s.environment_map->eval(ray.d) * w;
+      } else {
+        escaped += beta * s.environment;
+      }
+      break;
+    }
+    Vertex& v = path[n];
+    Vertex& prev = path[n - 1];
+    const SurfaceHit sh = resolve_hit(s, h, -ray.d);
+    v = Vertex{};
+    v.m = sh.m, v.ns = sh.ns;
+    v.p = h.p, v.ng = h.n, v.front = h.front, v.wo = -ray.d, v.beta = beta;
+    v.pdf_fwd = to_area(pdf_dir, prev, v);
+    // Only outsides of listed lights are reachable by light sampling, the rest is found by camera paths alone
+    // (light = -1: weight 1).
+    if (!importance && sh.emitting) {
+      v.le = v.m.emission;
+      v.light = h.front ? h.light : -1;
+    }
+    ++n;
+    if (n >= max_n) break;
+
+    const Frame frame(v.ns);
+    const V3 wo = frame.to_local(v.wo);
+    const P2 u = sampler.get2d(dims.dir);
+    const float u1 = sampler.get1d(dims.pick);
+    BsdfSample bs;
+    if (!sample_bsdf(v.m, s.metals, wo, h.front, u, u1, bs)) break;
+    const V3 wi = frame.to_world(bs.wi);
+    const bool below = dot(wi, h.n) < 0;
+    if (below && v.m.type != MaterialType::dielectric) break;  // as the path tracer: no leaks through bumps
+    if (importance) {
+      // Importance is not compressed by refraction (Veach 1997 §5.2): only radiance carries the 1/η².
+      beta *= v.m.type == MaterialType::dielectric ? V3{1, 1, 1} : bs.weight * shading_correction(v, v.wo, wi);
+    } else {
+      beta *= bs.weight;
+    }
+    float pdf_rev = 0;
+    if (bs.specular) {
+      v.delta = true, pdf_dir = 0;
+    } else {
+      pdf_dir = bs.pdf;
+      eval_bsdf(v.m, s.metals, bs.wi, wo, pdf_rev);
+    }
+    prev.pdf_rev = to_area(pdf_rev, v, prev);
+    ray = {below ? h.p - h.n * kRayEpsilon : h.p + h.n * kRayEpsilon, wi};
+    if (++bounces >= c.set.rr_depth) {
+      const float q = std::min(0.95f, max_component(beta) / beta0);
+      if (sampler.get1d(dims.roulette) >= q) break;
+      beta = beta / q;
+    } else {
+      sampler.get1d(dims.roulette);  // keep the dimension count per vertex fixed
+    }
+  }
+  return n;
+}
+
+// A point on a light, uniform by area, with its outward normal.
+void sample_light_point(const Scene& s, int l, P2 u, V3& p, V3& n) {
+  const Light& light = s.lights[l];
+  if (light.kind == Light::quad) {
+    const Quad& q = s.quads[light.shape];
+    p = q.p + u.x * q.u + u.y * q.v, n = q.n;
+    return;
+  }
+  // Uniform on the sphere: z uniform in [−1, 1] (Archimedes' hat-box theorem), φ uniform.
+  const Sphere& sp = s.spheres[light.shape];
+  const float z = 1 - 2 * u.x, r = std::sqrt(std::max(0.0f, 1 - z * z)), phi = 2 * kPi * u.y;
+  n = {r * std::cos(phi), r * std::sin(phi), z};
+  p = sp.c + sp.r * n;
+}
+
+}  // namespace
+
+int camera_subpath(const PathContext& c, const Ray& ray, Sampler& sampler, Vertex* path, V3& escaped) {
+  path[0] = Vertex{};
+  path[0].type = Vertex::kCamera, path[0].p = ray.o, path[0].beta = {1, 1, 1};
+  const int max_n = c.set.max_depth + 2;  // the camera and max_depth + 1 hits
+  return walk(c, ray, sampler, {1, 1, 1}, c.s.camera.pdf_dir(ray.d, c.aspect), false, path, 1, max_n, escaped);
+}
+
+int light_subpath(const PathContext& c, Sampler& sampler, Vertex* path) {
+  const Scene& s = c.s;
+  const float u_pick = sampler.get1d(Dim::emit_pick);
+  const P2 u_pos = sampler.get2d(Dim::emit_point), u_dir = sampler.get2d(Dim::emit_dir);
+  if (s.lights.empty()) return 0;
+  const int count = static_cast<int>(s.lights.size()), l = std::min(count - 1, static_cast<int>(u_pick * count));
+  Vertex& v = path[0];
+  v = Vertex{};
+  v.type = Vertex::kLight, v.light = l, v.le = s.lights[l].emission;
+  sample_light_point(s, l, u_pos, v.p, v.ng);
+  v.ns = v.ng;
+  v.pdf_fwd = pdf_light_origin(s, l);
+  const V3 local = square_to_cosine_hemisphere(u_dir);
+  if (!(local.z > 0)) return 1;
+  const V3 d = Frame(v.ng).to_world(local);
+  v.beta = v.le / v.pdf_fwd;
+  // Le cos θ / (p_pos p_dir) with p_dir = cos θ / π.
+  const V3 beta = v.le * (kPi / v.pdf_fwd);
+  V3 unused;
+  return walk(c, {v.p + v.ng * kRayEpsilon, d}, sampler, beta, local.z / kPi, true, path, 1, c.set.max_depth + 1,
+              unused);
+}
+
+// Density per unit area at light vertex x0 of next-event estimation from x1 (sample_light: uniform by area on
+// quads, uniform in the subtended cone on spheres).
+float pdf_nee(const Scene& s, const Vertex& x0, const Vertex& x1) {
+  const V3 x = x1.p + x1.ng * kRayEpsilon, d = x0.p - x;
+  const float d2 = dot(d, d), dist = std::sqrt(d2);
+  if (!(dist > 0)) return 0;
+  const V3 wi = d / dist;
+  return light_pdf(s, x0.light, x, wi, dist) * std::abs(dot(x0.ng, wi)) / d2;
+}
+
+// The MIS weight of strategy (s, t) by the power heuristic: 1 / Σ_i (p_i / p_s)², the ratios walked outwards
+// from the connection (pbrt-v3's MISWeight, squared). `sampled` replaces light[0] (s = 1) or camera[0] (t = 1).
+float mis_weight(const PathContext& c, const Vertex* light, int s, const Vertex* cam, int t, const Vertex& sampled) {
+  if (s + t == 2) return 1;
+  const Vertex* qs = s == 1 ? &sampled : s > 1 ? &light[s - 1] : nullptr;
+  const Vertex* pt = t == 1 ? &sampled : &cam[t - 1];
+  const Vertex* qs_minus = s > 1 ? &light[s - 2] : nullptr;
+  const Vertex* pt_minus = t > 1 ? &cam[t - 2] : nullptr;
+  // The reverse densities the connection gives the four vertices around it.
+  const float pt_rev = s > 0 ? pdf(c, *qs, qs_minus, *pt) : pdf_light_origin(c.s, pt->light);
+  const float pt_minus_rev = !pt_minus ? 0 : s > 0 ? pdf(c, *pt, qs, *pt_minus) : pdf_emit(*pt, *pt_minus);
+  const float qs_rev = qs ? pdf(c, *pt, pt_minus, *qs) : 0;
+  const float qs_minus_rev = qs_minus ? pdf(c, *qs, pt, *qs_minus) : 0;
+  // The chain gives the light vertex x0 the density a light subpath starts with (uniform by area); strategy
+  // s = 1 draws it by next-event estimation instead, k times as densely (k = 1 on quads, more on spheres).
+  const Vertex& x0 = s == 0 ? *pt : s == 1 ? sampled : light[0];
+  const Vertex* x1 = s == 0 ? pt_minus : s == 1 ? pt : &light[1];
+  const float k = x1 && x1->type == Vertex::kSurface ? pdf_nee(c.s, x0, *x1) / pdf_light_origin(c.s, x0.light) : 1;
+  const float k2 = k * k;
+  auto ratio = [](float rev, float fwd) {
+    const float r = (rev != 0 ? rev : 1) / (fwd != 0 ? fwd : 1);  // delta vertices: 0 stands for 1 (pbrt's remap0)
+    return r * r;
+  };
+  float sum = 0, r = 1;
+  for (int i = t - 1; i > 0; --i) {  // strategy s + t − i
+    const float rev = i == t - 1 ? pt_rev : i == t - 2 ? pt_minus_rev : cam[i].pdf_rev;
+    r *= ratio(rev, cam[i].pdf_fwd);
+    if (!(i != t - 1 && cam[i].delta) && !cam[i - 1].delta && c.uses(s + t - i, i)) sum += s + t - i == 1 ? r * k2 : r;
+  }
+  r = 1;
+  for (int i = s - 1; i >= 0; --i) {  // strategy i
+    const Vertex& v = i == s - 1 ? *qs : light[i];
+    const float rev = i == s - 1 ? qs_rev : i == s - 2 ? qs_minus_rev : light[i].pdf_rev;
+    r *= ratio(rev, v.pdf_fwd);
+    const bool delta = i != s - 1 && v.delta, delta_before = i > 0 && light[i - 1].delta;  // area lights are not delta
+    if (!delta && !delta_before && c.uses(i, s + t - i)) sum += i == 1 ? r * k2 : r;
+  }
+  if (s == 1 && k2 > 0) sum /= k2;  // every other strategy against the true density of this one
+  return 1 / (1 + sum);
+}
+
+}  // namespace nkr
