@@ -5,6 +5,7 @@
 #include <set>
 
 #include "../tools/sampler_comparison.h"
+#include "bdpt.h"
 #include "image_compare.h"
 #include "metal_library.h"
 #include "renderer.h"
@@ -59,6 +60,55 @@ TEST(Sampler, CapitulumSobolIsSobolOnEvenAndCapitulumOnOddDimensions) {
   }
   EXPECT_EQ(same_as_sobol, 2 * n);  // and never the other one by accident
   EXPECT_EQ(same_as_cap, 2 * n);
+}
+
+// Under BDPT's layout, with every dimension structured, capitulum-sobol gives each tag Sobol's or the
+// capitulum's set by its shape: Sobol on the squares (pixel, light points, emission points), the capitulum on
+// the lens and on every hemisphere, the light subpath's included.
+TEST(Sampler, CapitulumSobolUnderBdptIsSobolOnSquaresAndCapitulumOnDisksAndHemispheres) {
+  SamplerOptions o;
+  o.structured_2d = o.structured_1d = ~0u;
+  const SampleLayout layout = bdpt_layout(IntegratorSettings{});
+  auto hybrid = make_sampler("capitulum-sobol", 7, o), sobol = make_sampler("sobol", 7, o),
+       cap = make_sampler("capitulum", 7, o);
+  const Dim tags[] = {Dim::pixel,      Dim::lens,     Dim::bsdf_dir,       Dim::light_point, Dim::bsdf_dir,
+                      Dim::emit_point, Dim::emit_dir, Dim::light_bsdf_dir, Dim::lens_point,  Dim::light_point};
+  const int n = 32;
+  for (int i = 0; i < n; ++i) {
+    for (auto* s : {hybrid.get(), sobol.get(), cap.get()}) s->set_layout(layout), s->start(5, 2, i, n);
+    for (Dim d : tags) {
+      const P2 h = hybrid->get2d(d), so = sobol->get2d(d), c = cap->get2d(d);
+      const bool as_sobol = h.x == so.x && h.y == so.y, as_cap = h.x == c.x && h.y == c.y;
+      if (shape_of(d) == Shape::square)
+        EXPECT_TRUE(as_sobol && !as_cap) << "sample " << i << " tag " << static_cast<int>(d);
+      else
+        EXPECT_TRUE(as_cap && !as_sobol) << "sample " << i << " tag " << static_cast<int>(d);
+    }
+  }
+}
+
+// A tag's numbers come from its own dimensions: under BDPT's layout the light subpath's first point is the
+// same whatever the length of the camera subpath drawn before it (with sequential dimensions it shifted).
+TEST(Sampler, ATagsNumbersDoNotDependOnHowManyOtherNumbersWereDrawn) {
+  SamplerOptions o;
+  o.structured_2d = o.structured_1d = ~0u;
+  const SampleLayout layout = bdpt_layout(IntegratorSettings{});
+  for (const char* name : {"stratified", "sobol", "halton", "capitulum", "capitulum-sobol"}) {
+    auto a = make_sampler(name, 3, o), b = make_sampler(name, 3, o);
+    a->set_layout(layout), b->set_layout(layout);
+    std::set<float> seen;
+    for (int i = 0; i < 16; ++i) {
+      a->start(4, 5, i, 16), b->start(4, 5, i, 16);
+      for (int k = 0; k <= i % 3; ++k) b->get2d(Dim::bsdf_dir), b->get1d(Dim::bsdf_pick), b->get1d(Dim::roulette);
+      const P2 pa = a->get2d(Dim::emit_point), pb = b->get2d(Dim::emit_point);
+      const float ua = a->get1d(Dim::emit_pick), ub = b->get1d(Dim::emit_pick);
+      EXPECT_EQ(pa.x, pb.x) << name << " sample " << i;
+      EXPECT_EQ(pa.y, pb.y) << name << " sample " << i;
+      EXPECT_EQ(ua, ub) << name << " sample " << i;
+      seen.insert(pa.x);
+    }
+    EXPECT_EQ(seen.size(), 16u) << name;  // 16 different points: one set, not one point repeated
+  }
 }
 
 TEST(Sampler, ConcentricMapAndItsInverseRoundTrip) {
