@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
           record.clear(), splats.clear();
           bdpt_radiance(s, ray, *sampler, is, w, h, splats, &record, strategies);
           for (const StrategyRecord& r : record) {
-            const double l = (r.l.x + r.l.y + r.l.z) / 3;
+            const double l = (r.l.r + r.l.g + r.l.b) / 3;
             auto& sum = sums[{r.s, r.t}];
             sum.first += l, sum.second += l * l;
           }

@@ -291,7 +291,7 @@ TEST(Bdpt, EveryStrategyContributesFiniteValues) {
         sampler->start(x, y, i, 4);
         const P2 pixel = sampler->next2(), lens = sampler->next2();
         const Ray ray = s.camera.ray((x + pixel.x) / w, (y + pixel.y) / h, 1.0f, lens);
-        const V3 l = bdpt_radiance(s, ray, *sampler, IntegratorSettings{}, w, h, splats, &record);
+        const Color l = bdpt_radiance(s, ray, *sampler, IntegratorSettings{}, w, h, splats, &record);
         ASSERT_TRUE(finite(l));
       }
   std::set<std::pair<int, int>> seen;

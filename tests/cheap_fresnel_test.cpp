@@ -11,7 +11,7 @@
 namespace nkr {
 namespace {
 
-nk::Vec3 vec(V3 v) { return {v.x, v.y, v.z}; }
+nk::Vec3 vec(Color c) { return {c.r, c.g, c.b}; }
 
 TEST(CheapFresnel, TablesAreTheFormulasWithTheLutsOwnParameters) {
   const MetalLibrary exact = compiled_metals();
@@ -27,7 +27,7 @@ TEST(CheapFresnel, TablesAreTheFormulasWithTheLutsOwnParameters) {
       for (int i = 0; i < 2000; ++i) {
         const float mu = i == 0 ? 1.0f : i == 1 ? 0.0f : rng.uniform();
         const nk::Vec3 want = model == CheapFresnel::schlick ? nk::schlick(f0, mu) : nk::f82_tint(fit, mu);
-        const V3 got = cheap.fresnel(m, mu);
+        const Color got = cheap.fresnel(m, mu);
         for (int c = 0; c < 3; ++c) ASSERT_NEAR(got[c], want[c], 2e-6) << name << " mu " << mu;
       }
       // Both start at the LUT's F0 and end at 1; F82-tint also meets the LUT at μ̄ = 1/7.

@@ -18,6 +18,11 @@
 namespace nkr {
 namespace {
 
+float distance(Color a, Color b) {
+  const Color d = a - b;
+  return std::sqrt(d.r * d.r + d.g * d.g + d.b * d.b);
+}
+
 // A map whose every pixel is distinct and positive, a dark band, and one bright patch: not uniform, not
 // separable, with zeros the sampler must never draw.
 std::vector<float> test_map(int w, int h) {
@@ -43,7 +48,7 @@ TEST(Environment, MappingConventionIsAsDocumented) {
     for (int i = 0; i < w; ++i)
       rgb[(j * w + i) * 3] = static_cast<float>(10 * j + i), rgb[(j * w + i) * 3 + 1] = 1;  // R = 10 row + column
   const EnvironmentMap map(w, h, rgb);
-  auto pixel = [&](const EnvironmentMap& m, V3 d) { return static_cast<int>(std::lround(m.eval(d).x)); };
+  auto pixel = [&](const EnvironmentMap& m, V3 d) { return static_cast<int>(std::lround(m.eval(d).r)); };
   EXPECT_EQ(pixel(map, dir(0.05f, 0.1f, -1)), 14);  // −z, just above the horizon and right of centre: the image centre
   EXPECT_EQ(pixel(map, dir(-0.05f, 0.1f, -1)), 13);    // just left of it
   EXPECT_EQ(pixel(map, dir(1, 0.1f, 0.05f)), 16);      // +x: u = 3/4
@@ -68,15 +73,15 @@ TEST(Environment, MappingConventionIsAsDocumented) {
 
 TEST(Environment, IntensityScalesAndBlackMapsDoNotEmit) {
   const EnvironmentMap map(4, 2, std::vector<float>(24, 0.5f), 0, 3);
-  EXPECT_FLOAT_EQ(map.eval(dir(0.2f, 0.4f, -1)).y, 1.5f);
+  EXPECT_FLOAT_EQ(map.eval(dir(0.2f, 0.4f, -1)).g, 1.5f);
   EXPECT_FALSE(EnvironmentMap(4, 2, std::vector<float>(24, 0.0f)).emits());
   EXPECT_FALSE(EnvironmentMap(4, 2, std::vector<float>(24, 1.0f), 0, 0).emits());
   std::vector<float> negative(24, -1.0f);
   negative[3] = 2;  // one pixel's red
   const EnvironmentMap clamped(4, 2, negative);
   EXPECT_TRUE(clamped.emits());
-  EXPECT_EQ(clamped.eval(EnvironmentMap::uv_to_direction({0.3f, 0.25f})).x, 2.0f);
-  EXPECT_EQ(clamped.eval(EnvironmentMap::uv_to_direction({0.1f, 0.25f})).x, 0.0f);
+  EXPECT_EQ(clamped.eval(EnvironmentMap::uv_to_direction({0.3f, 0.25f})).r, 2.0f);
+  EXPECT_EQ(clamped.eval(EnvironmentMap::uv_to_direction({0.1f, 0.25f})).r, 0.0f);
 }
 
 // ∫ pdf dω = ∫∫ pdf sin θ dθ dφ by the midpoint rule on a grid that does not line up with the pixels.
@@ -127,7 +132,8 @@ double chi_square(const EnvironmentMap& map, bool uniform_instead, int n, int& d
   int boundary = 0;  // samples within rounding of a pixel edge, whose direction looks up the neighbour
   for (int i = 0; i < n; ++i) {
     const P2 u{rng.uniform(), rng.uniform()};
-    V3 wi, le;
+    V3 wi;
+    Color le;
     float pdf;
     if (uniform_instead) {
       const float y = 1 - 2 * u.y, s = std::sqrt(std::max(0.0f, 1 - y * y));
@@ -137,7 +143,7 @@ double chi_square(const EnvironmentMap& map, bool uniform_instead, int n, int& d
       EXPECT_NEAR(length(wi), 1, 1e-5f);
       EXPECT_GT(pdf, 0);
       // What the sample says is what the density and the map say in its direction; never a black pixel.
-      if (std::abs(pdf - map.pdf(wi)) > 2e-3f * pdf || length(le - map.eval(wi)) > 1e-6f ||
+      if (std::abs(pdf - map.pdf(wi)) > 2e-3f * pdf || distance(le, map.eval(wi)) > 1e-6f ||
           !(luminance(map.eval(wi)) > 0))
         ++boundary;
     }
@@ -328,12 +334,12 @@ TEST(EnvironmentGenerators, StudioIsTheGradientPlusItsBoxes) {
   };
   const V3 box = blackbody_srgb(5600, analytic_observer(kGrid), kGrid) * 10;
   const float grey30 = 0.015f + (0.05f - 0.015f) * 30 / 90;  // the gradient at 30° elevation
-  EXPECT_NEAR(at(90, 30).x, box.x + grey30, 0.01f);          // the box's centre, towards +x
-  EXPECT_NEAR(at(90, 30).z, box.z + grey30, 0.01f);
-  EXPECT_NEAR(at(-90, 30).y, grey30, 2e-3f);      // opposite it: the gradient alone
-  EXPECT_NEAR(at(0, 89).y, 0.05f, 2e-3f);         // zenith
-  EXPECT_NEAR(at(0, -89).y, 0.005f, 2e-3f);       // nadir
-  EXPECT_NEAR(at(90 + 25, 30).y, grey30, 2e-3f);  // beyond the box's edge and its feather
+  EXPECT_NEAR(at(90, 30).r, box.x + grey30, 0.01f);          // the box's centre, towards +x
+  EXPECT_NEAR(at(90, 30).b, box.z + grey30, 0.01f);
+  EXPECT_NEAR(at(-90, 30).g, grey30, 2e-3f);      // opposite it: the gradient alone
+  EXPECT_NEAR(at(0, 89).g, 0.05f, 2e-3f);         // zenith
+  EXPECT_NEAR(at(0, -89).g, 0.005f, 2e-3f);       // nadir
+  EXPECT_NEAR(at(90 + 25, 30).g, grey30, 2e-3f);  // beyond the box's edge and its feather
 }
 
 TEST(EnvironmentGenerators, SkyIsNormalisedSoAWhitePlaneFacingUpHasRadianceOne) {
@@ -346,8 +352,8 @@ TEST(EnvironmentGenerators, SkyIsNormalisedSoAWhitePlaneFacingUpHasRadianceOne) 
   EXPECT_NEAR(luminance(EnvironmentMap(img.width, img.height, img.rgb).eval({0, -1, 0})), sk.ground_albedo, 1e-4);
   // The zenith is bluer than the sky near the horizon opposite the sun (Rayleigh).
   const EnvironmentMap map(img.width, img.height, img.rgb);
-  const V3 zenith = map.eval({0, 1, 0}), horizon = map.eval(normalize(V3{0, 0.05f, 1}));
-  EXPECT_GT(zenith.z / zenith.x, horizon.z / horizon.x);
+  const Color zenith = map.eval({0, 1, 0}), horizon = map.eval(normalize(V3{0, 0.05f, 1}));
+  EXPECT_GT(zenith.b / zenith.r, horizon.b / horizon.r);
   // A low sun is redder than a high one.
   auto sun_colour = [&](float elevation) {
     SkySettings low = sk;

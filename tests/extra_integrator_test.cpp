@@ -14,7 +14,7 @@ namespace nkr {
 namespace {
 
 class AlbedoIntegrator final : public PixelIntegrator {
-  V3 li(const Scene& s, const RenderSettings&, const Ray& ray, Sampler&, std::vector<Splat>&) const override {
+  Color li(const Scene& s, const RenderSettings&, const Ray& ray, Sampler&, std::vector<Splat>&) const override {
     Hit h;
     if (!s.intersect(ray, 1e30f, h)) return {};
     return resolve_hit(s, h, -ray.d).m.albedo;
@@ -45,11 +45,11 @@ TEST(ExtraIntegrator, RendersTheFirstHitsAlbedo) {
   const Image img = render(s, rs, stats);
   ASSERT_EQ(img.rgb.size(), 32u * 32u * 3u);
   EXPECT_FALSE(stats.interrupted);
-  auto expect_pixel = [&](int x, int y, V3 albedo) {
+  auto expect_pixel = [&](int x, int y, Color albedo) {
     const float* p = &img.rgb[(static_cast<size_t>(y) * 32 + x) * 3];
-    EXPECT_NEAR(p[0], albedo.x, 1e-6f) << x << "," << y;
-    EXPECT_NEAR(p[1], albedo.y, 1e-6f) << x << "," << y;
-    EXPECT_NEAR(p[2], albedo.z, 1e-6f) << x << "," << y;
+    EXPECT_NEAR(p[0], albedo.r, 1e-6f) << x << "," << y;
+    EXPECT_NEAR(p[1], albedo.g, 1e-6f) << x << "," << y;
+    EXPECT_NEAR(p[2], albedo.b, 1e-6f) << x << "," << y;
   };
   // The default box's paints (scene.cpp): the image centre sees the white back wall, a pixel near the left
   // edge at mid height the red wall (its rays reach x = −1 at z ≈ 0.5, in front of the back wall).

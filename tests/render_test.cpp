@@ -117,26 +117,26 @@ TEST(Bsdf, SmoothDielectricRefractsBySnellAndScalesRadiance) {
   ASSERT_TRUE(sample_bsdf(glass, lib, wo, true, {0.5f, 0.5f}, 0.5f * f, bs));
   EXPECT_NEAR(bs.wi.x, -wo.x, 1e-6f);
   EXPECT_NEAR(bs.wi.z, wo.z, 1e-6f);
-  EXPECT_EQ(bs.weight.x, 1.0f);
+  EXPECT_EQ(bs.weight.r, 1.0f);
   // u1 above F: refracted, sin θt = sin 50° / 1.5, on the other side; radiance × 1/1.5² going in.
   ASSERT_TRUE(sample_bsdf(glass, lib, wo, true, {0.5f, 0.5f}, 0.5f * (1 + f), bs));
   const float sin_t = std::sin(theta) / 1.5f;
   EXPECT_NEAR(bs.wi.x, -sin_t, 1e-6f);
   EXPECT_NEAR(bs.wi.y, 0.0f, 1e-6f);
   EXPECT_NEAR(bs.wi.z, -std::sqrt(1 - sin_t * sin_t), 1e-6f);
-  EXPECT_NEAR(bs.weight.x, 1 / 2.25f, 1e-6f);
+  EXPECT_NEAR(bs.weight.r, 1 / 2.25f, 1e-6f);
   EXPECT_TRUE(bs.specular);
   // Coming out along the reversed refracted direction: back to 50°, radiance × 1.5².
   const V3 inside{sin_t, 0, std::sqrt(1 - sin_t * sin_t)};
   ASSERT_TRUE(sample_bsdf(glass, lib, inside, false, {0.5f, 0.5f}, 0.999f, bs));
   EXPECT_NEAR(bs.wi.x, -std::sin(theta), 1e-5f);
   EXPECT_NEAR(bs.wi.z, -std::cos(theta), 1e-5f);
-  EXPECT_NEAR(bs.weight.x, 2.25f, 1e-5f);
+  EXPECT_NEAR(bs.weight.r, 2.25f, 1e-5f);
   // Inside, beyond the critical angle asin(1/1.5) = 41.8°: always reflected.
   const V3 steep{std::sin(60 * kPi / 180), 0, std::cos(60 * kPi / 180)};
   ASSERT_TRUE(sample_bsdf(glass, lib, steep, false, {0.5f, 0.5f}, 0.999f, bs));
   EXPECT_NEAR(bs.wi.z, steep.z, 1e-6f);
-  EXPECT_EQ(bs.weight.x, 1.0f);
+  EXPECT_EQ(bs.weight.r, 1.0f);
 }
 
 // The thin lens: every ray through one image point meets the others on the plane at the focus distance,
@@ -297,10 +297,10 @@ TEST(Bsdf, RoughConductorSamplingAgreesWithEvaluation) {
       for (int i = 0; i < n; ++i) {
         BsdfSample bs;
         if (sample_bsdf(m, lib, wo, true, {rng.uniform(), rng.uniform()}, rng.uniform(), bs))
-          by_sampling += bs.weight.x;
+          by_sampling += bs.weight.r;
         const float z = rng.uniform(), phi = 2 * kPi * rng.uniform(), r = std::sqrt(1 - z * z);
         float pdf;
-        by_uniform += eval_bsdf(m, lib, wo, {r * std::cos(phi), r * std::sin(phi), z}, pdf).x * 2 * kPi;
+        by_uniform += eval_bsdf(m, lib, wo, {r * std::cos(phi), r * std::sin(phi), z}, pdf).r * 2 * kPi;
       }
       EXPECT_NEAR(by_sampling / n, by_uniform / n, 0.02) << alpha << " " << theta;
       EXPECT_LE(by_sampling / n, 1.0 + 1e-6);  // single scattering loses energy, never gains it

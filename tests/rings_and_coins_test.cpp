@@ -61,8 +61,8 @@ TEST(RingsAndCoins, LoadsWithTheStudioAndEachCoinHasItsMetalsHue) {
   // silver coin leans 6°): copper's and brass's Fresnel colour over silver's, per channel.
   auto expected = [&](int metal, V3 p, V3 face) {
     const float c = dot(normalize(s.camera.position - p), face);
-    const V3 f = s.metals.fresnel(metal, c), g = s.metals.fresnel(silver, c);
-    return V3{f.x / g.x, f.y / g.y, f.z / g.z};
+    const Color f = s.metals.fresnel(metal, c), g = s.metals.fresnel(silver, c);
+    return V3{f.r / g.r, f.g / g.g, f.b / g.b};
   };
   const V3 cu = ratio(at_cu), cuzn = ratio(at_cuzn), ag = ratio(at_ag);
   const V3 cu_lut = expected(copper, at_cu, {0, 1, 0}), cuzn_lut = expected(brass, at_cuzn, {0, 1, 0});

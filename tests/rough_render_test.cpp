@@ -41,10 +41,10 @@ Material conductor(float r) {
 }
 
 // The directional albedo by BSDF sampling: the mean of the sample weights.
-V3 albedo_by_sampling(const Material& m, const MetalLibrary& lib, float mu, int n, uint64_t seed = 7) {
+Color albedo_by_sampling(const Material& m, const MetalLibrary& lib, float mu, int n, uint64_t seed = 7) {
   const V3 wo{std::sqrt(1 - mu * mu), 0, mu};
   Pcg32 rng(seed, 11);
-  V3 sum{};
+  Color sum{};
   for (int i = 0; i < n; ++i) {
     BsdfSample bs;
     if (sample_bsdf(m, lib, wo, true, {rng.uniform(), rng.uniform()}, rng.uniform(), bs)) sum += bs.weight;
@@ -56,7 +56,7 @@ TEST(RoughMetal, TablesConserveEnergyInAWhiteFurnace) {
   WhiteMetal w;
   for (float r : {0.1f, 0.25f, 0.5f, 0.75f, 1.0f})
     for (float mu : {1.0f, 0.7f, 0.4f, 0.2f})
-      EXPECT_NEAR(albedo_by_sampling(conductor(r), w.lib, mu, 200000).x, 1.0f, 0.002f) << r << " " << mu;
+      EXPECT_NEAR(albedo_by_sampling(conductor(r), w.lib, mu, 200000).r, 1.0f, 0.002f) << r << " " << mu;
 }
 
 TEST(RoughMetal, NoneIsSingleScatteringAlone) {
@@ -64,9 +64,9 @@ TEST(RoughMetal, NoneIsSingleScatteringAlone) {
   w.lib.multiscatter = Multiscatter::none;
   for (float r : {0.5f, 1.0f})
     for (float mu : {1.0f, 0.5f, 0.25f})
-      EXPECT_NEAR(albedo_by_sampling(conductor(r), w.lib, mu, 200000).x, nk::ggx_albedo(mu, r), 0.003)
+      EXPECT_NEAR(albedo_by_sampling(conductor(r), w.lib, mu, 200000).r, nk::ggx_albedo(mu, r), 0.003)
           << r << " " << mu;
-  EXPECT_NEAR(albedo_by_sampling(conductor(1), w.lib, 1, 200000).x, 0.307f, 0.003f);  // the published figure
+  EXPECT_NEAR(albedo_by_sampling(conductor(1), w.lib, 1, 200000).r, 0.307f, 0.003f);  // the published figure
 }
 
 TEST(RoughMetal, SamplingAgreesWithEvaluationWithTheLobeOn) {
@@ -79,7 +79,7 @@ TEST(RoughMetal, SamplingAgreesWithEvaluationWithTheLobeOn) {
   for (int i = 0; i < n; ++i) {
     const float z = rng.uniform(), phi = 2 * kPi * rng.uniform(), s = std::sqrt(1 - z * z);
     float pdf;
-    by_uniform += eval_bsdf(m, w.lib, wo, {s * std::cos(phi), s * std::sin(phi), z}, pdf).x * 2 * kPi;
+    by_uniform += eval_bsdf(m, w.lib, wo, {s * std::cos(phi), s * std::sin(phi), z}, pdf).r * 2 * kPi;
   }
   EXPECT_NEAR(by_uniform / n, 1.0, 0.01);  // eval alone integrates to 1: the lobe restores the lost energy
 }
@@ -133,10 +133,10 @@ TEST(RoughMetal, GoldTablesAgreeWithTheSpectralWalk) {
     for (float mu : {1.0f, 0.5f}) {
       Material m = conductor(r);
       m.metal = gold;
-      const V3 a = albedo_by_sampling(m, tables, mu, 50000), b = albedo_by_sampling(m, walk, mu, 12000, 9);
-      const double de = nk::delta_e_rgb({a.x, a.y, a.z}, {b.x, b.y, b.z}, srgb);
-      EXPECT_LT(de, r < 1 ? 1.0 : 2.0) << "r " << r << " mu " << mu << ": tables " << a.x << " " << a.y << " " << a.z
-                                       << ", walk " << b.x << " " << b.y << " " << b.z;
+      const Color a = albedo_by_sampling(m, tables, mu, 50000), b = albedo_by_sampling(m, walk, mu, 12000, 9);
+      const double de = nk::delta_e_rgb({a.r, a.g, a.b}, {b.r, b.g, b.b}, srgb);
+      EXPECT_LT(de, r < 1 ? 1.0 : 2.0) << "r " << r << " mu " << mu << ": tables " << a.r << " " << a.g << " " << a.b
+                                       << ", walk " << b.r << " " << b.g << " " << b.b;
     }
 }
 

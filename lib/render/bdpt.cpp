@@ -5,10 +5,8 @@
 namespace nkr {
 namespace {
 
-bool nonzero(V3 v) { return v.x > 0 || v.y > 0 || v.z > 0; }
-
 // s = 0: camera vertex t − 1 is on a light.
-V3 hit_light(const PathContext& c, const Vertex* light, const Vertex* cam, int t) {
+Color hit_light(const PathContext& c, const Vertex* light, const Vertex* cam, int t) {
   const Vertex& pt = cam[t - 1];
   if (!nonzero(pt.le)) return {};
   const Vertex sampled;
@@ -33,7 +31,7 @@ bool light_tracing(const PathContext& c, const Vertex* light, int si, const Vert
   // We / pdf with pdf = d² / (cos θ · lens area) per unit solid angle at qs (pbrt-v3's Sample_Wi).
   const float cos_cam = dot(w, normalize(s.camera.position - s.camera.look_at));
   const float we = s.camera.importance(-w, c.aspect) * cos_cam * s.camera.lens_area() / d2;
-  const V3 contrib = qs.beta * bsdf_f(s, qs, w, true) * (std::abs(dot(w, qs.ns)) * we);
+  const Color contrib = qs.beta * bsdf_f(s, qs, w, true) * (std::abs(dot(w, qs.ns)) * we);
   if (!nonzero(contrib) || !visible(s, qs, sampled)) return false;
   const int px = std::min(width - 1, static_cast<int>(raster.x * width)),
             py = std::min(height - 1, static_cast<int>(raster.y * height));
@@ -42,7 +40,7 @@ bool light_tracing(const PathContext& c, const Vertex* light, int si, const Vert
 }
 
 // s = 1, next-event estimation from camera vertex t − 1, with the path tracer's light sampling.
-V3 next_event(const PathContext& c, const Vertex* light, const Vertex* cam, int t, Sampler& sampler) {
+Color next_event(const PathContext& c, const Vertex* light, const Vertex* cam, int t, Sampler& sampler) {
   const Scene& s = c.s;
   const Vertex& pt = cam[t - 1];
   const float u_pick = sampler.get1d(Dim::light_pick);
@@ -51,7 +49,7 @@ V3 next_event(const PathContext& c, const Vertex* light, const Vertex* cam, int 
   const V3 x = pt.p + pt.ng * kRayEpsilon;
   LightSample ls;
   if (!sample_light(s, x, u_pick, u, ls)) return {};
-  const V3 contrib = pt.beta * bsdf_f(s, pt, ls.wi, false) * ls.le * (std::abs(dot(ls.wi, pt.ns)) / ls.pdf);
+  const Color contrib = pt.beta * bsdf_f(s, pt, ls.wi, false) * ls.le * (std::abs(dot(ls.wi, pt.ns)) / ls.pdf);
   if (!nonzero(contrib) || s.occluded({x, ls.wi}, ls.dist * (1 - 1e-4f))) return {};
   if (ls.light < 0)  // the environment map: against s = 0 only (see walk)
     return contrib * power_heuristic(ls.pdf, pdf_dir(c, pt, cam[t - 2], ls.wi));
@@ -63,11 +61,11 @@ V3 next_event(const PathContext& c, const Vertex* light, const Vertex* cam, int 
 }
 
 // s, t ≥ 2: light vertex s − 1 joined to camera vertex t − 1.
-V3 connect(const PathContext& c, const Vertex* light, int si, const Vertex* cam, int t) {
+Color connect(const PathContext& c, const Vertex* light, int si, const Vertex* cam, int t) {
   const Vertex &qs = light[si - 1], &pt = cam[t - 1];
   if (qs.delta || pt.delta) return {};
   const V3 w = normalize(pt.p - qs.p);
-  const V3 contrib = qs.beta * bsdf_f(c.s, qs, w, true) * bsdf_f(c.s, pt, -w, false) * pt.beta * geometry(qs, pt);
+  const Color contrib = qs.beta * bsdf_f(c.s, qs, w, true) * bsdf_f(c.s, pt, -w, false) * pt.beta * geometry(qs, pt);
   if (!nonzero(contrib) || !visible(c.s, qs, pt)) return {};
   const Vertex sampled;
   return contrib * mis_weight(c, light, si, cam, t, sampled);
@@ -79,8 +77,8 @@ class Bdpt final : public PixelIntegrator {
       : PixelIntegrator(bdpt_layout(settings)), settings_(settings), strategies_(strategies) {}
 
  private:
-  V3 li(const Scene& s, const RenderSettings& rs, const Ray& ray, Sampler& sampler,
-        std::vector<Splat>& splats) const override {
+  Color li(const Scene& s, const RenderSettings& rs, const Ray& ray, Sampler& sampler,
+           std::vector<Splat>& splats) const override {
     return bdpt_radiance(s, ray, sampler, settings_, rs.width, rs.height, splats, nullptr, strategies_);
   }
   IntegratorSettings settings_;
@@ -89,17 +87,18 @@ class Bdpt final : public PixelIntegrator {
 
 }  // namespace
 
-V3 bdpt_radiance(const Scene& s, const Ray& ray, Sampler& sampler, const IntegratorSettings& settings, int width,
-                 int height, std::vector<Splat>& splats, std::vector<StrategyRecord>* record, Strategies strategies) {
+Color bdpt_radiance(const Scene& s, const Ray& ray, Sampler& sampler, const IntegratorSettings& settings, int width,
+                    int height, std::vector<Splat>& splats, std::vector<StrategyRecord>* record,
+                    Strategies strategies) {
   const PathContext c{s, settings, static_cast<float>(width) / height, strategies};
   thread_local std::vector<Vertex> cam_path, light_path;  // reused: no allocation per sample
   cam_path.resize(settings.max_depth + 2), light_path.resize(settings.max_depth + 1);
   Vertex *cam = cam_path.data(), *light = light_path.data();
-  V3 l{0, 0, 0};
+  Color l{0, 0, 0};
   const int nc = camera_subpath(c, ray, sampler, cam, l);
   if (record && nonzero(l)) record->push_back({0, nc + 1, l});  // the escaped environment
   const int nl = light_subpath(c, sampler, light);
-  auto keep = [&](int si, int ti, V3 v) {
+  auto keep = [&](int si, int ti, Color v) {
     if (!finite(v) || !nonzero(v)) return false;
     if (record) record->push_back({si, ti, v});
     return true;
@@ -117,12 +116,12 @@ V3 bdpt_radiance(const Scene& s, const Ray& ray, Sampler& sampler, const Integra
           splats.push_back(splat);
         continue;
       }
-      const V3 v = si == 0   ? hit_light(c, light, cam, t)
-                   : si == 1 ? next_event(c, light, cam, t, sampler)
-                             : connect(c, light, si, cam, t);
+      const Color v = si == 0   ? hit_light(c, light, cam, t)
+                      : si == 1 ? next_event(c, light, cam, t, sampler)
+                                : connect(c, light, si, cam, t);
       if (keep(si, t, v)) l += v;
     }
-  return finite(l) ? l : V3{0, 0, 0};
+  return finite(l) ? l : Color{0, 0, 0};
 }
 
 SampleLayout bdpt_layout(const IntegratorSettings& settings) {

@@ -22,15 +22,15 @@ namespace nkr {
 // For tests: one strategy's MIS-weighted contribution.
 struct StrategyRecord {
   int s, t;
-  V3 l;
+  Color l;
 };
 
 // The estimate along camera ray `ray` (made by Camera::ray for an image of width × height): the strategies
 // with t ≥ 2 are returned, the t = 1 ones appended to `splats`. Never NaN or Inf (a non-finite strategy
 // contributes zero). `record`, when given, receives every non-zero strategy.
-V3 bdpt_radiance(const Scene& s, const Ray& ray, Sampler& sampler, const IntegratorSettings& settings, int width,
-                 int height, std::vector<Splat>& splats, std::vector<StrategyRecord>* record = nullptr,
-                 Strategies strategies = Strategies::all);
+Color bdpt_radiance(const Scene& s, const Ray& ray, Sampler& sampler, const IntegratorSettings& settings, int width,
+                    int height, std::vector<Splat>& splats, std::vector<StrategyRecord>* record = nullptr,
+                    Strategies strategies = Strategies::all);
 
 // The sample layout bdpt_radiance draws from (sampler.h): the camera subpath's dimensions where the path
 // tracer has them, the light subpath's after every camera-side one.

@@ -38,17 +38,18 @@ struct RoughConductor {
   float p_single() const { return ms ? std::clamp(e_o, 0.05f, 1.0f) : 1.0f; }  // lobe choice ∝ each lobe's white albedo
 
   // f cos θi, and the density of sample() for wi.
-  V3 eval(V3 wo, V3 wi, float& pdf) const {
+  Color eval(V3 wo, V3 wi, float& pdf) const {
     pdf = 0;
     const V3 h = normalize(wo + wi);
     const float oh = dot(wo, h);
     if (oh <= 0) return {};
-    const V3 single = lib.fresnel(m.metal, oh, m.film_nm) * (g.d(h) * g.g2(wo, wi) / (4 * wo.z));
+    const Color single = lib.fresnel(m.metal, oh, m.film_nm) * (g.d(h) * g.g2(wo, wi) / (4 * wo.z));
     pdf = p_single() * g.pdf_reflect(wo, h);
     if (!ms) return single;
     const float* f_ms = lib.luts[m.metal].rough->f_ms;
     const int n = lib.albedo.r_count;
-    const V3 colour{nklut::lerp_r(f_ms, 3, 0, n, r), nklut::lerp_r(f_ms, 3, 1, n, r), nklut::lerp_r(f_ms, 3, 2, n, r)};
+    const Color colour{nklut::lerp_r(f_ms, 3, 0, n, r), nklut::lerp_r(f_ms, 3, 1, n, r),
+                       nklut::lerp_r(f_ms, 3, 2, n, r)};
     const float lobe = (1 - e_o) * (1 - albedo(wi.z)) / (kPi * (1 - e_avg));  // Kulla & Conty 2017, the white lobe
     pdf += (1 - p_single()) * cosine_hemisphere_pdf(wi.z);
     return single + colour * (lobe * wi.z);
@@ -66,7 +67,7 @@ bool sample_random_walk(const Material& m, const MetalLibrary& lib, V3 wo, P2 u,
   Pcg32 rng(mix64(bits(u.x) << 32 | bits(u.y)), bits(u1));
   const Walk walk = random_walk(wo, m.roughness, [&] { return rng.uniform(); });
   if (!walk.escaped) return false;
-  V3 weight;
+  Color weight;
   if (lib.spectral) {
     const auto v = lib.exact[m.metal].walk_rgb(walk.cos_h.data(), walk.bounces, m.film_nm);
     weight = {static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2])};
@@ -111,7 +112,7 @@ bool sample_bsdf(const Material& m, const MetalLibrary& metals, V3 wo, bool ente
       }
       if (wi.z <= 0) return false;
       float pdf;
-      const V3 f = c.eval(wo, wi, pdf);
+      const Color f = c.eval(wo, wi, pdf);
       if (!(pdf > 0)) return false;
       out = {wi, f / pdf, pdf, false};
       return true;
@@ -133,7 +134,7 @@ bool sample_bsdf(const Material& m, const MetalLibrary& metals, V3 wo, bool ente
   return false;
 }
 
-V3 eval_bsdf(const Material& m, const MetalLibrary& metals, V3 wo, V3 wi, float& pdf) {
+Color eval_bsdf(const Material& m, const MetalLibrary& metals, V3 wo, V3 wi, float& pdf) {
   pdf = 0;
   if (wo.z <= 0 || wi.z <= 0) return {};
   if (m.type == MaterialType::diffuse) {

@@ -12,8 +12,8 @@ namespace nkr {
 
 struct BsdfSample {
   V3 wi;
-  V3 weight;  // f cos θi / pdf
-  float pdf;  // solid-angle density; meaningless when specular
+  Color weight;  // f cos θi / pdf
+  float pdf;     // solid-angle density; meaningless when specular
   bool specular;
 };
 
@@ -28,7 +28,7 @@ bool is_smooth(const Material& m, const MetalLibrary& metals);
 bool sample_bsdf(const Material& m, const MetalLibrary& metals, V3 wo, bool entering, P2 u, float u1, BsdfSample& out);
 
 // f cos θi for a non-smooth material, and the density sample_bsdf has for wi.
-V3 eval_bsdf(const Material& m, const MetalLibrary& metals, V3 wo, V3 wi, float& pdf);
+Color eval_bsdf(const Material& m, const MetalLibrary& metals, V3 wo, V3 wi, float& pdf);
 
 // Unpolarised reflectance of a smooth dielectric, eta = n_transmitted / n_incident: the compiler's own formula.
 using nk::fresnel_dielectric;

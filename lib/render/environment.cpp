@@ -84,7 +84,7 @@ std::vector<float> sampling_weights(const std::vector<float>& rgb, int width, in
     const float s = std::sin((j + 0.5f) * kPi / height);
     for (int i = 0; i < width; ++i) {
       const float* p = &rgb[(static_cast<size_t>(j) * width + i) * 3];
-      f[static_cast<size_t>(j) * width + i] = luminance({p[0], p[1], p[2]}) * s;
+      f[static_cast<size_t>(j) * width + i] = luminance(Color{p[0], p[1], p[2]}) * s;
     }
   }
   return f;
@@ -115,21 +115,21 @@ V3 EnvironmentMap::to_image(V3 d) const {
   return {d.x * cos_rot_ - d.z * sin_rot_, d.y, d.x * sin_rot_ + d.z * cos_rot_};
 }
 
-V3 EnvironmentMap::texel(int i, int j) const {
+Color EnvironmentMap::texel(int i, int j) const {
   const float* p = &rgb_[(static_cast<size_t>(j) * width_ + i) * 3];
-  return V3{p[0], p[1], p[2]} * intensity_;
+  return Color{p[0], p[1], p[2]} * intensity_;
 }
 
 namespace {
 int cell(float x, int n) { return std::clamp(static_cast<int>(x * n), 0, n - 1); }
 }  // namespace
 
-V3 EnvironmentMap::eval(V3 d) const {
+Color EnvironmentMap::eval(V3 d) const {
   const P2 uv = direction_to_uv(to_image(d));
   return texel(cell(uv.x, width_), cell(uv.y, height_));
 }
 
-bool EnvironmentMap::sample(P2 u, V3& wi, V3& le, float& pdf) const {
+bool EnvironmentMap::sample(P2 u, V3& wi, Color& le, float& pdf) const {
   if (!emits()) return false;
   float pdf_uv;
   int i, j;

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "color.h"
 #include "sampler.h"
 #include "vecmath.h"
 
@@ -58,9 +59,9 @@ class EnvironmentMap {
   // rgb: width × height × 3 floats, row-major, row 0 at the top.
   EnvironmentMap(int width, int height, std::vector<float> rgb, float rotation_deg = 0, float intensity = 1);
 
-  V3 eval(V3 d) const;  // radiance arriving from direction d (pointing away from the scene, into the sky)
+  Color eval(V3 d) const;  // radiance arriving from direction d (pointing away from the scene, into the sky)
   // A direction drawn ∝ luminance × sin θ per pixel; pdf per unit solid angle, p(u, v) / (2π² sin θ).
-  bool sample(P2 u, V3& wi, V3& le, float& pdf) const;
+  bool sample(P2 u, V3& wi, Color& le, float& pdf) const;
   float pdf(V3 d) const;  // the density sample() has for d, per unit solid angle
   bool emits() const { return distribution_.integral() > 0; }
 
@@ -78,7 +79,7 @@ class EnvironmentMap {
   Distribution2D distribution_;
   V3 to_image(V3 d) const;  // world → the image's frame: R_y(−rotation)
   V3 to_world(V3 d) const;  // R_y(rotation)
-  V3 texel(int i, int j) const;
+  Color texel(int i, int j) const;
 };
 
 // Rec. 709 / sRGB luminance weights: the sampling density's weight of a pixel (only the variance depends on

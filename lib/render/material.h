@@ -2,6 +2,7 @@
 #pragma once
 #include <string>
 
+#include "color.h"
 #include "nk_lut.h"
 #include "vecmath.h"
 
@@ -11,12 +12,12 @@ enum class MaterialType { diffuse, conductor, dielectric };
 
 struct Material {
   MaterialType type = MaterialType::diffuse;
-  V3 albedo{0.8f, 0.8f, 0.8f};  // diffuse reflectance
-  V3 emission{0, 0, 0};         // radiance emitted (on the side the normal faces, for quads)
-  int metal = -1;               // conductor: index into the MetalLibrary
-  float roughness = 0;          // conductor: GGX α (0: perfect mirror)
-  float ior = 1.5f;             // dielectric: real index
-  float scratches = 0;          // conductor: density of procedural scratches (0: none)
+  Color albedo{0.8f, 0.8f, 0.8f};  // diffuse reflectance
+  Color emission{0, 0, 0};         // radiance emitted (on the side the normal faces, for quads)
+  int metal = -1;                  // conductor: index into the MetalLibrary
+  float roughness = 0;             // conductor: GGX α (0: perfect mirror)
+  float ior = 1.5f;                // dielectric: real index
+  float scratches = 0;             // conductor: density of procedural scratches (0: none)
   // Coated conductors (a metal compiled with a film): the film's thickness in nm, constant, or a linear ramp
   // from film_nm at film_from to film_nm_to at film_to (clamped beyond). film_nm < 0: the bare metal.
   float film_nm = -1, film_nm_to = -1;
@@ -28,7 +29,7 @@ struct Material {
     const float t = std::clamp(dot(p - film_from, axis) / dot(axis, axis), 0.0f, 1.0f);
     return film_nm + t * (film_nm_to - film_nm);
   }
-  bool emits() const { return emission.x > 0 || emission.y > 0 || emission.z > 0; }
+  bool emits() const { return nonzero(emission); }
 };
 
 }  // namespace nkr

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "nk_lut.h"
+#include "color.h"
 #include "spectral_fresnel.h"
 #include "vecmath.h"
 
@@ -42,7 +43,7 @@ struct MetalLibrary {
   bool has_rough_tables() const;
 
   // Reflectance at cos θ; under a film film_nm thick if the metal is coated and film_nm ≥ 0.
-  V3 fresnel(int metal, float cos_theta, float film_nm = -1) const {
+  Color fresnel(int metal, float cos_theta, float film_nm = -1) const {
     const bool film = film_nm >= 0 && luts[metal].film;
     if (spectral) {
       const auto v = film ? exact[metal].film_rgb(cos_theta, film_nm) : exact[metal].rgb(cos_theta);

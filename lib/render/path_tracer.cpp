@@ -10,16 +10,16 @@ namespace {
 // Next-event estimation at surface point p (offset) with shading frame `frame`, for a path of throughput
 // beta: the light's contribution weighed against BSDF sampling. Draws Dim::light_pick and Dim::light_point whether it
 // is used or not, so that every bounce draws the same dimensions.
-V3 next_event(const Scene& s, const SurfaceHit& sh, const Hit& h, const Frame& frame, V3 wo, V3 p, V3 beta,
-              Sampler& sampler) {
+Color next_event(const Scene& s, const SurfaceHit& sh, const Hit& h, const Frame& frame, V3 wo, V3 p, Color beta,
+                 Sampler& sampler) {
   const float u_pick = sampler.get1d(Dim::light_pick);
   const P2 u_light = sampler.get2d(Dim::light_point);
   if (is_smooth(sh.m, s.metals) || s.light_count() == 0) return {};
   LightSample ls;
   if (!sample_light(s, p, u_pick, u_light, ls)) return {};
   float pdf;
-  const V3 f = eval_bsdf(sh.m, s.metals, wo, frame.to_local(ls.wi), pdf);
-  if ((f.x > 0 || f.y > 0 || f.z > 0) && dot(ls.wi, h.n) > 0 && !s.occluded({p, ls.wi}, ls.dist * (1 - 1e-4f)))
+  const Color f = eval_bsdf(sh.m, s.metals, wo, frame.to_local(ls.wi), pdf);
+  if (nonzero(f) && dot(ls.wi, h.n) > 0 && !s.occluded({p, ls.wi}, ls.dist * (1 - 1e-4f)))
     return beta * f * ls.le * (power_heuristic(ls.pdf, pdf) / ls.pdf);
   return {};
 }
@@ -29,15 +29,15 @@ class PathTracer final : public PixelIntegrator {
   explicit PathTracer(const IntegratorSettings& settings) : settings_(settings) {}
 
  private:
-  V3 li(const Scene& s, const RenderSettings&, const Ray& camera_ray, Sampler& sampler,
-        std::vector<Splat>&) const override;
+  Color li(const Scene& s, const RenderSettings&, const Ray& camera_ray, Sampler& sampler,
+           std::vector<Splat>&) const override;
   IntegratorSettings settings_;
 };
 
-V3 PathTracer::li(const Scene& s, const RenderSettings&, const Ray& camera_ray, Sampler& sampler,
-                  std::vector<Splat>&) const {
+Color PathTracer::li(const Scene& s, const RenderSettings&, const Ray& camera_ray, Sampler& sampler,
+                     std::vector<Splat>&) const {
   Ray ray = camera_ray;
-  V3 l{0, 0, 0}, beta{1, 1, 1};
+  Color l{0, 0, 0}, beta{1, 1, 1};
   bool specular = true;  // the camera ray counts as specular: emitters it sees are added fully
   float bsdf_pdf = 0;
   V3 prev_p{};
@@ -87,7 +87,7 @@ V3 PathTracer::li(const Scene& s, const RenderSettings&, const Ray& camera_ray, 
       beta = beta / q;
     }
   }
-  return finite(l) ? l : V3{0, 0, 0};
+  return finite(l) ? l : Color{0, 0, 0};
 }
 
 }  // namespace

@@ -50,18 +50,18 @@ float pdf_emit(const Vertex& light, const Vertex& to) {
 }
 
 // The BSDF f (no cosine) at surface vertex v for scattering between v.wo and wi (unit, world).
-V3 bsdf_f(const Scene& s, const Vertex& v, V3 wi, bool importance) {
+Color bsdf_f(const Scene& s, const Vertex& v, V3 wi, bool importance) {
   if (v.delta || dot(wi, v.ng) <= 0) return {};  // every connectible BSDF here reflects only
   if (v.m.type == MaterialType::diffuse) {       // Lambert without the frame: most vertices in a room are
     if (!(dot(wi, v.ns) > 0 && dot(v.wo, v.ns) > 0)) return {};
-    const V3 f = v.m.albedo * (1 / kPi);
+    const Color f = v.m.albedo * (1 / kPi);
     return importance ? f * shading_correction(v, v.wo, wi) : f;
   }
   const Frame frame(v.ns);
   const V3 lo = frame.to_local(v.wo), li = frame.to_local(wi);
   if (li.z <= 0) return {};
   float pdf;
-  V3 f = eval_bsdf(v.m, s.metals, lo, li, pdf) / li.z;  // eval_bsdf is f cos θi
+  Color f = eval_bsdf(v.m, s.metals, lo, li, pdf) / li.z;  // eval_bsdf is f cos θi
   if (importance) f = f * shading_correction(v, v.wo, wi);
   return f;
 }
@@ -119,8 +119,8 @@ constexpr WalkDims kLightWalk{Dim::light_bsdf_dir, Dim::light_bsdf_pick, Dim::li
 // solid-angle density of ray's direction. Returns the vertex count. Camera paths also collect the environment
 // they escape to: a uniform one with weight 1 (only they find it), a map weighed against next-event estimation
 // of it (light subpaths do not start on the environment, so s = 0 and s = 1 are its only strategies).
-int walk(const PathContext& c, Ray ray, Sampler& sampler, V3 beta, float pdf_dir, bool importance, Vertex* path, int n,
-         int max_n, V3& escaped) {
+int walk(const PathContext& c, Ray ray, Sampler& sampler, Color beta, float pdf_dir, bool importance, Vertex* path,
+         int n, int max_n, Color& escaped) {
   const Scene& s = c.s;
   const WalkDims& dims = importance ? kLightWalk : kCameraWalk;
   const float beta0 = max_component(beta);  // Russian roulette looks at the throughput relative to the start
@@ -166,7 +166,7 @@ int walk(const PathContext& c, Ray ray, Sampler& sampler, V3 beta, float pdf_dir
     if (below && v.m.type != MaterialType::dielectric) break;  // as the path tracer: no leaks through bumps
     if (importance) {
       // Importance is not compressed by refraction (Veach 1997 §5.2): only radiance carries the 1/η².
-      beta *= v.m.type == MaterialType::dielectric ? V3{1, 1, 1} : bs.weight * shading_correction(v, v.wo, wi);
+      beta *= v.m.type == MaterialType::dielectric ? Color{1, 1, 1} : bs.weight * shading_correction(v, v.wo, wi);
     } else {
       beta *= bs.weight;
     }
@@ -207,7 +207,7 @@ void sample_light_point(const Scene& s, int l, P2 u, V3& p, V3& n) {
 
 }  // namespace
 
-int camera_subpath(const PathContext& c, const Ray& ray, Sampler& sampler, Vertex* path, V3& escaped) {
+int camera_subpath(const PathContext& c, const Ray& ray, Sampler& sampler, Vertex* path, Color& escaped) {
   path[0] = Vertex{};
   path[0].type = Vertex::kCamera, path[0].p = ray.o, path[0].beta = {1, 1, 1};
   const int max_n = c.set.max_depth + 2;  // the camera and max_depth + 1 hits
@@ -231,8 +231,8 @@ int light_subpath(const PathContext& c, Sampler& sampler, Vertex* path) {
   const V3 d = Frame(v.ng).to_world(local);
   v.beta = v.le / v.pdf_fwd;
   // Le cos θ / (p_pos p_dir) with p_dir = cos θ / π.
-  const V3 beta = v.le * (kPi / v.pdf_fwd);
-  V3 unused;
+  const Color beta = v.le * (kPi / v.pdf_fwd);
+  Color unused;
   return walk(c, {v.p + v.ng * kRayEpsilon, d}, sampler, beta, local.z / kPi, true, path, 1, c.set.max_depth + 1,
               unused);
 }

@@ -17,10 +17,10 @@ namespace nkr {
 struct Vertex {
   enum Type : uint8_t { kCamera, kLight, kSurface } type = kSurface;
   V3 p;
-  V3 ng, ns;  // geometric and shading normals on the side the path arrived from; a light's: its emitting side
-  V3 wo;      // towards the previous vertex (surfaces)
-  V3 beta;    // the subpath's throughput up to here
-  V3 le;      // radiance a surface emits towards the previous vertex
+  V3 ng, ns;   // geometric and shading normals on the side the path arrived from; a light's: its emitting side
+  V3 wo;       // towards the previous vertex (surfaces)
+  Color beta;  // the subpath's throughput up to here
+  Color le;    // radiance a surface emits towards the previous vertex
   Material m;
   bool front = true;   // the path arrived on the shape's front (dielectrics care)
   bool delta = false;  // specular (or stochastic) scattering here: no connection possible
@@ -55,7 +55,7 @@ float pdf(const PathContext& c, const Vertex& v, const Vertex* prev, const Verte
 
 // The BSDF f (no cosine) at surface vertex v for scattering between v.wo and wi (unit, world); with
 // `importance`, the adjoint (light paths: Veach 1997 §5.3's shading-normal correction).
-V3 bsdf_f(const Scene& s, const Vertex& v, V3 wi, bool importance);
+Color bsdf_f(const Scene& s, const Vertex& v, V3 wi, bool importance);
 // Cosines at both ends over the squared distance (the geometry term; shading normals at surfaces).
 float geometry(const Vertex& a, const Vertex& b);
 bool visible(const Scene& s, const Vertex& a, const Vertex& b);
@@ -63,7 +63,7 @@ bool visible(const Scene& s, const Vertex& a, const Vertex& b);
 // The camera subpath of camera ray `ray` into path[0 ...] (at most max_depth + 2 vertices, the camera first);
 // returns its length. `escaped` receives the environment it escapes to (see walk in path_vertex.cpp).
 // Draws its numbers as Dim::bsdf_dir, bsdf_pick and roulette, one of each per vertex.
-int camera_subpath(const PathContext& c, const Ray& ray, Sampler& sampler, Vertex* path, V3& escaped);
+int camera_subpath(const PathContext& c, const Ray& ray, Sampler& sampler, Vertex* path, Color& escaped);
 // A light subpath into path[0 ...] (at most max_depth + 1 vertices, the light first); returns its length
 // (0 without area lights). Draws Dim::emit_pick, emit_point and emit_dir, then light_bsdf_dir,
 // light_bsdf_pick and light_roulette per vertex.

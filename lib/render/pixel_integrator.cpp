@@ -33,7 +33,7 @@ bool render_tile(const Scene& scene, const RenderSettings& rs, const Tiles& tile
   for (int y = y0; y < std::min(y0 + kTile, rs.height); ++y)
     for (int x = x0; x < std::min(x0 + kTile, rs.width); ++x) {
       if (cancel && cancel->load()) return false;  // checked per pixel: a stop takes effect within one pixel
-      V3 sum{0, 0, 0};
+      Color sum{0, 0, 0};
       for (int i = 0; i < rs.spp; ++i) {
         sampler.start(x, y, i, rs.spp);
         const P2 pixel = sampler.get2d(Dim::pixel), lens = sampler.get2d(Dim::lens);
@@ -41,7 +41,7 @@ bool render_tile(const Scene& scene, const RenderSettings& rs, const Tiles& tile
         sum += li(ray, sampler, splats);
       }
       float* p = &img.rgb[(static_cast<size_t>(y) * rs.width + x) * 3];
-      p[0] = sum.x / rs.spp, p[1] = sum.y / rs.spp, p[2] = sum.z / rs.spp;
+      p[0] = sum.r / rs.spp, p[1] = sum.g / rs.spp, p[2] = sum.b / rs.spp;
     }
   return true;
 }
@@ -102,7 +102,7 @@ void SplatFilm::submit(int tile, std::vector<Splat> splats) {
   for (auto it = pending_.begin(); it != pending_.end() && it->first == next_; it = pending_.erase(it), ++next_)
     for (const Splat& sp : it->second) {
       double* p = &sum_[static_cast<size_t>(sp.pixel) * 3];
-      p[0] += sp.l.x, p[1] += sp.l.y, p[2] += sp.l.z;
+      p[0] += sp.l.r, p[1] += sp.l.g, p[2] += sp.l.b;
     }
 }
 

@@ -15,7 +15,7 @@ namespace nkr {
 // A light-tracing contribution to pixel `pixel` (y · width + x); the image adds the sum over a pixel / spp.
 struct Splat {
   uint32_t pixel;
-  V3 l;
+  Color l;
 };
 
 // The splat image, summed in tile order whatever order the tiles finish in, so that it (float addition
@@ -36,7 +36,7 @@ class SplatFilm {
 
 // One pixel sample's estimate along its camera ray (drawn from Dim::pixel and Dim::lens), with light-tracing
 // contributions to any pixel appended to `splats`. Called from several threads at once.
-using CameraRayEstimator = std::function<V3(const Ray& ray, Sampler& sampler, std::vector<Splat>& splats)>;
+using CameraRayEstimator = std::function<Color(const Ray& ray, Sampler& sampler, std::vector<Splat>& splats)>;
 
 // The image of spp samples per pixel, each drawn with `layout`, plus the splats divided by spp (light tracing
 // made spp light paths per pixel, like the camera side: pbrt-v3 §16.3.4). Fills `stats`.
@@ -52,8 +52,8 @@ class PixelIntegrator : public Integrator {
 
  protected:
   // Never NaN or Inf. `rs` gives the film size (light tracing needs it to splat).
-  virtual V3 li(const Scene& scene, const RenderSettings& rs, const Ray& ray, Sampler& sampler,
-                std::vector<Splat>& splats) const = 0;
+  virtual Color li(const Scene& scene, const RenderSettings& rs, const Ray& ray, Sampler& sampler,
+                   std::vector<Splat>& splats) const = 0;
 
  private:
   SampleLayout layout_;

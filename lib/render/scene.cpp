@@ -121,7 +121,7 @@ Scene default_scene(MetalLibrary metals) {
     s.materials.push_back(m);
     return static_cast<int>(s.materials.size()) - 1;
   };
-  auto diffuse = [&](V3 albedo) {
+  auto diffuse = [&](Color albedo) {
     Material m;
     m.albedo = albedo;
     return material(m);

@@ -16,7 +16,7 @@ namespace nkr {
 struct Light {
   enum Kind { quad, sphere } kind;
   int shape;  // index into Scene::quads or Scene::spheres
-  V3 emission;
+  Color emission;
 };
 
 struct Scene {
@@ -26,7 +26,7 @@ struct Scene {
   std::vector<Quad> quads;
   std::vector<Bvh> meshes;
   std::vector<Light> lights;
-  V3 environment{0, 0, 0};  // uniform radiance for rays that escape (added, never sampled), when there is no map
+  Color environment{0, 0, 0};  // uniform radiance for rays that escape (added, never sampled), when there is no map
   // A lat-long image instead: sampled by next-event estimation as one more light after `lights`.
   std::shared_ptr<const EnvironmentMap> environment_map;
   MetalLibrary metals;
@@ -50,7 +50,7 @@ struct LightSample {
   V3 p, n;         // the point on the light (x + wi · dist) and its normal there (area lights only)
   V3 wi;
   float dist;
-  V3 le;
+  Color le;
   float pdf;  // per unit solid angle, including the choice of the light
 };
 

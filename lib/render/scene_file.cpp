@@ -129,7 +129,7 @@ Material parse_material(const Reader& r, const json& j, const std::string& where
   const std::string type = j.contains("type") ? r.string(j, where, "type") : j.contains("metal") ? "conductor" : "";
   if (type == "diffuse") {
     r.only(j, where, {"type", "albedo", "emission"});
-    m.albedo = r.vec(j, where, "albedo", V3{0.8f, 0.8f, 0.8f});
+    m.albedo = to_color(r.vec(j, where, "albedo", V3{0.8f, 0.8f, 0.8f}));
   } else if (type == "conductor") {
     r.only(j, where, {"type", "metal", "roughness", "scratches", "emission", "film_nm", "film_ramp"});
     m.type = MaterialType::conductor;
@@ -150,8 +150,8 @@ Material parse_material(const Reader& r, const json& j, const std::string& where
     r.fail(where + ".type", "expected \"diffuse\", \"conductor\" or \"dielectric\"" +
                                 (type.empty() ? std::string() : ", got \"" + type + "\""));
   }
-  m.emission = r.vec(j, where, "emission", V3{0, 0, 0});
-  if (m.emission.x < 0 || m.emission.y < 0 || m.emission.z < 0)
+  m.emission = to_color(r.vec(j, where, "emission", V3{0, 0, 0}));
+  if (m.emission.r < 0 || m.emission.g < 0 || m.emission.b < 0)
     r.fail(where + ".emission", "expected non-negative radiance");
   return m;
 }
@@ -203,7 +203,7 @@ Scene load_scene_text(const std::string& path, const std::string& text, MetalLib
       r.fail("environment",
              "expected a uniform radiance [r, g, b] or a map {\"file\": \"x.exr\", \"rotation_deg\": a, \"intensity\": "
              "s}");
-    s.environment = r.vec(j, "", "environment", V3{0, 0, 0});
+    s.environment = to_color(r.vec(j, "", "environment", V3{0, 0, 0}));
   }
 
   std::map<std::string, int> named;
