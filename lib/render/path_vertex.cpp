@@ -14,9 +14,8 @@ float light_area(const Scene& s, int l) {
   return 4 * kPi * r * r;
 }
 
-// Importance-carrying rays: shading normals make the adjoint BSDF differ from the BSDF (Veach 1997 §5.3,
-// eq. 5.19): the factor that importance (light paths) carries through a vertex, wo towards the light, wi the
-// new direction.
+// Shading normals make the adjoint BSDF differ from the BSDF (Veach 1997 §5.3, eq. 5.19): the factor that
+// importance (light paths) carries through a vertex, wo towards the light, wi the new direction.
 float shading_correction(const Vertex& v, V3 wo, V3 wi) {
   const float den = std::abs(dot(wo, v.ng)) * std::abs(dot(wi, v.ns));
   return den > 0 ? std::abs(dot(wo, v.ns)) * std::abs(dot(wi, v.ng)) / den : 0;
