@@ -394,23 +394,6 @@ CapitulumRandomisation parse_capitulum_randomisation(const std::string& name) {
                               "': expected rotate-jitter, rotate, offset or none");
 }
 
-Shape shape_of(Dim d) {
-  switch (d) {
-    case Dim::pixel:
-    case Dim::light_point:
-    case Dim::emit_point:
-      return Shape::square;
-    case Dim::lens:
-    case Dim::bsdf_dir:
-    case Dim::emit_dir:
-    case Dim::light_bsdf_dir:
-    case Dim::lens_point:
-      return Shape::disk;
-    default:
-      return Shape::none;  // 1D
-  }
-}
-
 const SampleLayout& SampleLayout::path_tracer() {
   static const SampleLayout layout = [] {
     SampleLayout l;

@@ -49,7 +49,22 @@ enum class Dim : uint8_t {
 };
 constexpr size_t kDimCount = static_cast<size_t>(Dim::count);
 enum class Shape : uint8_t { none, square, disk };  // disk: also the hemispheres, warped through the disk (warp.h)
-Shape shape_of(Dim d);
+constexpr Shape shape_of(Dim d) {
+  switch (d) {
+    case Dim::pixel:
+    case Dim::light_point:
+    case Dim::emit_point:
+      return Shape::square;
+    case Dim::lens:
+    case Dim::bsdf_dir:
+    case Dim::emit_dir:
+    case Dim::light_bsdf_dir:
+    case Dim::lens_point:
+      return Shape::disk;
+    default:
+      return Shape::none;  // 1D
+  }
+}
 
 // Which sampler dimension each draw is: the k-th draw of tag d in a pixel sample is 1D or 2D dimension
 // offset + k · stride (in the tag's own space, 1D or 2D). Tags an integrator does not lay out are drawn past

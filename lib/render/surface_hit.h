@@ -3,6 +3,7 @@
 #pragma once
 #include "material.h"
 #include "scene.h"
+#include "scratches.h"
 
 namespace nkr {
 
@@ -17,6 +18,14 @@ struct SurfaceHit {
 // bump) the geometric normal is used instead: a frame with wo below it has no valid BSDF, and this keeps such
 // pixels lit, never black. Quads emit on the side their normal faces; spheres and meshes on both (from inside
 // a sphere only BSDF sampling can find it, and light_pdf is then 0).
-SurfaceHit resolve_hit(const Scene& s, const Hit& h, V3 wo);
+inline SurfaceHit resolve_hit(const Scene& s, const Hit& h, V3 wo) {
+  SurfaceHit r{s.materials[h.material], h.ns, false};
+  if (r.m.film_ramp) r.m.film_nm = r.m.film_at(h.p), r.m.film_ramp = false;
+  if (r.m.type == MaterialType::conductor && r.m.scratches > 0)
+    r.ns = scratched_normal(h.ns, h.dpdu, h.p, r.m.scratches);
+  if (dot(r.ns, wo) <= 0) r.ns = h.n;
+  r.emitting = r.m.emits() && (h.front || h.light < 0 || s.lights[h.light].kind == Light::sphere);
+  return r;
+}
 
 }  // namespace nkr
