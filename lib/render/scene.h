@@ -16,7 +16,7 @@ namespace nkr {
 struct Light {
   enum Kind { quad, sphere } kind;
   int shape;  // index into Scene::quads or Scene::spheres
-  V3 emission;
+  Color emission;
 };
 
 struct Scene {
@@ -26,7 +26,7 @@ struct Scene {
   std::vector<Quad> quads;
   std::vector<Bvh> meshes;
   std::vector<Light> lights;
-  V3 environment{0, 0, 0};  // uniform radiance for rays that escape (added, never sampled), when there is no map
+  Color environment{0, 0, 0};  // uniform radiance for rays that escape (added, never sampled), when there is no map
   // A lat-long image instead: sampled by next-event estimation as one more light after `lights`.
   std::shared_ptr<const EnvironmentMap> environment_map;
   MetalLibrary metals;
@@ -41,14 +41,20 @@ struct Scene {
   }
 };
 
-// A light sample seen from a point: direction, distance, radiance and solid-angle density.
+// A light sample seen from a point x: which light was picked and with what probability, the point on it,
+// direction, distance, radiance and solid-angle density. Integrators read the choice from here, never from
+// the random number that made it, so another selection rule cannot silently break their MIS weights.
 struct LightSample {
+  int light = -1;  // index into Scene::lights; -1: the environment map
+  float pick = 0;  // the probability of choosing this light
+  V3 p, n;         // the point on the light (x + wi · dist) and its normal there (area lights only)
   V3 wi;
   float dist;
-  V3 le;
+  Color le;
   float pdf;  // per unit solid angle, including the choice of the light
 };
 
+// Picks one of the light_count() lights uniformly with u_pick, then a point on it with u.
 bool sample_light(const Scene& s, V3 x, float u_pick, P2 u, LightSample& out);
 // Density with which sample_light would have produced direction wi from x, hitting light `l` at distance t.
 float light_pdf(const Scene& s, int l, V3 x, V3 wi, float t);
