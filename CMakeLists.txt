@@ -45,7 +45,8 @@ foreach(concept util datasets color optics tool_support nkc microfacet film mult
   add_subdirectory(lib/${concept})
 endforeach()
 
-add_executable(nkc tools/nkc.cpp)
+add_executable(nkc tools/nkc.cpp tools/reports/compensation_report.cpp)
+target_include_directories(nkc PRIVATE tools)
 target_link_libraries(nkc PRIVATE nkcore CLI11::CLI11 nk_compensation)
 
 # Compile the catalog at build time when the datasets are present; otherwise build against the
@@ -85,7 +86,8 @@ target_sources(nkrender_core PRIVATE lib/render/mesh_generators.cpp)
 target_sources(nkrender_core PRIVATE lib/render/bdpt.cpp)
 
 # nkc report and nkc film-report: the program nkc runs for them (they need the renderer; nkc does not link it).
-add_executable(nkreport tools/nkreport.cpp tools/material_report.cpp)
+add_executable(nkreport tools/nkreport.cpp tools/reports/material_report.cpp tools/reports/film_report.cpp)
+target_include_directories(nkreport PRIVATE tools)
 target_link_libraries(nkreport PRIVATE nkrender_core CLI11::CLI11)
 add_dependencies(nkc nkreport)
 
@@ -94,14 +96,19 @@ target_include_directories(nkrender_lib PUBLIC ${PROJECT_SOURCE_DIR}/generated)
 target_link_libraries(nkrender_lib PUBLIC nkrender_core)
 add_dependencies(nkrender_lib luts)
 
-add_executable(nkrender tools/nkrender.cpp tools/sampler_comparison.cpp)
-target_link_libraries(nkrender PRIVATE nkrender_lib CLI11::CLI11)
-target_sources(nkrender PRIVATE tools/fresnel_maps.cpp)
+# nkrender's commands, each registered by its own add_*_command, and what they write renders with.
+add_library(nkrender_tools STATIC tools/render_output.cpp tools/sampler_comparison.cpp tools/fresnel_maps.cpp)
+target_include_directories(nkrender_tools PUBLIC tools)
+target_link_libraries(nkrender_tools PUBLIC nkrender_lib CLI11::CLI11)
+add_executable(nkrender tools/nkrender.cpp)
+target_link_libraries(nkrender PRIVATE nkrender_tools)
 
 add_executable(nksampling tools/nksampling.cpp)
+target_include_directories(nksampling PRIVATE tools)
 target_link_libraries(nksampling PRIVATE nkrender_lib CLI11::CLI11)
 
 add_executable(nkenv tools/nkenv.cpp)
+target_include_directories(nkenv PRIVATE tools)
 target_link_libraries(nkenv PRIVATE nkrender_core CLI11::CLI11)
 
 add_executable(example_lookup ${PROJECT_SOURCE_DIR}/generated/example_lookup.cpp)

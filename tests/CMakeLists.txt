@@ -8,9 +8,10 @@ target_link_libraries(nkc_tests PRIVATE nkcore nk_microfacet GTest::gtest_main)
 target_include_directories(nkc_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/templates)  # nk_lut.h as nkc writes it
 target_compile_definitions(nkc_tests PRIVATE
   NKC_EXE="$<TARGET_FILE:nkc>" NKRENDER_EXE="$<TARGET_FILE:nkrender>" EXAMPLE_EXE="$<TARGET_FILE:example_lookup>" TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-target_sources(nkc_tests PRIVATE readme_test.cpp)
+target_sources(nkc_tests PRIVATE readme_test.cpp cli_options_test.cpp)
+target_compile_definitions(nkc_tests PRIVATE NKENV_EXE="$<TARGET_FILE:nkenv>" NKSAMPLING_EXE="$<TARGET_FILE:nksampling>")
 target_link_libraries(nkc_tests PRIVATE nkrender_core)  # the report's parts: gnuplot, the crop grid
-add_dependencies(nkc_tests nkc nkrender example_lookup luts)
+add_dependencies(nkc_tests nkc nkrender nkenv nksampling nkreport example_lookup luts)
 # Every test is bounded: the slowest take a few seconds in Release, a few times that under ASan + UBSan.
 gtest_discover_tests(nkc_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
 
@@ -20,9 +21,8 @@ target_link_libraries(nkrender_tests PRIVATE nkrender_lib nk_microfacet GTest::g
 target_compile_definitions(nkrender_tests PRIVATE TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 target_sources(nkrender_tests PRIVATE bdpt_test.cpp compare_test.cpp rings_and_coins_test.cpp)
 # nkrender fresnel-maps: its functions compiled in, and the command itself run end to end.
-target_sources(nkrender_tests PRIVATE fresnel_maps_test.cpp ${PROJECT_SOURCE_DIR}/tools/fresnel_maps.cpp)
-target_include_directories(nkrender_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools)
-target_link_libraries(nkrender_tests PRIVATE CLI11::CLI11)
+target_sources(nkrender_tests PRIVATE fresnel_maps_test.cpp render_output_test.cpp)
+target_link_libraries(nkrender_tests PRIVATE nkrender_tools)
 target_compile_definitions(nkrender_tests PRIVATE NKRENDER_EXE="$<TARGET_FILE:nkrender>")
 add_dependencies(nkrender_tests nkrender)
 gtest_discover_tests(nkrender_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)

@@ -75,6 +75,30 @@ TEST(Compare, SeveralIntegratorsInOneRunAgainstOneBaseline) {
   EXPECT_NE(md.find("\nbdpt:\n"), std::string::npos) << md;
 }
 
+// --fresnel reaches every render and the reference: the cache key changes with it (a second reference file),
+// results.json and each EXR record it, and the schlick renders differ from the LUT's.
+TEST(Compare, FresnelModeReachesTheRendersAndTheReferenceCache) {
+  ScratchDir dir("compare_fresnel");
+  const std::string cmd = std::string(NKRENDER_EXE) + " compare " + TESTS_DIR +
+                          "/scenes/mirror_gold.json --width 8 --height 8 --spp 2 --grid-spp 2 --reference-spp 8 "
+                          "--crop 0,0,4,4 --threads 1 --out " +
+                          dir.path;
+  std::string out;
+  ASSERT_EQ(run(cmd, dir, out), 0) << out;
+  const std::string lut = nk::test::read_file(dir / "random_2spp.exr");
+  ASSERT_EQ(run(cmd + " --fresnel schlick", dir, out), 0) << out;
+  int references = 0;
+  for (const auto& e : fs::directory_iterator(dir.path))
+    references += e.path().filename().string().rfind("reference_", 0) == 0;
+  EXPECT_EQ(references, 2);
+  const nlohmann::json r = nlohmann::json::parse(nk::test::read_file(dir / "results.json"));
+  EXPECT_EQ(r["fresnel"], "schlick");
+  EXPECT_EQ(r["multiscatter"], "tables");
+  Imf::InputFile exr((dir / "random_2spp.exr").c_str());
+  EXPECT_EQ(exr.header().typedAttribute<Imf::StringAttribute>("nkrender_fresnel").value(), "schlick");
+  EXPECT_NE(nk::test::read_file(dir / "random_2spp.exr"), lut);
+}
+
 TEST(Compare, UnknownIntegratorIsAClearError) {
   ScratchDir dir("compare_bad");
   std::string out;

@@ -161,10 +161,16 @@ TEST(FresnelMaps, BadOptionsAreClearErrors) {
   std::string out;
   EXPECT_NE(run(exe + gold + " --spp 1 --models lut,phong", dir, out), 0);
   EXPECT_NE(out.find("--models: unknown model 'phong' (expected lut, schlick or f82)"), std::string::npos) << out;
-  EXPECT_NE(run(exe + gold + " --spp 0", dir, out), 0);
-  EXPECT_NE(out.find("--spp: expected a positive number of samples per pixel, got 0"), std::string::npos) << out;
-  EXPECT_NE(run(exe + gold + " --spp -3", dir, out), 0);
-  EXPECT_NE(out.find("--spp"), std::string::npos) << out;
+  EXPECT_EQ(run(exe + gold + " --spp 0", dir, out), 105);  // CLI11's exit code for a failed check
+  EXPECT_NE(out.find("--spp: expected an integer from 1 to 1048576, got 0"), std::string::npos) << out;
+  EXPECT_EQ(run(exe + gold + " --spp -3", dir, out), 105);
+  EXPECT_NE(out.find("--spp: expected an integer from 1 to 1048576, got -3"), std::string::npos) << out;
+  EXPECT_EQ(run(exe + gold + " --spp 1 --white-y 0", dir, out), 105);
+  EXPECT_NE(out.find("--white-y: expected a positive number, got 0"), std::string::npos) << out;
+  EXPECT_EQ(run(exe + gold + " --spp 1 --multiscatter some", dir, out), 105);
+  EXPECT_NE(out.find("--multiscatter: unknown multiple-scattering mode 'some': expected none, tables or random-walk"),
+            std::string::npos)
+      << out;
   EXPECT_NE(run(exe + gold + " --spp 1 --models spectral", dir, out), 0);
   EXPECT_NE(out.find("'spectral' is the reference"), std::string::npos) << out;
   const std::string furnace = std::string(TESTS_DIR) + "/scenes/furnace.json";

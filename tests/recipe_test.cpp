@@ -45,6 +45,44 @@ TEST(Recipe, EverySpellingRoundTrips) {
   EXPECT_THROW(interpolation_from_string("cubic"), std::invalid_argument);
 }
 
+// The tables the CLI checks and its help read: canonical names first, the short names as aliases, and the
+// error text listing both.
+TEST(Recipe, NameTablesListCanonicalNamesAndAliases) {
+  EXPECT_EQ(angle_param_names().names(), (std::vector<std::string>{"uniform-cos-theta", "uniform-theta"}));
+  EXPECT_EQ(interpolation_names().all_spellings(),
+            (std::vector<std::string>{"linear-in-wavelength", "wavelength", "linear-in-energy", "energy"}));
+  EXPECT_EQ(extrapolation_names().expected(), "none or clamp");
+  EXPECT_EQ(interpolation_from_string("energy"), Interpolation::energy);
+  try {
+    angle_param_from_string("uniform-sin");
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(
+        e.what(),
+        "unknown angle parametrisation 'uniform-sin': expected uniform-cos-theta (cos) or uniform-theta (theta)");
+  }
+}
+
+// resample_dataset finds the dataset through the recipe's catalog and the data roots and follows the recipe's
+// interpolation: gold's n at 600 nm lies between its rows at 2.1 eV and 2.0 eV (n 0.18 and 0.13), linearly
+// in photon energy or in wavelength.
+TEST(Recipe, ResampleDatasetFollowsTheRecipe) {
+  REQUIRE_DATA();
+  Recipe r;
+  r.catalog = std::string(NKC_SOURCE_DIR) + "/nk_data/catalog.json";
+  const auto roots = data_search_path("");
+  const int at = static_cast<int>(std::lround((600 - r.grid.start_nm) / r.grid.step_nm));
+  ASSERT_DOUBLE_EQ(r.grid.at(at), 600);
+  const double hc = 1239.84198, l0 = hc / 2.0, l1 = hc / 2.1;  // eV to nm
+  r.interpolation = Interpolation::energy;
+  const double u_energy = (1 / 600.0 - 1 / l0) / (1 / l1 - 1 / l0);
+  EXPECT_NEAR(resample_dataset(r, "nk/freesnell/au.nk", roots).n[at], 0.13 + u_energy * 0.05, 1e-6);
+  r.interpolation = Interpolation::wavelength;
+  const double u_wavelength = (600.0 - l0) / (l1 - l0);
+  EXPECT_NEAR(resample_dataset(r, "nk/freesnell/au.nk", roots).n[at], 0.13 + u_wavelength * 0.05, 1e-6);
+  EXPECT_GT(std::abs(u_energy - u_wavelength) * 0.05, 1e-4);  // the two differ by more than the tolerance
+}
+
 TEST(Recipe, JsonRoundTripsWithCatalogsRelativeToTheManifest) {
   test::ScratchDir dir("recipe_json");
   Recipe r;

@@ -16,13 +16,17 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include <fmt/format.h>
+
 #include "atomic_file.h"
 #include "ciede2000.h"
 #include "image_io.h"
-#include "cheap_fresnel.h"
+#include "cli_checks.h"
 #include "gnuplot.h"
 #include "progress.h"
+#include "render_output.h"
 #include "scene_file.h"
+#include "text_format.h"
 
 namespace fs = std::filesystem;
 
@@ -55,46 +59,32 @@ DeltaEStats delta_e_stats(const std::vector<float>& map, const std::vector<unsig
 
 namespace {
 
-const std::vector<std::string> kModels{"lut", "schlick", "f82"};
+// The models fresnel-maps compares with spectral: every Fresnel mode but spectral itself.
+std::vector<std::string> compared_models() {
+  std::vector<std::string> v;
+  for (const auto& m : nkr::fresnel_mode_names().names())
+    if (m != nkr::to_string(nkr::FresnelMode::spectral)) v.push_back(m);
+  return v;
+}
 
+// What the option checks cannot see: the model list and the noise seed (the ranges are checked by CLI11).
 void validate(const FresnelMapsOptions& o) {
   auto fail = [](const std::string& m) { throw std::invalid_argument(m); };
-  auto num = [](double v) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%g", v);
-    return std::string(b);
-  };
-  if (o.spp <= 0) fail("--spp: expected a positive number of samples per pixel, got " + std::to_string(o.spp));
-  if (o.width <= 0 || o.height <= 0)
-    fail("--width/--height: expected positive sizes, got " + std::to_string(o.width) + "x" + std::to_string(o.height));
-  if (o.models.empty()) fail("--models: expected at least one of lut, schlick, f82");
+  const std::vector<std::string> known = compared_models();
+  const std::string expected =
+      nk::join(std::vector<std::string>(known.begin(), known.end() - 1)) + " or " + known.back();
+  if (o.models.empty()) fail("--models: expected at least one of " + expected);
   for (size_t i = 0; i < o.models.size(); ++i) {
     const std::string& m = o.models[i];
-    if (m == "spectral")
-      fail("--models: 'spectral' is the reference every model is compared with; list only lut, schlick, f82");
-    if (std::find(kModels.begin(), kModels.end(), m) == kModels.end())
-      fail("--models: unknown model '" + m + "' (expected lut, schlick or f82)");
+    if (m == nkr::to_string(nkr::FresnelMode::spectral))
+      fail("--models: 'spectral' is the reference every model is compared with; list only " + nk::join(known));
+    if (std::find(known.begin(), known.end(), m) == known.end())
+      fail("--models: unknown model '" + m + "' (expected " + expected + ")");
     if (std::find(o.models.begin(), o.models.begin() + i, m) != o.models.begin() + i)
       fail("--models: '" + m + "' is listed twice");
   }
-  if (!(o.white_y > 0)) fail("--white-y: expected a positive reference white luminance, got " + num(o.white_y));
-  if (!(o.scale_max > 0)) fail("--scale-max: expected a positive ΔE00, got " + num(o.scale_max));
   if (o.noise_floor && o.noise_seed == o.seed)
     fail("--noise-seed: must differ from --seed (" + std::to_string(o.seed) + ") to measure the noise floor");
-}
-
-// The scene with its metals' Fresnel replaced by `model`, as `nkrender --fresnel <model>` would render it.
-nkr::Scene load_scene(const FresnelMapsOptions& o, const std::string& model) {
-  nkr::MetalLibrary m = o.manifest.empty() ? nkr::compiled_metals() : nkr::load_manifest_metals(o.manifest);
-  if (model == "spectral") nkr::enable_spectral_fresnel(m, o.data_dir);
-  if (model == "schlick" || model == "f82")
-    nkr::use_cheap_fresnel(m, model == "schlick" ? nkr::CheapFresnel::schlick : nkr::CheapFresnel::f82_tint);
-  m.multiscatter = nkr::multiscatter_from_string(o.multiscatter);
-  if (m.multiscatter == nkr::Multiscatter::tables && !m.has_rough_tables())
-    throw std::runtime_error(
-        "--multiscatter tables: the metals have no rough tables (recompile them with this nkc), or pass --multiscatter "
-        "none");
-  return o.scene_file.empty() ? nkr::default_scene(std::move(m)) : nkr::load_scene_file(o.scene_file, std::move(m));
 }
 
 // 1 where the ray through the pixel's centre first hits a metal: the pixels the Fresnel model colours directly.
@@ -108,39 +98,6 @@ std::vector<unsigned char> metal_mask(const nkr::Scene& s, int w, int h) {
                                              s.materials[hit.material].type == nkr::MaterialType::conductor;
     }
   return mask;
-}
-
-// Linear sRGB of a render in `cs` (Bradford between the whites), what its PNG shows; as nkrender writes it.
-std::vector<float> display_rgb(const nkr::Image& img, const nk::ColorSpace& cs) {
-  const nk::ColorSpace srgb = nk::color_space("srgb");
-  if (cs.name == srgb.name) return img.rgb;
-  const nk::Mat3 m =
-      nk::mul(nk::inverse(nk::rgb_to_xyz(srgb)),
-              nk::mul(nk::bradford(nk::xyz_from_chromaticity(cs.white), nk::xyz_from_chromaticity(srgb.white)),
-                      nk::rgb_to_xyz(cs)));
-  std::vector<float> out(img.rgb.size());
-  for (size_t i = 0; i + 2 < out.size(); i += 3) {
-    const nk::Vec3 v = nk::mul(m, nk::Vec3{img.rgb[i], img.rgb[i + 1], img.rgb[i + 2]});
-    for (int c = 0; c < 3; ++c) out[i + c] = static_cast<float>(v[c]);
-  }
-  return out;
-}
-
-void write_render(const std::string& base, const nkr::Image& img, const nk::ColorSpace& cs, const std::string& model,
-                  uint64_t seed, const FresnelMapsOptions& o) {
-  Imf::Header h = nk::exr_header(img.width, img.height, cs);
-  h.insert("nkrender_color_space", Imf::StringAttribute(cs.name + " (linear)"));
-  h.insert("nkrender_spp", Imf::IntAttribute(o.spp));
-  h.insert("nkrender_sampler", Imf::StringAttribute(o.sampler));
-  h.insert("nkrender_fresnel", Imf::StringAttribute(model));
-  h.insert("nkrender_multiscatter", Imf::StringAttribute(o.multiscatter));
-  h.insert("nkrender_seed", Imf::StringAttribute(std::to_string(seed)));
-  const std::vector<float> png = display_rgb(img, cs);
-  nk::StagedWrites files;  // both images or neither
-  files.write(base + ".exr", [&](const std::string& tmp) { nk::write_exr_file(tmp, h, img.rgb, base + ".exr"); });
-  files.write(base + ".png",
-              [&](const std::string& tmp) { nk::write_png_file(tmp, img.width, img.height, png, base + ".png"); });
-  files.commit();
 }
 
 // A single-channel ("Y") float EXR whose header says what the values are.
@@ -261,17 +218,9 @@ void write_map_png(const std::string& path, int w, int h, const std::vector<floa
   c.write(path);
 }
 
-std::string percent(double f) {
-  char b[32];
-  std::snprintf(b, sizeof b, f > 0 && f < 0.001 ? "%.3f%%" : "%.1f%%", 100 * f);
-  return b;
-}
+std::string percent(double f) { return fmt::format(f > 0 && f < 0.001 ? "{:.3f}%" : "{:.1f}%", 100 * f); }
 
-std::string fixed(double v, int digits) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.*f", digits, v);
-  return b;
-}
+std::string fixed(double v, int digits) { return fmt::format("{:.{}f}", v, digits); }
 
 nlohmann::json to_json(const DeltaEStats& s) {
   return {{"pixels", s.pixels},
@@ -295,100 +244,126 @@ struct Compared {
   double map_change = 0;  // mean over pixels of |ΔE00 at the seed − ΔE00 at the noise seed|
 };
 
-int run(const FresnelMapsOptions& o, const std::atomic<bool>* cancel) {
-  validate(o);
-  fs::create_directories(o.out);
-  const std::string scene_name = o.scene_file.empty() ? "built-in Cornell box" : o.scene_file;
-
-  // Renders `model` at `seed` into <out>/<file>.exr/png; false if Ctrl-C stopped it (written as .partial).
+// What every render of a run shares: the options, the metal pixels and the space (from the first scene).
+struct Run {
+  const FresnelMapsOptions& o;
+  const std::atomic<bool>* cancel;
+  std::string scene_name;
   nk::ColorSpace space;
   std::vector<unsigned char> mask;
-  auto render = [&](const std::string& model, uint64_t seed, const std::string& file, Compared& c) {
-    if (cancel && cancel->load()) return false;
-    const nkr::Scene scene = load_scene(o, model);
-    if (mask.empty()) {
-      const bool has_metal = std::any_of(scene.materials.begin(), scene.materials.end(),
-                                         [](const nkr::Material& m) { return m.type == nkr::MaterialType::conductor; });
-      if (!has_metal)
-        throw std::runtime_error(scene_name +
-                                 ": the scene has no metal (no material {\"metal\": ...}); fresnel-maps compares the "
-                                 "Fresnel models of metals");
-      space = nk::color_space(scene.metals.color_space());
-      mask = metal_mask(scene, o.width, o.height);
-    }
-    nkr::RenderSettings rs;
-    rs.width = o.width, rs.height = o.height, rs.spp = o.spp, rs.seed = seed, rs.threads = o.threads,
-    rs.sampler = o.sampler;
-    rs.integrator.max_depth = o.max_depth;
-    nkr::RenderStats stats;
-    nkr::Progress bar(file + " ");
-    std::function<void(int, int)> progress;
-    if (!o.quiet) progress = std::ref(bar);
-    c.img = nkr::render(scene, rs, stats, progress, cancel);
-    if (!o.quiet) bar.finish();
-    c.seconds = stats.seconds;
-    const std::string base = o.out + "/" + file;
-    if (stats.interrupted) {
-      write_render(base + ".partial", c.img, space, model, seed, o);
-      std::fprintf(stderr,
-                   "nkrender fresnel-maps: interrupted; the pixels of %s finished so far are in %s.partial.exr/png\n",
-                   file.c_str(), base.c_str());
-      return false;
-    }
-    write_render(base, c.img, space, model, seed, o);
-    std::fprintf(stderr, "fresnel-maps: %s, %.1f s -> %s.exr, %s.png\n", file.c_str(), stats.seconds, base.c_str(),
-                 base.c_str());
-    return true;
-  };
+};
 
-  Compared spectral{"spectral", "spectral (reference)"};
-  if (!render("spectral", o.seed, "spectral", spectral)) return 130;
-  std::vector<Compared> rows;
+// The scene with its metals' Fresnel replaced by `model`, as `nkrender --fresnel <model>` would render it.
+nkr::Scene load_scene(const FresnelMapsOptions& o, const std::string& model) {
+  nkr::MetalLibrary m = nkr::make_metals(o.manifest, nkr::fresnel_mode_names().parse(model),
+                                         nkr::multiscatter_names().parse(o.multiscatter), o.data_dir);
+  return o.scene_file.empty() ? nkr::default_scene(std::move(m)) : nkr::load_scene_file(o.scene_file, std::move(m));
+}
+
+// Renders `model` at `seed` into <out>/<file>.exr/png; false if Ctrl-C stopped it (written as .partial).
+bool render(Run& run, const std::string& model, uint64_t seed, const std::string& file, Compared& c) {
+  const FresnelMapsOptions& o = run.o;
+  if (run.cancel && run.cancel->load()) return false;
+  const nkr::Scene scene = load_scene(o, model);
+  if (run.mask.empty()) {
+    const bool has_metal = std::any_of(scene.materials.begin(), scene.materials.end(),
+                                       [](const nkr::Material& m) { return m.type == nkr::MaterialType::conductor; });
+    if (!has_metal)
+      throw std::runtime_error(run.scene_name +
+                               ": the scene has no metal (no material {\"metal\": ...}); fresnel-maps compares the "
+                               "Fresnel models of metals");
+    run.space = nk::color_space(scene.metals.color_space());
+    run.mask = metal_mask(scene, o.width, o.height);
+  }
+  nkr::RenderSettings rs;
+  rs.width = o.width, rs.height = o.height, rs.spp = o.spp, rs.seed = seed, rs.threads = o.threads,
+  rs.sampler = o.sampler;
+  rs.integrator.max_depth = o.max_depth;
+  nkr::RenderStats stats;
+  nkr::Progress bar(file + " ");
+  std::function<void(int, int)> progress;
+  if (!o.quiet) progress = std::ref(bar);
+  c.img = nkr::render(scene, rs, stats, progress, run.cancel);
+  if (!o.quiet) bar.finish();
+  c.seconds = stats.seconds;
+  const std::string base = o.out + "/" + file;
+  if (stats.interrupted) {
+    write_render(base + ".partial", c.img, render_record(scene, rs));
+    std::fprintf(stderr,
+                 "nkrender fresnel-maps: interrupted; the pixels of %s finished so far are in %s.partial.exr/png\n",
+                 file.c_str(), base.c_str());
+    return false;
+  }
+  write_render(base, c.img, render_record(scene, rs));
+  std::fprintf(stderr, "fresnel-maps: %s, %.1f s -> %s.exr, %s.png\n", file.c_str(), stats.seconds, base.c_str(),
+               base.c_str());
+  return true;
+}
+
+// The spectral reference, every model, and (with the noise floor) all of them again at the noise seed; false
+// if Ctrl-C stopped it. rows: the noise floor first (if asked), then the models in --models order.
+bool render_all(Run& run, Compared& spectral, std::vector<Compared>& rows) {
+  const FresnelMapsOptions& o = run.o;
+  if (!render(run, "spectral", o.seed, "spectral", spectral)) return false;
   for (const auto& m : o.models) {
     rows.push_back(Compared{m, m});
-    if (!render(m, o.seed, m, rows.back())) return 130;
+    if (!render(run, m, o.seed, m, rows.back())) return false;
   }
-  if (o.noise_floor) {
-    rows.insert(rows.begin(),
-                Compared{"noise_floor", "spectral, seed " + std::to_string(o.noise_seed) + " (noise floor)"});
-    if (!render("spectral", o.noise_seed, "spectral_seed" + std::to_string(o.noise_seed), rows.front())) return 130;
-    for (auto& r : rows) {
-      if (r.name == "noise_floor") continue;
-      Compared again{r.name, r.label};
-      if (!render(r.name, o.noise_seed, r.name + "_seed" + std::to_string(o.noise_seed), again)) return 130;
-      r.again = std::move(again.img);
-    }
+  if (!o.noise_floor) return true;
+  const std::string at_noise = "_seed" + std::to_string(o.noise_seed);
+  rows.insert(rows.begin(),
+              Compared{"noise_floor", "spectral, seed " + std::to_string(o.noise_seed) + " (noise floor)"});
+  if (!render(run, "spectral", o.noise_seed, "spectral" + at_noise, rows.front())) return false;
+  for (auto& r : rows) {
+    if (r.name == "noise_floor") continue;
+    Compared again{r.name, r.label};
+    if (!render(run, r.name, o.noise_seed, r.name + at_noise, again)) return false;
+    r.again = std::move(again.img);
   }
+  return true;
+}
 
-  const int w = o.width, h = o.height;
-  const std::string white = space.name + " white (x " + fixed(space.white.x, 4) + ", y " + fixed(space.white.y, 4) +
-                            ") at Y = " + fixed(o.white_y, 3) + " in the render's linear " + space.name + " values";
+// The CIELAB white, in words, for the maps' headers and the tables.
+std::string lab_white(const Run& run) {
+  return run.space.name + " white (x " + fixed(run.space.white.x, 4) + ", y " + fixed(run.space.white.y, 4) +
+         ") at Y = " + fixed(run.o.white_y, 3) + " in the render's linear " + run.space.name + " values";
+}
+
+// Each row's ΔE00 map against spectral (written as EXR and PNG) and its statistics; returns results.json's
+// "models".
+nlohmann::json delta_e_maps(const Run& run, const Compared& spectral, std::vector<Compared>& rows) {
+  const FresnelMapsOptions& o = run.o;
+  const std::string white = lab_white(run);
   nlohmann::json models = nlohmann::json::object();
   for (auto& r : rows) {
-    r.map = delta_e_map(r.img, spectral.img, space, o.white_y);
-    r.all = delta_e_stats(r.map), r.metal = delta_e_stats(r.map, mask);
+    r.map = delta_e_map(r.img, spectral.img, run.space, o.white_y);
+    r.all = delta_e_stats(r.map), r.metal = delta_e_stats(r.map, run.mask);
     const std::string what = "CIEDE2000 colour difference (ΔE00, kL = kC = kH = 1, unitless) per pixel of the " +
                              r.label + " render against the spectral render, seed " + std::to_string(o.seed) + ", " +
                              std::to_string(o.spp) + " spp";
-    write_map_exr(o.out + "/delta_e_" + r.name + ".exr", w, h, r.map, what, white);
-    write_map_png(o.out + "/delta_e_" + r.name + ".png", w, h, r.map, o.scale_max);
+    write_map_exr(o.out + "/delta_e_" + r.name + ".exr", o.width, o.height, r.map, what, white);
+    write_map_png(o.out + "/delta_e_" + r.name + ".png", o.width, o.height, r.map, o.scale_max);
     models[r.name] = {
         {"label", r.label}, {"seconds", r.seconds}, {"all_pixels", to_json(r.all)}, {"metal_pixels", to_json(r.metal)}};
     if (!r.again.rgb.empty()) {
-      const std::vector<float> again = delta_e_map(r.again, rows.front().img, space, o.white_y);
+      const std::vector<float> again = delta_e_map(r.again, rows.front().img, run.space, o.white_y);
       r.repeat = delta_e_stats(again);
       for (size_t i = 0; i < again.size(); ++i) r.map_change += std::abs(again[i] - r.map[i]) / again.size();
       models[r.name]["at_noise_seed"] = {{"all_pixels", to_json(r.repeat)}, {"mean_abs_map_change", r.map_change}};
     }
   }
+  return models;
+}
 
-  // The grid: renders above (spectral first), their ΔE00 maps below (the noise floor under spectral), one scale bar.
-  const int gap = 4, band = 34, n = static_cast<int>(o.models.size()) + 1;
+// The grid: renders above (spectral first), their ΔE00 maps below (the noise floor under spectral), one scale bar.
+void write_grid(const Run& run, const Compared& spectral, const std::vector<Compared>& rows) {
+  const FresnelMapsOptions& o = run.o;
+  const int w = o.width, h = o.height, gap = 4, band = 34, n = static_cast<int>(o.models.size()) + 1;
   Canvas grid(n * w + (n - 1) * gap, 2 * (band + h) + kLegend + 8);
   auto column = [&](const Compared& c, int k) {
     const int x = k * (w + gap);
     if (c.name != "noise_floor") {
-      grid.paste(x, band, w, h, display_rgb(c.img, space));
+      grid.paste(x, band, w, h, nk::display_rgb(c.img.rgb, run.space));
       grid.texts.push_back({x + w / 2.0, 12, c.label + "\n" + fixed(c.seconds, 1) + " s", true});
     }
     if (c.name != "spectral") {
@@ -408,9 +383,13 @@ int run(const FresnelMapsOptions& o, const std::atomic<bool>* cancel) {
                   : 1 + static_cast<int>(std::find(o.models.begin(), o.models.end(), r.name) - o.models.begin()));
   grid.scale_bar(grid.img.width / 3, 2 * grid.img.width / 3, 2 * (band + h) + 8, o.scale_max);
   grid.write(o.out + "/grid.png");
+}
 
+std::string results_md(const Run& run, const Compared& spectral, const std::vector<Compared>& rows) {
+  const FresnelMapsOptions& o = run.o;
   std::string md =
-      "| " + scene_name + ", " + std::to_string(w) + "x" + std::to_string(h) + ", " + std::to_string(o.spp) +
+      "| " + run.scene_name + ", " + std::to_string(o.width) + "x" + std::to_string(o.height) + ", " +
+      std::to_string(o.spp) +
       " spp | render | ΔE00 > 1 | > 2 | mean | 99th pct | metal pixels: > 1 | > 2 | mean | 99th pct | at seed " +
       std::to_string(o.noise_seed) +
       ": > 1 | > 2 | mean abs change |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
@@ -424,21 +403,34 @@ int run(const FresnelMapsOptions& o, const std::atomic<bool>* cancel) {
                ? std::string(" |  |  |")
                : percent(r.repeat.above1) + " | " + percent(r.repeat.above2) + " | " + fixed(r.map_change, 3) + " |") +
           "\n";
-  md += "\nΔE00 per pixel against the spectral render, CIELAB relative to the " + white + ". Metal pixels: the " +
-        std::to_string(std::count(mask.begin(), mask.end(), 1)) +
+  md += "\nΔE00 per pixel against the spectral render, CIELAB relative to the " + lab_white(run) +
+        ". Metal pixels: the " + std::to_string(std::count(run.mask.begin(), run.mask.end(), 1)) +
         " pixels whose centre sees a metal directly. At seed " + std::to_string(o.noise_seed) +
         ": the same comparison with both renders at the noise seed; the mean abs change is the mean over pixels of the "
         "change in ΔE00 between the two maps, the noise in a same-seed comparison.\n";
-  const nlohmann::json doc = {{"scene", scene_name},
-                              {"width", w},
-                              {"height", h},
+  return md;
+}
+
+int run(const FresnelMapsOptions& o, const std::atomic<bool>* cancel) {
+  validate(o);
+  fs::create_directories(o.out);
+  Run run{o, cancel, o.scene_file.empty() ? "built-in Cornell box" : o.scene_file, {}, {}};
+  Compared spectral{"spectral", "spectral (reference)"};
+  std::vector<Compared> rows;
+  if (!render_all(run, spectral, rows)) return 130;
+  const nlohmann::json models = delta_e_maps(run, spectral, rows);
+  write_grid(run, spectral, rows);
+  const std::string md = results_md(run, spectral, rows);
+  const nlohmann::json doc = {{"scene", run.scene_name},
+                              {"width", o.width},
+                              {"height", o.height},
                               {"spp", o.spp},
                               {"seed", o.seed},
                               {"sampler", o.sampler},
                               {"max_depth", o.max_depth},
                               {"multiscatter", o.multiscatter},
-                              {"color_space", space.name},
-                              {"lab_white", white},
+                              {"color_space", run.space.name},
+                              {"lab_white", lab_white(run)},
                               {"white_y", o.white_y},
                               {"spectral_seconds", spectral.seconds},
                               {"noise_seed", o.noise_floor ? nlohmann::json(o.noise_seed) : nlohmann::json(nullptr)},
@@ -463,34 +455,36 @@ int run_fresnel_maps(const FresnelMapsOptions& o, const std::atomic<bool>* cance
 }
 
 CLI::App* add_fresnel_maps_command(CLI::App& app, FresnelMapsOptions& o) {
+  using namespace nk::cli;
   auto* c = app.add_subcommand("fresnel-maps",
                                "render one scene with each Fresnel model and write per-pixel CIEDE2000 maps against "
                                "spectral; writes out/fresnel_maps/");
   c->add_option("scene", o.scene_file, "scene file; omitted: the built-in Cornell box");
-  c->add_option("--models", o.models, "models compared with spectral: lut, schlick, f82")
+  c->add_option("--models", o.models, "models compared with spectral: " + nk::join(compared_models()))
       ->capture_default_str()
       ->delimiter(',');
-  c->add_option("--spp", o.spp, "samples per pixel of every render")->capture_default_str();
-  c->add_option("--width", o.width, "image width")->capture_default_str();
-  c->add_option("--height", o.height, "image height")->capture_default_str();
+  c->add_option("--spp", o.spp, "samples per pixel of every render")->capture_default_str()->check(range(1, 1 << 20));
+  c->add_option("--width", o.width, "image width")->capture_default_str()->check(range(1, 1 << 14));
+  c->add_option("--height", o.height, "image height")->capture_default_str()->check(range(1, 1 << 14));
   c->add_option("--seed", o.seed, "seed of every render")->capture_default_str();
   c->add_option("--noise-seed", o.noise_seed, "seed of the second spectral render, the noise floor")
       ->capture_default_str();
   c->add_flag("!--no-noise-floor", o.noise_floor, "skip the second spectral render");
   c->add_option("--white-y", o.white_y,
                 "CIELAB reference white: the space's white chromaticity at this Y of the linear render")
-      ->capture_default_str();
-  c->add_option("--scale-max", o.scale_max, "ΔE00 at the top of the false-colour scale")->capture_default_str();
-  c->add_option("--threads", o.threads, "worker threads (0: all cores)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
-  c->add_option("--max-depth", o.max_depth, "maximum bounces")->capture_default_str()->check(CLI::Range(0, 1000));
+      ->check(positive());
+  c->add_option("--scale-max", o.scale_max, "ΔE00 at the top of the false-colour scale")
+      ->capture_default_str()
+      ->check(range(0.01, 1000.0));
+  c->add_option("--threads", o.threads, "worker threads (0: all cores)")->capture_default_str()->check(threads());
+  c->add_option("--max-depth", o.max_depth, "maximum bounces")->capture_default_str()->check(range(0, 1000));
   c->add_option("--sampler", o.sampler, "sampling strategy")
       ->capture_default_str()
       ->check(CLI::IsMember(nkr::sampler_names()));
-  c->add_option("--multiscatter", o.multiscatter, "rough conductors: none, tables, random-walk")
+  c->add_option("--multiscatter", o.multiscatter, "rough conductors (as nkrender's)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"none", "tables", "random-walk"}));
+      ->check(one_of(nkr::multiscatter_names()));
   c->add_option("--materials", o.manifest, "metals from an nkc manifest.json instead of the compiled-in LUTs");
   c->add_option("--data-dir", o.data_dir, "dataset root for the spectral renders");
   c->add_option("--out", o.out, "output folder")->capture_default_str();

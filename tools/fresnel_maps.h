@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "color_space.h"
+#include "metal_library.h"
 #include "renderer.h"
 
 namespace CLI {
@@ -24,7 +25,8 @@ struct FresnelMapsOptions {
   bool noise_floor = true;
   double white_y = 1;    // CIELAB white: the space's white chromaticity at this Y (1: the PNG's white)
   double scale_max = 3;  // ΔE00 at the top of the false-colour scale: 1 purple, 2 orange, 3 and above pale yellow
-  std::string sampler = "random", multiscatter = "tables", manifest, data_dir;
+  std::string sampler = nkr::RenderSettings{}.sampler;
+  std::string multiscatter = nkr::to_string(nkr::MetalLibrary{}.multiscatter), manifest, data_dir;
   bool quiet = false;
 };
 

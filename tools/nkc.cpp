@@ -1,5 +1,8 @@
 // nkc: compiles measured n + ik tables into RGB reflectance-versus-angle LUTs (C++ headers, CSV,
 // OpenEXR, JSON manifest). See README.md, section "nkc".
+#include <fmt/format.h>
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <cerrno>
 #include <chrono>
@@ -7,13 +10,15 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
-#include <unistd.h>
 
-#include "compensation_report.h"
+#include "cli_checks.h"
+#include "color_space.h"
 #include "compile_catalog.h"
 #include "data_path.h"
 #include "dataset.h"
 #include "input_error.h"
+#include "recipe.h"
+#include "reports/compensation_report.h"
 
 namespace {
 
@@ -74,6 +79,80 @@ int forward_to_nkreport(char** argv) {
   return 1;
 }
 
+struct CompileCommand {
+  nk::CompileSettings s;
+  std::string param = nk::to_string(nk::Recipe{}.param), interp = nk::to_string(nk::Recipe{}.interpolation),
+              extrap = nk::to_string(nk::Recipe{}.extrapolation);
+  std::vector<int> rough_size{nk::Recipe{}.rough_mu, nk::Recipe{}.rough_r};
+};
+
+CLI::App* add_compile_command(CLI::App& app, CompileCommand& c) {
+  using namespace nk::cli;
+  nk::CompileSettings& s = c.s;
+  auto* cmd = app.add_subcommand("compile", "compile every material of the catalog into LUTs");
+  cmd->add_option("--catalog", s.catalog, "material catalog (JSON)")->capture_default_str();
+  cmd->add_option("--cie", s.cie_catalog, "colorimetry catalog (JSON): observer and illuminants")
+      ->capture_default_str();
+  cmd->add_option("--data-dir", s.data_dir, "root of the datasets (first in the search path)");
+  cmd->add_option("--out", s.out_dir, "output folder")->capture_default_str();
+  cmd->add_option("--angles", s.angles, "LUT entries from normal to grazing")
+      ->capture_default_str()
+      ->check(range(2, 1 << 20));
+  cmd->add_option("--param", c.param, "LUT spacing: uniform in cos theta, or in theta")
+      ->capture_default_str()
+      ->check(one_of(nk::angle_param_names()));
+  cmd->add_option("--illuminant", s.illuminant, "illuminant from the colorimetry catalog (D65, E, A)")
+      ->capture_default_str();
+  cmd->add_option("--space", s.space, "linear RGB output space")
+      ->capture_default_str()
+      ->check(CLI::IsMember(nk::color_space_names()));
+  cmd->add_option("--ambient-ior", s.ambient_ior, "real index of the medium light arrives from (1.33: water)")
+      ->capture_default_str()
+      ->check(positive());
+  const nk::WavelengthGrid g;
+  cmd->add_option("--step", s.grid.step_nm,
+                  fmt::format("wavelength step of the integral in nm (must divide {:g}, the {:g}-{:g} nm range)",
+                              g.end_nm - g.start_nm, g.start_nm, g.end_nm))
+      ->capture_default_str()
+      ->check(positive());
+  cmd->add_option("--interpolate", c.interp, "resample n, k linearly in wavelength or in photon energy")
+      ->capture_default_str()
+      ->check(one_of(nk::interpolation_names()));
+  cmd->add_option("--extrapolate", c.extrap, "outside a dataset's range: none (error) or clamp (hold end values)")
+      ->capture_default_str()
+      ->check(one_of(nk::extrapolation_names()));
+  cmd->add_option("--depfile", s.depfile, "also write a Make/Ninja depfile: the manifest depends on every file read");
+  cmd->add_option("--rough-size", c.rough_size,
+                  "rough-metal tables: entries along mu and along r = sqrt(alpha) (GGX alpha = r^2)")
+      ->delimiter(',')
+      ->expected(2)
+      ->capture_default_str()
+      ->check(range(2, 4096));
+  cmd->add_option("--threads", s.threads, "worker threads (0: all cores); outputs do not depend on it")
+      ->capture_default_str()
+      ->check(threads());
+  return cmd;
+}
+
+int run_compile_command(CompileCommand c) {
+  c.s.rough_mu = c.rough_size[0], c.s.rough_r = c.rough_size[1];
+  c.s.param = nk::angle_param_from_string(c.param);
+  c.s.interpolation = nk::interpolation_from_string(c.interp);
+  c.s.extrapolation = nk::extrapolation_from_string(c.extrap);
+  return run_compile(c.s);
+}
+
+struct InfoCommand {
+  std::string file, data_dir;
+};
+
+CLI::App* add_info_command(CLI::App& app, InfoCommand& c) {
+  auto* cmd = app.add_subcommand("info", "describe a dataset: unit, range, rows, citation, a few rows");
+  cmd->add_option("file", c.file, "dataset (.nk or .yml), a path or relative to the data root")->required();
+  cmd->add_option("--data-dir", c.data_dir, "root of the datasets");
+  return cmd;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -89,86 +168,23 @@ int main(int argc, char** argv) {
       "  nkc report                                   # plots, swatches and model errors -> out/report/index.html\n"
       "  nkc film-report                              # coated metals: ramps and RGB thin-film shortcuts -> "
       "out/film_report/\n"
+      "  nkc compensation --roughness 0.5,1           # multiple-scattering shortcuts against the random walk\n"
       "Datasets are found through --data-dir, then $NKC_DATA_DIR, then ../shared/data beside the repository.");
   app.require_subcommand(1);
-
-  nk::CompileSettings s;
-  std::string param = "cos", interp = "wavelength", extrap = "none";
-  auto* compile = app.add_subcommand("compile", "compile every material of the catalog into LUTs");
-  compile->add_option("--catalog", s.catalog, "material catalog (JSON)")->capture_default_str();
-  compile->add_option("--cie", s.cie_catalog, "colorimetry catalog (JSON): observer and illuminants")
-      ->capture_default_str();
-  compile->add_option("--data-dir", s.data_dir, "root of the datasets (first in the search path)");
-  compile->add_option("--out", s.out_dir, "output folder")->capture_default_str();
-  compile->add_option("--angles", s.angles, "LUT entries from normal to grazing")
-      ->capture_default_str()
-      ->check(CLI::Range(2, 1 << 20));
-  compile->add_option("--param", param, "LUT spacing: uniform in cos theta, or in theta")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"cos", "theta"}));
-  compile->add_option("--illuminant", s.illuminant, "illuminant from the colorimetry catalog (D65, E, A)")
-      ->capture_default_str();
-  compile->add_option("--space", s.space, "linear RGB output space")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"srgb", "rec2020", "acescg"}));
-  compile->add_option("--ambient-ior", s.ambient_ior, "real index of the medium light arrives from (1.33: water)")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  compile->add_option("--step", s.grid.step_nm, "wavelength step of the integral in nm (must divide 470)")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  compile->add_option("--interpolate", interp, "resample n, k linearly in wavelength or in photon energy")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"wavelength", "energy"}));
-  compile->add_option("--extrapolate", extrap, "outside a dataset's range: none (error) or clamp (hold end values)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"none", "clamp"}));
-  compile->add_option("--depfile", s.depfile,
-                      "also write a Make/Ninja depfile: the manifest depends on every file read");
-  std::vector<int> rough_size{s.rough_mu, s.rough_r};
-  compile->add_option("--rough-size", rough_size, "rough-metal tables: entries along mu and along r (alpha = r^2)")
-      ->delimiter(',')
-      ->expected(2)
-      ->capture_default_str()
-      ->check(CLI::Range(2, 4096));
-  compile->add_option("--threads", s.threads, "worker threads (0: all cores); outputs do not depend on it")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
-
-  std::string info_file, info_data_dir;
-  auto* info = app.add_subcommand("info", "describe a dataset: unit, range, rows, citation, a few rows");
-  info->add_option("file", info_file, "dataset (.nk or .yml), a path or relative to the data root")->required();
-  info->add_option("--data-dir", info_data_dir, "root of the datasets");
-
-  nk::CompensationReportOptions co;  // nkc compensation: lib/compensation/compensation_report.h
-  auto* comp = app.add_subcommand("compensation",
-                                  "CIEDE2000 of each multiple-scattering shortcut against the spectral random walk");
-  comp->add_option("--manifest", co.manifest, "manifest.json written by nkc compile")->capture_default_str();
-  comp->add_option("--data-dir", co.data_dir, "root of the datasets");
-  comp->add_option("--roughness", co.roughness, "roughness values r (alpha = r^2), comma-separated")
-      ->delimiter(',')
-      ->capture_default_str()
-      ->check(CLI::Range(0.0, 1.0));
-  comp->add_option("--walks", co.walks, "random walks per estimate")
-      ->capture_default_str()
-      ->check(CLI::Range(2, 1 << 30));
-  comp->add_option("--out", co.out, "output folder")->capture_default_str();
-  comp->add_option("--threads", co.threads, "worker threads (0: all cores); outputs do not depend on it")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
-
+  CompileCommand compile;
+  add_compile_command(app, compile);
+  InfoCommand info;
+  CLI::App* info_cmd = add_info_command(app, info);
+  nk::CompensationReportOptions comp;  // nkc compensation: tools/reports/compensation_report.h
+  CLI::App* comp_cmd = nk::add_compensation_command(app, comp);
   CLI11_PARSE(app, argc, argv);
   try {
-    if (*info) return run_info(info_file, info_data_dir);
-    if (*comp) {
-      co.manifest = nk::locate_default(co.manifest);
-      return nk::run_compensation(co);
+    if (*info_cmd) return run_info(info.file, info.data_dir);
+    if (*comp_cmd) {
+      comp.manifest = nk::locate_default(comp.manifest);
+      return nk::run_compensation(comp);
     }
-    s.rough_mu = rough_size[0], s.rough_r = rough_size[1];
-    s.param = nk::angle_param_from_string(param);
-    s.interpolation = nk::interpolation_from_string(interp);
-    s.extrapolation = nk::extrapolation_from_string(extrap);
-    return run_compile(s);
+    return run_compile_command(compile);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "nkc: error: %s\n", e.what());
     return 1;

@@ -4,12 +4,16 @@
 #include <ImfStandardAttributes.h>
 #include <ImfStringAttribute.h>
 
+#include <fmt/format.h>
+
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
 
 #include "catalog.h"
+#include "cli_checks.h"
 #include "color_space.h"
 #include "data_path.h"
 #include "image_io.h"
@@ -54,6 +58,138 @@ std::string joined(int argc, char** argv) {
   return s;
 }
 
+// What both subcommands share: the output, the size, the observer's catalog, the preview.
+struct Common {
+  std::string cie = std::string(NKC_SOURCE_DIR) + "/cie/catalog.json", data_dir;
+  bool png = false;
+};
+
+void add_common(CLI::App* c, Common& common, std::string& out, int& width, int& height) {
+  using namespace nk::cli;
+  c->add_option("-o,--output", out, "output OpenEXR file")->capture_default_str();
+  c->add_option("--width", width, "image width")->capture_default_str()->check(range(2, 1 << 15));
+  c->add_option("--height", height, "image height (even: the horizon is a row boundary)")
+      ->capture_default_str()
+      ->check(range(2, 1 << 15));
+  c->add_option("--cie", common.cie, "colorimetry catalog (the observer's table)")->capture_default_str();
+  c->add_option("--data-dir", common.data_dir, "data root where the catalog's tables are");
+  c->add_flag("--png", common.png, "also write an sRGB PNG preview beside it (clamped)");
+}
+
+struct StudioCommand {
+  nkr::StudioSettings settings;
+  std::string out = "out/env/studio.exr";
+  std::vector<std::string> boxes;
+};
+
+CLI::App* add_studio_command(CLI::App& app, Common& common, StudioCommand& c) {
+  using namespace nk::cli;
+  auto* s = app.add_subcommand("studio", "soft boxes of given colour temperature over a dim grey gradient");
+  add_common(s, common, c.out, c.settings.width, c.settings.height);
+  s->add_option("--box", c.boxes,
+                "a soft box: azimuth,elevation,width,height (degrees),kelvin,luminance; repeat for more; replaces the "
+                "default four");
+  s->add_option("--zenith", c.settings.zenith, "gradient radiance straight up")
+      ->capture_default_str()
+      ->check(non_negative());
+  s->add_option("--horizon", c.settings.horizon, "gradient radiance at the horizon")
+      ->capture_default_str()
+      ->check(non_negative());
+  s->add_option("--nadir", c.settings.nadir, "gradient radiance straight down")
+      ->capture_default_str()
+      ->check(non_negative());
+  s->add_option("--feather", c.settings.feather_deg, "width of each box edge's ramp, degrees")
+      ->capture_default_str()
+      ->check(range(0.0f, 90.0f));
+  return s;
+}
+
+CLI::App* add_sky_command(CLI::App& app, Common& common, nkr::SkySettings& sky, std::string& out) {
+  using namespace nk::cli;
+  auto* k = app.add_subcommand(
+      "sky", "a clear sky (Preetham et al. 1999) with a sun, normalised so a white plane facing up has radiance 1");
+  add_common(k, common, out, sky.width, sky.height);
+  k->add_option("--turbidity", sky.turbidity, "Preetham's turbidity T (2: very clear, 6: hazy; the fit covers 2-6)")
+      ->capture_default_str()
+      ->check(range(1.7f, 10.0f));
+  k->add_option("--sun-elevation", sky.sun_elevation_deg, "degrees above the horizon (no night or twilight)")
+      ->capture_default_str()
+      ->check(range(1.0f, 90.0f));
+  k->add_option("--sun-azimuth", sky.sun_azimuth_deg,
+                "degrees from -z towards +x (135: behind a camera at +z, to its right)")
+      ->capture_default_str()
+      ->check(range(-360.0f, 360.0f));
+  k->add_option("--sun-radius", sky.sun_radius_deg,
+                "angular radius of the sun disk, degrees (real: 0.2666; the irradiance is kept)")
+      ->capture_default_str()
+      ->check(range(0.01f, 10.0f));
+  k->add_option("--ground-albedo", sky.ground_albedo,
+                "below the horizon: a grey Lambertian ground of this albedo lit by the sky and sun")
+      ->capture_default_str()
+      ->check(range(0.0f, 1.0f));
+  return k;
+}
+
+// "--box a,e,w,h,K,L": six numbers, the sizes positive, the temperature and luminance too.
+nkr::SoftBox parse_box(const std::string& b) {
+  std::vector<float> v;
+  bool numbers = true;
+  std::stringstream in(b);
+  for (std::string f; std::getline(in, f, ',');) {
+    size_t used = 0;
+    try {
+      v.push_back(std::stof(f, &used));
+    } catch (const std::exception&) {
+    }
+    numbers = numbers && used > 0 && used == f.size() && std::isfinite(v.back());
+  }
+  if (!numbers || v.size() != 6)
+    throw std::invalid_argument("--box '" + b +
+                                "': expected six numbers azimuth,elevation,width,height,kelvin,luminance");
+  if (!(v[1] >= -90 && v[1] <= 90) || !(v[2] > 0 && v[2] <= 360) || !(v[3] > 0 && v[3] <= 180))
+    throw std::invalid_argument("--box '" + b +
+                                "': expected an elevation in [-90, 90], a width in (0, 360] and a height in (0, 180] "
+                                "degrees");
+  if (!(v[4] >= 500 && v[4] <= 100000) || !(v[5] >= 0))
+    throw std::invalid_argument("--box '" + b + "': expected a temperature from 500 to 100000 K and a luminance >= 0");
+  return {v[0], v[1], v[2], v[3], v[4], v[5]};
+}
+
+int run_studio(StudioCommand& c, const nk::Observer& obs, const nk::WavelengthGrid& grid, const Common& common,
+               const std::string& command) {
+  if (!c.boxes.empty()) {
+    c.settings.boxes.clear();
+    for (const std::string& b : c.boxes) c.settings.boxes.push_back(parse_box(b));
+  }
+  const nkr::LatLongImage img = nkr::make_studio(c.settings, obs, grid);
+  std::string list;
+  for (const auto& b : c.settings.boxes)
+    list += fmt::format("{}{:g},{:g},{:g},{:g},{:g} K,{:g}", list.empty() ? "" : "; ", b.azimuth_deg, b.elevation_deg,
+                        b.width_deg, b.height_deg, b.kelvin, b.luminance);
+  write(c.out, img, "studio", command, obs.name,
+        {{"boxes", list}, {"colour", "blackbody through the observer, XYZ -> linear sRGB, no white balance"}},
+        common.png);
+  std::printf("nkenv: studio %dx%d, %zu soft boxes -> %s\n", img.width, img.height, c.settings.boxes.size(),
+              c.out.c_str());
+  return 0;
+}
+
+int run_sky(const nkr::SkySettings& sky, const std::string& out, const nk::Observer& obs,
+            const nk::WavelengthGrid& grid, const Common& common, const std::string& command) {
+  nkr::SkyInfo info;
+  const nkr::LatLongImage img = nkr::make_sky(sky, obs, grid, &info);
+  const std::vector<std::pair<std::string, std::string>> extra = {
+      {"model", "Preetham, Shirley & Smits 1999 sky; sun 5778 K blackbody, 128 klx, Rayleigh + aerosol transmittance"},
+      {"kcd_per_unit", fmt::format("{:.6g}", info.kcd_per_unit)}};
+  write(out, img, "sky", command, obs.name, extra, common.png);
+  std::printf(
+      "nkenv: sky %dx%d, T %g, sun at %g deg elevation, %g azimuth: sun %.1f klx + sky %.1f klx on the ground (1 "
+      "unit = %.4g kcd/m2) -> %s\n",
+      img.width, img.height, sky.turbidity, sky.sun_elevation_deg, sky.sun_azimuth_deg, info.sun_illuminance_klx,
+      info.sky_illuminance_klx, info.kcd_per_unit, out.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -68,101 +204,19 @@ int main(int argc, char** argv) {
       "Directions: azimuth in degrees from -z (the image centre, behind the objects for a camera at +z) towards +x;\n"
       "elevation in degrees above the horizon. A scene uses the file as\n"
       "  \"environment\": {\"file\": \"studio.exr\", \"rotation_deg\": 0, \"intensity\": 1}");
-  std::string cie = std::string(NKC_SOURCE_DIR) + "/cie/catalog.json", data_dir;
-  bool png = false;
-  nkr::StudioSettings studio;
+  Common common;
+  StudioCommand studio;
+  CLI::App* studio_cmd = add_studio_command(app, common, studio);
   nkr::SkySettings sky;
-  std::string studio_out = "out/env/studio.exr", sky_out = "out/env/sky.exr";
-  std::vector<std::string> boxes;
-
-  auto common = [&](CLI::App* c, std::string& out, int& width, int& height) {
-    c->add_option("-o,--output", out, "output OpenEXR file")->capture_default_str();
-    c->add_option("--width", width, "image width")->capture_default_str()->check(CLI::Range(2, 1 << 15));
-    c->add_option("--height", height, "image height (even: the horizon is a row boundary)")
-        ->capture_default_str()
-        ->check(CLI::Range(2, 1 << 15));
-    c->add_option("--cie", cie, "colorimetry catalog (the observer's table)")->capture_default_str();
-    c->add_option("--data-dir", data_dir, "data root where the catalog's tables are");
-    c->add_flag("--png", png, "also write an sRGB PNG preview beside it (clamped)");
-  };
-  auto* s = app.add_subcommand("studio", "soft boxes of given colour temperature over a dim grey gradient");
-  common(s, studio_out, studio.width, studio.height);
-  s->add_option("--box", boxes,
-                "a soft box: azimuth,elevation,width,height (degrees),kelvin,luminance; repeat for more; replaces the "
-                "default four");
-  s->add_option("--zenith", studio.zenith, "gradient radiance straight up")->capture_default_str();
-  s->add_option("--horizon", studio.horizon, "gradient radiance at the horizon")->capture_default_str();
-  s->add_option("--nadir", studio.nadir, "gradient radiance straight down")->capture_default_str();
-  s->add_option("--feather", studio.feather_deg, "width of each box edge's ramp, degrees")->capture_default_str();
-  auto* k = app.add_subcommand(
-      "sky", "a clear sky (Preetham et al. 1999) with a sun, normalised so a white plane facing up has radiance 1");
-  common(k, sky_out, sky.width, sky.height);
-  k->add_option("--turbidity", sky.turbidity, "Preetham's turbidity T (2: very clear, 6: hazy)")->capture_default_str();
-  k->add_option("--sun-elevation", sky.sun_elevation_deg, "degrees above the horizon")->capture_default_str();
-  k->add_option("--sun-azimuth", sky.sun_azimuth_deg,
-                "degrees from -z towards +x (135: behind a camera at +z, to its right)")
-      ->capture_default_str();
-  k->add_option("--sun-radius", sky.sun_radius_deg,
-                "angular radius of the sun disk, degrees (real: 0.2666; the irradiance is kept)")
-      ->capture_default_str();
-  k->add_option("--ground-albedo", sky.ground_albedo,
-                "below the horizon: a grey Lambertian ground of this albedo lit by the sky and sun")
-      ->capture_default_str();
+  std::string sky_out = "out/env/sky.exr";
+  add_sky_command(app, common, sky, sky_out);
   CLI11_PARSE(app, argc, argv);
-
   try {
     const nk::WavelengthGrid grid;
-    const nk::Observer obs = observer(cie, data_dir, grid);
-    if (*s) {
-      if (!boxes.empty()) {
-        studio.boxes.clear();
-        for (const std::string& b : boxes) {
-          std::vector<float> v;
-          bool numbers = true;
-          std::stringstream in(b);
-          for (std::string f; std::getline(in, f, ',');) {
-            size_t used = 0;
-            try {
-              v.push_back(std::stof(f, &used));
-            } catch (const std::exception&) {
-            }
-            numbers = numbers && used > 0 && used == f.size();
-          }
-          if (!numbers || v.size() != 6)
-            throw std::invalid_argument("--box '" + b +
-                                        "': expected six numbers azimuth,elevation,width,height,kelvin,luminance");
-          studio.boxes.push_back({v[0], v[1], v[2], v[3], v[4], v[5]});
-        }
-      }
-      const nkr::LatLongImage img = nkr::make_studio(studio, obs, grid);
-      std::string list;
-      for (const auto& b : studio.boxes) {
-        char buf[128];
-        std::snprintf(buf, sizeof buf, "%s%g,%g,%g,%g,%g K,%g", list.empty() ? "" : "; ", b.azimuth_deg,
-                      b.elevation_deg, b.width_deg, b.height_deg, b.kelvin, b.luminance);
-        list += buf;
-      }
-      write(studio_out, img, "studio", joined(argc, argv), obs.name,
-            {{"boxes", list}, {"colour", "blackbody through the observer, XYZ -> linear sRGB, no white balance"}}, png);
-      std::printf("nkenv: studio %dx%d, %zu soft boxes -> %s\n", img.width, img.height, studio.boxes.size(),
-                  studio_out.c_str());
-    } else {
-      nkr::SkyInfo info;
-      const nkr::LatLongImage img = nkr::make_sky(sky, obs, grid, &info);
-      char buf[256];
-      std::snprintf(buf, sizeof buf, "%.6g", info.kcd_per_unit);
-      std::vector<std::pair<std::string, std::string>> extra = {
-          {"model",
-           "Preetham, Shirley & Smits 1999 sky; sun 5778 K blackbody, 128 klx, Rayleigh + aerosol transmittance"},
-          {"kcd_per_unit", buf}};
-      write(sky_out, img, "sky", joined(argc, argv), obs.name, extra, png);
-      std::printf(
-          "nkenv: sky %dx%d, T %g, sun at %g deg elevation, %g azimuth: sun %.1f klx + sky %.1f klx on the ground (1 "
-          "unit = %.4g kcd/m2) -> %s\n",
-          img.width, img.height, sky.turbidity, sky.sun_elevation_deg, sky.sun_azimuth_deg, info.sun_illuminance_klx,
-          info.sky_illuminance_klx, info.kcd_per_unit, sky_out.c_str());
-    }
-    return 0;
+    const nk::Observer obs = observer(common.cie, common.data_dir, grid);
+    const std::string command = joined(argc, argv);
+    return *studio_cmd ? run_studio(studio, obs, grid, common, command)
+                       : run_sky(sky, sky_out, obs, grid, common, command);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "nkenv: error: %s\n", e.what());
     return 1;

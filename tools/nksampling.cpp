@@ -3,6 +3,8 @@
 // half-space) with every sampler at N from 16 to 1024 over many randomisations; prints RMSE and the
 // convergence slope per sampler, writes out/sampling/{results.csv,error_vs_n.png}, and measures what
 // prefixes of a capitulum set cost (natural and bit-reversed order) against Sobol's prefixes.
+#include <fmt/format.h>
+
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
@@ -10,10 +12,12 @@
 #include <fstream>
 #include <map>
 
+#include "cli_checks.h"
 #include "gnuplot.h"
 #include "image_compare.h"
 #include "sampler.h"
 #include "warp.h"
+#include "numbers.h"
 
 namespace {
 
@@ -28,12 +32,11 @@ struct Integrand {
 
 // A cap of half-angle a centred at polar angle c, fully above the horizon: ∫cap cos θ dω / π = sin²a cos c.
 Integrand cap(double a_deg, double c_deg) {
-  const double a = a_deg * M_PI / 180, c = c_deg * M_PI / 180;
+  const double a = a_deg * nk::kPi / 180, c = c_deg * nk::kPi / 180;
   const V3 axis{static_cast<float>(std::sin(c)), 0, static_cast<float>(std::cos(c))};
   const float cos_a = static_cast<float>(std::cos(a));
-  char name[64];
-  std::snprintf(name, sizeof name, "cap %g deg at %g deg", a_deg, c_deg);
-  return {name, [=](V3 w) { return nkr::dot(w, axis) >= cos_a ? 1.0 : 0.0; }, std::sin(a) * std::sin(a) * std::cos(c)};
+  return {fmt::format("cap {:g} deg at {:g} deg", a_deg, c_deg),
+          [=](V3 w) { return nkr::dot(w, axis) >= cos_a ? 1.0 : 0.0; }, std::sin(a) * std::sin(a) * std::cos(c)};
 }
 
 std::vector<Integrand> integrands() {
@@ -44,7 +47,7 @@ std::vector<Integrand> integrands() {
           cap(10, 30),
           cap(5, 80),
           {"half-space x > 0.3", [](V3 w) { return w.x > 0.3f ? 1.0 : 0.0; },
-           (std::acos(0.3) - 0.3 * std::sqrt(0.91)) / M_PI}};
+           (std::acos(0.3) - 0.3 * std::sqrt(0.91)) / nk::kPi}};
 }
 
 struct Variant {
@@ -88,7 +91,7 @@ int main(int argc, char** argv) {
   CLI::App app{"nksampling: hemisphere integration with every sampler, against closed forms"};
   int trials = 400;
   std::string out = "out/sampling";
-  app.add_option("--trials", trials, "randomisations per N")->capture_default_str()->check(CLI::Range(2, 1000000));
+  app.add_option("--trials", trials, "randomisations per N")->capture_default_str()->check(nk::cli::range(2, 1000000));
   app.add_option("--out", out, "output folder")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   std::filesystem::create_directories(out);

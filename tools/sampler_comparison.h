@@ -7,7 +7,9 @@
 #include <vector>
 
 #include "image_compare.h"
+#include "metal_library.h"
 #include "renderer.h"
+#include "sampler.h"
 #include "scene.h"
 
 struct CompareOptions {
@@ -37,3 +39,23 @@ inline double relative_efficiency(double rmse, double seconds, double base_rmse,
 }
 
 int run_compare(const CompareOptions& o, const nkr::Scene& scene);
+
+namespace CLI {
+class App;
+}
+
+// The command line of `nkrender compare`: the options, and the metals and integrators by name.
+struct CompareCommand {
+  CompareOptions options;
+  std::vector<int> crop;  // x,y,w,h; empty: options.crop
+  std::vector<std::string> integrators{"path"};
+  std::string randomise = nkr::capitulum_randomisation_name(nkr::SamplerOptions{}.capitulum);
+  std::string fresnel = nkr::to_string(nkr::FresnelMode::lut);
+  std::string multiscatter = nkr::to_string(nkr::MetalLibrary{}.multiscatter);
+  std::string manifest, data_dir;
+};
+
+// Registers `compare` and its options on `app`; run_compare_command does the work when it was given.
+CLI::App* add_compare_command(CLI::App& app, CompareCommand& c);
+// Loads the metals and the scene, checks the crop against the size, runs run_compare. Throws on bad input.
+int run_compare_command(CompareCommand c);

@@ -1,4 +1,5 @@
 #include "ciede2000.h"
+#include "numbers.h"
 
 #include <cmath>
 
@@ -11,7 +12,7 @@ Lab xyz_to_lab(const Vec3& xyz, const Vec3& white) {
 }
 
 double ciede2000(const Lab& p, const Lab& q) {
-  const double deg = M_PI / 180;
+  const double deg = kPi / 180;
   const double c1 = std::hypot(p.a, p.b), c2 = std::hypot(q.a, q.b), cm = (c1 + c2) / 2;
   const double cm7 = std::pow(cm, 7), g = 0.5 * (1 - std::sqrt(cm7 / (cm7 + std::pow(25.0, 7))));
   const double a1 = (1 + g) * p.a, a2 = (1 + g) * q.a;

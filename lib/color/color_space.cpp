@@ -30,13 +30,33 @@ Mat3 inverse(const Mat3& m) {
   return r;
 }
 
-ColorSpace color_space(const std::string& name) {
+namespace {
+const std::vector<ColorSpace>& spaces() {
   const Chromaticity d65{0.3127, 0.3290};
-  if (name == "srgb") return {"srgb", {0.64, 0.33}, {0.30, 0.60}, {0.15, 0.06}, d65};  // IEC 61966-2-1 / ITU-R BT.709
-  if (name == "rec2020") return {"rec2020", {0.708, 0.292}, {0.170, 0.797}, {0.131, 0.046}, d65};  // ITU-R BT.2020
-  if (name == "acescg")
-    return {"acescg", {0.713, 0.293}, {0.165, 0.830}, {0.128, 0.044}, {0.32168, 0.33767}};  // SMPTE ST 2065-1 AP1
-  throw std::invalid_argument("unknown colour space '" + name + "': expected srgb, rec2020 or acescg");
+  static const std::vector<ColorSpace> all{
+      {"srgb", {0.64, 0.33}, {0.30, 0.60}, {0.15, 0.06}, d65},                          // IEC 61966-2-1 / BT.709
+      {"rec2020", {0.708, 0.292}, {0.170, 0.797}, {0.131, 0.046}, d65},                 // ITU-R BT.2020
+      {"acescg", {0.713, 0.293}, {0.165, 0.830}, {0.128, 0.044}, {0.32168, 0.33767}}};  // SMPTE ST 2065-1 AP1
+  return all;
+}
+}  // namespace
+
+const std::vector<std::string>& color_space_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> v;
+    for (const auto& cs : spaces()) v.push_back(cs.name);
+    return v;
+  }();
+  return names;
+}
+
+ColorSpace color_space(const std::string& name) {
+  for (const auto& cs : spaces())
+    if (cs.name == name) return cs;
+  const auto& n = color_space_names();
+  std::string expected;
+  for (size_t i = 0; i < n.size(); ++i) expected += (i ? i + 1 == n.size() ? " or " : ", " : "") + n[i];
+  throw std::invalid_argument("unknown colour space '" + name + "': expected " + expected);
 }
 
 Vec3 xyz_from_chromaticity(Chromaticity c) { return {c.x / c.y, 1.0, (1 - c.x - c.y) / c.y}; }
@@ -61,6 +81,13 @@ Mat3 bradford(const Vec3& src, const Vec3& dst) {
   const Vec3 s = mul(b, src), d = mul(b, dst);
   Mat3 scale{{{d[0] / s[0], 0, 0}, {0, d[1] / s[1], 0}, {0, 0, d[2] / s[2]}}};
   return mul(inverse(b), mul(scale, b));
+}
+
+Mat3 display_matrix(const ColorSpace& cs) {
+  const ColorSpace srgb = color_space("srgb");
+  if (cs.name == srgb.name) return {{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
+  return mul(inverse(rgb_to_xyz(srgb)),
+             mul(bradford(xyz_from_chromaticity(cs.white), xyz_from_chromaticity(srgb.white)), rgb_to_xyz(cs)));
 }
 
 }  // namespace nk

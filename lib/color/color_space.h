@@ -2,6 +2,7 @@
 #pragma once
 #include <array>
 #include <string>
+#include <vector>
 
 namespace nk {
 
@@ -21,8 +22,10 @@ struct ColorSpace {
   Chromaticity red, green, blue, white;
 };
 
-// The spaces nkc supports; throws std::invalid_argument listing them for an unknown name.
+// The spaces nkc supports, by name (srgb, rec2020, acescg); throws std::invalid_argument listing them for an
+// unknown name.
 ColorSpace color_space(const std::string& name);
+const std::vector<std::string>& color_space_names();
 
 // RGB → XYZ for the space, white mapped to Y = 1 (SMPTE RP 177-1993, §3.3).
 Mat3 rgb_to_xyz(const ColorSpace& cs);
@@ -34,5 +37,9 @@ Chromaticity chromaticity(const Vec3& xyz);
 // Bradford chromatic adaptation from white src to white dst (Lindbloom, "Chromatic Adaptation"; the
 // matrix is that of Lam 1985 as used in CIECAM97s): maps src exactly onto dst.
 Mat3 bradford(const Vec3& src_white, const Vec3& dst_white);
+
+// Linear RGB in `cs` to linear sRGB, Bradford-adapted between the whites: what a PNG of a render in `cs`
+// shows (the identity for sRGB itself).
+Mat3 display_matrix(const ColorSpace& cs);
 
 }  // namespace nk

@@ -1,6 +1,6 @@
 # What each multiple-scattering shortcut for rough conductors costs in CIEDE2000, against the spectral random
-# walk (compensation.h), and the `nkc compensation` report built on it (compensation_report.h).
-add_library(nk_compensation STATIC compensation.cpp compensation_report.cpp)
+# walk (compensation.h); the `nkc compensation` report built on it is tools/reports/compensation_report.h.
+add_library(nk_compensation STATIC compensation.cpp)
 target_include_directories(nk_compensation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nk_compensation PUBLIC nkcore nk_microfacet nk_multiscatter)
 

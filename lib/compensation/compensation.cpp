@@ -122,9 +122,7 @@ CompensationMetal compensation_metal(const Recipe& recipe, const std::string& da
   auto c = std::make_shared<const Colorimetry>(
       load_colorimetry(recipe.cie_catalog, roots, recipe.grid, recipe.illuminant, color_space(recipe.space)));
   auto media = std::make_shared<const std::vector<FresnelMedium>>(
-      media_on_grid(resample(load_dataset(resolve_catalog_file(recipe.catalog, dataset, roots)), recipe.grid,
-                             recipe.interpolation, recipe.extrapolation),
-                    recipe.ambient_ior));
+      media_on_grid(resample_dataset(recipe, dataset, roots), recipe.ambient_ior));
   m.wavelengths = media->size();
   m.reflectance = [media](size_t l, double cos) { return (*media)[l].reflectance(std::clamp(cos, 0.0, 1.0)); };
   m.spectrum_rgb = [c](const std::vector<double>& s) {
@@ -165,7 +163,7 @@ CompensationMetal spectral_metal(size_t wavelengths, std::function<double(size_t
 
 CompensationResult compare_compensation(const CompensationMetal& m, double r, const ColorSpace& space,
                                         const CompensationOptions& o) {
-  if (!(r >= 0 && r <= 1)) throw std::invalid_argument("compare_compensation: roughness must be in [0, 1]");
+  if (!(r >= 0 && r <= 1)) throw std::invalid_argument("compare_compensation: roughness r (= sqrt(alpha)) must be in [0, 1]");
   if (o.walks < 2) throw std::invalid_argument("compare_compensation: need at least 2 walks");
   CompensationResult res;
   res.r = r;

@@ -8,12 +8,12 @@
 #include "cheap_models.h"
 #include "color_space.h"
 #include "film_lut.h"
+#include "numbers.h"
 
 namespace nk {
 namespace {
 
 using C = std::complex<double>;
-constexpr double kPi = 3.14159265358979323846;
 
 // One Gaussian lobe of a sensitivity over frequency ν (1/m): Belcour & Barla's (val, pos, var).
 struct Lobe {

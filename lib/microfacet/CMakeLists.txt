@@ -1,6 +1,7 @@
 # Pre-integrated GGX albedo for rough metals (see README.md): the library and its tests.
 add_library(nk_microfacet STATIC ggx_albedo.cpp)
 target_include_directories(nk_microfacet PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(nk_microfacet PUBLIC nk_util)  # numbers.h
 
 add_executable(microfacet_tests microfacet_test.cpp)
 target_link_libraries(microfacet_tests PRIVATE nk_microfacet nk_optics GTest::gtest_main)

@@ -1,4 +1,5 @@
 #include "ggx_albedo.h"
+#include "numbers.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +10,6 @@
 namespace nk {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr int kRays = 32;    // rays over the half disk p1 ≥ 0; the mirror half is the same by symmetry
 constexpr int kRadial = 32;  // Gauss-Legendre points on each ray
 // ρ_cut to 6e-8. A misplaced cutoff costs at most the weight of the sliver it adds or drops (< 1.2e-7 of the

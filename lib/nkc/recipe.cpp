@@ -11,10 +11,6 @@ namespace nk {
 namespace fs = std::filesystem;
 namespace {
 
-[[noreturn]] void unknown(const char* what, const std::string& got, const char* expected) {
-  throw std::invalid_argument(std::string("unknown ") + what + " '" + got + "': expected " + expected);
-}
-
 std::string relative_to(const std::string& path, const std::string& dir) {
   return fs::absolute(path)
       .lexically_normal()
@@ -24,29 +20,30 @@ std::string relative_to(const std::string& path, const std::string& dir) {
 
 }  // namespace
 
-std::string to_string(AngleParam p) { return p == AngleParam::cos_theta ? "uniform-cos-theta" : "uniform-theta"; }
-std::string to_string(Interpolation i) {
-  return i == Interpolation::wavelength ? "linear-in-wavelength" : "linear-in-energy";
+const EnumNames<AngleParam>& angle_param_names() {
+  static const EnumNames<AngleParam> names{
+      "angle parametrisation",
+      {{AngleParam::cos_theta, "uniform-cos-theta", {"cos"}}, {AngleParam::theta, "uniform-theta", {"theta"}}}};
+  return names;
 }
-std::string to_string(Extrapolation e) { return e == Extrapolation::error ? "none" : "clamp"; }
+const EnumNames<Interpolation>& interpolation_names() {
+  static const EnumNames<Interpolation> names{"interpolation",
+                                              {{Interpolation::wavelength, "linear-in-wavelength", {"wavelength"}},
+                                               {Interpolation::energy, "linear-in-energy", {"energy"}}}};
+  return names;
+}
+const EnumNames<Extrapolation>& extrapolation_names() {
+  static const EnumNames<Extrapolation> names{"extrapolation",
+                                              {{Extrapolation::error, "none"}, {Extrapolation::clamp, "clamp"}}};
+  return names;
+}
 
-AngleParam angle_param_from_string(const std::string& s) {
-  if (s == "uniform-cos-theta" || s == "cos") return AngleParam::cos_theta;
-  if (s == "uniform-theta" || s == "theta") return AngleParam::theta;
-  unknown("angle parametrisation", s, "uniform-cos-theta (cos) or uniform-theta (theta)");
-}
-
-Interpolation interpolation_from_string(const std::string& s) {
-  if (s == "linear-in-wavelength" || s == "wavelength") return Interpolation::wavelength;
-  if (s == "linear-in-energy" || s == "energy") return Interpolation::energy;
-  unknown("interpolation", s, "linear-in-wavelength (wavelength) or linear-in-energy (energy)");
-}
-
-Extrapolation extrapolation_from_string(const std::string& s) {
-  if (s == "none") return Extrapolation::error;
-  if (s == "clamp") return Extrapolation::clamp;
-  unknown("extrapolation", s, "none or clamp");
-}
+std::string to_string(AngleParam p) { return angle_param_names().name(p); }
+std::string to_string(Interpolation i) { return interpolation_names().name(i); }
+std::string to_string(Extrapolation e) { return extrapolation_names().name(e); }
+AngleParam angle_param_from_string(const std::string& s) { return angle_param_names().parse(s); }
+Interpolation interpolation_from_string(const std::string& s) { return interpolation_names().parse(s); }
+Extrapolation extrapolation_from_string(const std::string& s) { return extrapolation_names().parse(s); }
 
 void validate(const Recipe& r) {
   if (r.angles < 2) throw std::invalid_argument("--angles must be at least 2, got " + std::to_string(r.angles));

@@ -4,6 +4,7 @@
 #include <nlohmann/json_fwd.hpp>
 #include <string>
 
+#include "enum_names.h"
 #include "nk_lut.h"
 #include "spectral_grid.h"
 
@@ -31,11 +32,15 @@ struct Recipe {
 constexpr const char* kWhiteHandling =
     "Bradford adaptation from the illuminant's integrated white to the space's white";
 
-std::string to_string(AngleParam);     // "uniform-cos-theta", "uniform-theta"
-std::string to_string(Interpolation);  // "linear-in-wavelength", "linear-in-energy"
-std::string to_string(Extrapolation);  // "none", "clamp"
-// The inverse of to_string; also takes the command line's short names (cos, theta; wavelength, energy).
-// Throws std::invalid_argument listing the spellings for anything else.
+// Each setting's spellings, canonical first, with the command line's short names as aliases (cos, theta;
+// wavelength, energy): parsing, to_string, the CLI's checks and the error messages all read these tables.
+const EnumNames<AngleParam>& angle_param_names();       // "uniform-cos-theta" (cos), "uniform-theta" (theta)
+const EnumNames<Interpolation>& interpolation_names();  // "linear-in-wavelength" (wavelength), "linear-in-energy"
+const EnumNames<Extrapolation>& extrapolation_names();  // "none", "clamp"
+std::string to_string(AngleParam);
+std::string to_string(Interpolation);
+std::string to_string(Extrapolation);
+// The inverse of to_string, aliases included. Throws std::invalid_argument listing the spellings for anything else.
 AngleParam angle_param_from_string(const std::string&);
 Interpolation interpolation_from_string(const std::string&);
 Extrapolation extrapolation_from_string(const std::string&);

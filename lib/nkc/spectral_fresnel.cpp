@@ -59,20 +59,20 @@ Recipe recipe_of(const nklut::Metadata& m, const std::string& catalog, const std
   return r;
 }
 
+Resampled resample_dataset(const Recipe& r, const std::string& dataset, const std::vector<std::string>& roots) {
+  return resample(load_dataset(resolve_catalog_file(r.catalog, dataset, roots)), r.grid, r.interpolation,
+                  r.extrapolation);
+}
+
 SpectralFresnel spectral_fresnel(const Recipe& r, const std::string& dataset, const std::vector<std::string>& roots,
                                  const std::string& film_dataset) {
   Colorimetry c = load_colorimetry(r.cie_catalog, roots, r.grid, r.illuminant, color_space(r.space));
   if (c.observer.name != r.observer)
     throw std::runtime_error(r.cie_catalog + ": observer is '" + c.observer.name + "' but the LUT was compiled with '" +
                              r.observer + "'");
-  const Resampled nk =
-      resample(load_dataset(resolve_catalog_file(r.catalog, dataset, roots)), r.grid, r.interpolation, r.extrapolation);
+  const Resampled nk = resample_dataset(r, dataset, roots);
   std::optional<FilmSpectrum> film;
-  if (!film_dataset.empty())
-    film = film_spectrum(nk,
-                         resample(load_dataset(resolve_catalog_file(r.catalog, film_dataset, roots)), r.grid,
-                                  r.interpolation, r.extrapolation),
-                         r.grid, r.ambient_ior);
+  if (!film_dataset.empty()) film = film_spectrum(nk, resample_dataset(r, film_dataset, roots), r.grid, r.ambient_ior);
   SpectralFresnel f;
   f.data_ = std::make_shared<const SpectralFresnelData>(
       SpectralFresnelData{media_on_grid(nk, r.ambient_ior), std::move(c), std::move(film)});

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "nk_lut.h"
+#include "spectral_grid.h"
 
 namespace nk {
 
@@ -32,6 +33,10 @@ class SpectralFresnel {
 
 // The recipe a compiled LUT records in its metadata, with the catalogs it was compiled against.
 Recipe recipe_of(const nklut::Metadata& m, const std::string& catalog, const std::string& cie_catalog);
+
+// n, k of `dataset` (as the catalog names it: beside the recipe's catalog, then in `roots`) on the recipe's
+// grid, interpolated and extrapolated as the recipe says: what every consumer of a LUT's spectra reads.
+Resampled resample_dataset(const Recipe& r, const std::string& dataset, const std::vector<std::string>& roots);
 
 // The integral for `dataset` (as the catalog names it, resolved beside the catalog, then in `roots`), with a
 // film of `film_dataset` over it if that is not empty.

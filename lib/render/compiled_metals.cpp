@@ -17,4 +17,11 @@ MetalLibrary compiled_metals() {
   return lib;
 }
 
+MetalLibrary make_metals(const std::string& manifest, FresnelMode fresnel, Multiscatter multiscatter,
+                         const std::string& data_dir) {
+  MetalLibrary lib = manifest.empty() ? compiled_metals() : load_manifest_metals(manifest);
+  set_modes(lib, fresnel, multiscatter, data_dir);
+  return lib;
+}
+
 }  // namespace nkr

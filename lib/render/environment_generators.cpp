@@ -8,7 +8,7 @@
 namespace nkr {
 namespace {
 
-constexpr double kPiD = 3.14159265358979323846;
+constexpr double kPiD = nk::kPi;
 constexpr double kDeg = kPiD / 180;
 
 void check_size(int width, int height) {
@@ -158,46 +158,44 @@ V3 horizontal_irradiance(const LatLongImage& img) {
   return {static_cast<float>(e[0]), static_cast<float>(e[1]), static_cast<float>(e[2])};
 }
 
-LatLongImage make_sky(const SkySettings& s, const nk::Observer& observer, const nk::WavelengthGrid& grid,
-                      SkyInfo* info) {
-  check_size(s.width, s.height);
-  if (!(s.turbidity >= 1.7f && s.turbidity <= 10))
-    throw std::invalid_argument("turbidity: expected 1.7-10 (Preetham's fit covers 2-6)");
-  if (!(s.sun_elevation_deg >= 1 && s.sun_elevation_deg <= 90))
-    throw std::invalid_argument("sun elevation: expected 1-90 degrees (the model has no night or twilight)");
-  if (!(s.sun_radius_deg > 0 && s.sun_radius_deg <= 10))
-    throw std::invalid_argument("sun radius: expected (0, 10] degrees");
-  if (!(s.ground_albedo >= 0 && s.ground_albedo <= 1)) throw std::invalid_argument("ground albedo: expected 0-1");
-  const double T = s.turbidity, ts = (90 - s.sun_elevation_deg) * kDeg;
-  const nk::Vec3 sun = direction(s.sun_azimuth_deg * kDeg, s.sun_elevation_deg * kDeg);
+namespace {
 
-  // Zenith luminance (kcd/m²) and chromaticity, and the distributions (Preetham et al. 1999, A.2).
-  const double chi = (4.0 / 9 - T / 120) * (kPiD - 2 * ts);
-  const double zY = (4.0453 * T - 4.9710) * std::tan(chi) - 0.2155 * T + 2.4192;
-  const double t2 = ts * ts, t3 = t2 * ts;
-  const double zx = T * T * (0.00166 * t3 - 0.00375 * t2 + 0.00209 * ts) +
-                    T * (-0.02903 * t3 + 0.06377 * t2 - 0.03202 * ts + 0.00394) +
-                    (0.11693 * t3 - 0.21196 * t2 + 0.06052 * ts + 0.25886);
-  const double zy = T * T * (0.00275 * t3 - 0.00610 * t2 + 0.00317 * ts) +
-                    T * (-0.04214 * t3 + 0.08970 * t2 - 0.04153 * ts + 0.00516) +
-                    (0.15346 * t3 - 0.26756 * t2 + 0.06670 * ts + 0.26688);
-  const Perez fY{0.1787 * T - 1.4630, -0.3554 * T + 0.4275, -0.0227 * T + 5.3251, 0.1206 * T - 2.5771,
-                 -0.0670 * T + 0.3703};
-  const Perez fx{-0.0193 * T - 0.2592, -0.0665 * T + 0.0008, -0.0004 * T + 0.2125, -0.0641 * T - 0.8989,
-                 -0.0033 * T + 0.0452};
-  const Perez fy{-0.0167 * T - 0.2608, -0.0950 * T + 0.0092, -0.0079 * T + 0.2102, -0.0441 * T - 1.6537,
-                 -0.0109 * T + 0.0529};
-  auto sky = [&](const nk::Vec3& d) {
+// The sky without the sun at turbidity T, the sun θs from the zenith towards `sun`: the zenith luminance
+// (kcd/m²) and chromaticity, and the Perez distributions (Preetham et al. 1999, A.2).
+struct PreethamSky {
+  double ts;
+  nk::Vec3 sun;
+  double zY, zx, zy;
+  Perez fY, fx, fy;
+
+  PreethamSky(double T, double ts_, nk::Vec3 sun_) : ts(ts_), sun(sun_) {
+    const double chi = (4.0 / 9 - T / 120) * (kPiD - 2 * ts);
+    zY = (4.0453 * T - 4.9710) * std::tan(chi) - 0.2155 * T + 2.4192;
+    const double t2 = ts * ts, t3 = t2 * ts;
+    zx = T * T * (0.00166 * t3 - 0.00375 * t2 + 0.00209 * ts) +
+         T * (-0.02903 * t3 + 0.06377 * t2 - 0.03202 * ts + 0.00394) +
+         (0.11693 * t3 - 0.21196 * t2 + 0.06052 * ts + 0.25886);
+    zy = T * T * (0.00275 * t3 - 0.00610 * t2 + 0.00317 * ts) +
+         T * (-0.04214 * t3 + 0.08970 * t2 - 0.04153 * ts + 0.00516) +
+         (0.15346 * t3 - 0.26756 * t2 + 0.06670 * ts + 0.26688);
+    fY = {0.1787 * T - 1.4630, -0.3554 * T + 0.4275, -0.0227 * T + 5.3251, 0.1206 * T - 2.5771, -0.0670 * T + 0.3703};
+    fx = {-0.0193 * T - 0.2592, -0.0665 * T + 0.0008, -0.0004 * T + 0.2125, -0.0641 * T - 0.8989, -0.0033 * T + 0.0452};
+    fy = {-0.0167 * T - 0.2608, -0.0950 * T + 0.0092, -0.0079 * T + 0.2102, -0.0441 * T - 1.6537, -0.0109 * T + 0.0529};
+  }
+  V3 operator()(const nk::Vec3& d) const {
     const double theta =
         std::min(std::acos(std::clamp(d[1], -1.0, 1.0)), kPiD / 2 - 1e-3);  // the horizon's value at grazing
     const double gamma = std::acos(std::clamp(d[0] * sun[0] + d[1] * sun[1] + d[2] * sun[2], -1.0, 1.0));
     const double Y = zY * fY(theta, gamma) / fY(0, ts), x = zx * fx(theta, gamma) / fx(0, ts),
                  y = zy * fy(theta, gamma) / fy(0, ts);
     return xyz_to_srgb({x / y * Y, Y, (1 - x - y) / y * Y});
-  };
+  }
+};
 
-  // The sun: 5778 K through Rayleigh and aerosol extinction at Kasten's air mass (Preetham et al. 1999, A.2;
-  // λ in µm, Ångström α = 1.3, β = 0.04608 T − 0.04586), scaled to 128 klx outside the atmosphere.
+// The sun: 5778 K through Rayleigh and aerosol extinction at Kasten's air mass (Preetham et al. 1999, A.2;
+// λ in µm, Ångström α = 1.3, β = 0.04608 T − 0.04586), scaled to 128 klx outside the atmosphere. Returns its
+// illuminance at normal incidence in klx, per channel.
+V3 sun_normal_illuminance(double T, double ts, const nk::Observer& observer, const nk::WavelengthGrid& grid) {
   const double air_mass = 1 / (std::cos(ts) + 0.15 * std::pow(93.885 - ts / kDeg, -1.253));
   const double beta = 0.04608 * T - 0.04586;
   std::vector<double> above, below;
@@ -209,16 +207,20 @@ LatLongImage make_sky(const SkySettings& s, const nk::Observer& observer, const 
   nk::Vec3 sun_xyz = spectrum_to_xyz(below, observer);
   const double to_klx = 128 / spectrum_to_xyz(above, observer)[1];
   for (double& v : sun_xyz) v *= to_klx;
-  const V3 sun_normal_illuminance = xyz_to_srgb(sun_xyz);  // klx at normal incidence, per channel
+  return xyz_to_srgb(sun_xyz);
+}
 
-  LatLongImage sky_img{s.width, s.height, std::vector<float>(static_cast<size_t>(s.width) * s.height * 3, 0.0f)};
-  LatLongImage sun_img = sky_img;
+// Above the horizon: the sky (2 × 2 samples per pixel) into sky_img, and the fraction of each pixel the sun
+// disk covers (16 × 16 samples, near the sun only) into coverage. Returns the disk's solid angle as the map
+// holds it, Σ coverage × pixel solid angle.
+double sky_and_sun_disk(const SkySettings& s, const PreethamSky& sky, LatLongImage& sky_img,
+                        std::vector<float>& coverage) {
+  const nk::Vec3& sun = sky.sun;
   const int half = s.height / 2;
   const double r = s.sun_radius_deg * kDeg, cos_r = std::cos(r);
   const double reach =
       r + 0.5 * std::hypot(kPiD / s.height, 2 * kPiD / s.width);  // a pixel centre farther than this sees no sun
-  double sun_solid_angle = 0;  // Σ coverage × pixel solid angle: the disk as the map holds it
-  std::vector<float> coverage(static_cast<size_t>(s.width) * half, 0.0f);
+  double sun_solid_angle = 0;
   for (int j = 0; j < half; ++j)
     for (int i = 0; i < s.width; ++i) {
       V3 sum{0, 0, 0};
@@ -242,9 +244,37 @@ LatLongImage make_sky(const SkySettings& s, const nk::Observer& observer, const 
       const double omega = 2 * kPiD / s.width * (std::cos(j * kPiD / s.height) - std::cos((j + 1) * kPiD / s.height));
       sun_solid_angle += coverage[static_cast<size_t>(j) * s.width + i] * omega;
     }
+  return sun_solid_angle;
+}
+
+void check_sky(const SkySettings& s) {
+  check_size(s.width, s.height);
+  if (!(s.turbidity >= 1.7f && s.turbidity <= 10))
+    throw std::invalid_argument("turbidity: expected 1.7-10 (Preetham's fit covers 2-6)");
+  if (!(s.sun_elevation_deg >= 1 && s.sun_elevation_deg <= 90))
+    throw std::invalid_argument("sun elevation: expected 1-90 degrees (the model has no night or twilight)");
+  if (!(s.sun_radius_deg > 0 && s.sun_radius_deg <= 10))
+    throw std::invalid_argument("sun radius: expected (0, 10] degrees");
+  if (!(s.ground_albedo >= 0 && s.ground_albedo <= 1)) throw std::invalid_argument("ground albedo: expected 0-1");
+}
+
+}  // namespace
+
+LatLongImage make_sky(const SkySettings& s, const nk::Observer& observer, const nk::WavelengthGrid& grid,
+                      SkyInfo* info) {
+  check_sky(s);
+  const double T = s.turbidity, ts = (90 - s.sun_elevation_deg) * kDeg;
+  const PreethamSky sky(T, ts, direction(s.sun_azimuth_deg * kDeg, s.sun_elevation_deg * kDeg));
+  const V3 sun_normal = sun_normal_illuminance(T, ts, observer, grid);  // klx at normal incidence, per channel
+
+  LatLongImage sky_img{s.width, s.height, std::vector<float>(static_cast<size_t>(s.width) * s.height * 3, 0.0f)};
+  LatLongImage sun_img = sky_img;
+  const int half = s.height / 2;
+  std::vector<float> coverage(static_cast<size_t>(s.width) * half, 0.0f);
+  const double sun_solid_angle = sky_and_sun_disk(s, sky, sky_img, coverage);
   if (!(sun_solid_angle > 0)) throw std::logic_error("make_sky: the sun covers no pixel");
   // The disk's radiance so that the map's sun gives exactly the sun's illuminance at normal incidence.
-  const V3 sun_radiance = sun_normal_illuminance / static_cast<float>(sun_solid_angle);  // kcd/m²
+  const V3 sun_radiance = sun_normal / static_cast<float>(sun_solid_angle);  // kcd/m²
   for (int j = 0; j < half; ++j)
     for (int i = 0; i < s.width; ++i) put(sun_img, i, j, sun_radiance * coverage[static_cast<size_t>(j) * s.width + i]);
 

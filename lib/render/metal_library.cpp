@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "cheap_fresnel.h"
 #include "data_path.h"
 #include "image_io.h"
 #include "input_error.h"
@@ -23,15 +24,34 @@ std::string MetalLibrary::known_names() const {
   return s;
 }
 
-std::string to_string(Multiscatter m) {
-  return m == Multiscatter::none ? "none" : m == Multiscatter::tables ? "tables" : "random-walk";
+const nk::EnumNames<Multiscatter>& multiscatter_names() {
+  static const nk::EnumNames<Multiscatter> names{
+      "multiple-scattering mode",
+      {{Multiscatter::none, "none"}, {Multiscatter::tables, "tables"}, {Multiscatter::random_walk, "random-walk"}}};
+  return names;
 }
+std::string to_string(Multiscatter m) { return multiscatter_names().name(m); }
 
-Multiscatter multiscatter_from_string(const std::string& s) {
-  if (s == "none") return Multiscatter::none;
-  if (s == "tables") return Multiscatter::tables;
-  if (s == "random-walk") return Multiscatter::random_walk;
-  throw std::invalid_argument("unknown multiple-scattering mode '" + s + "': expected none, tables or random-walk");
+const nk::EnumNames<FresnelMode>& fresnel_mode_names() {
+  static const nk::EnumNames<FresnelMode> names{"Fresnel mode",
+                                                {{FresnelMode::lut, "lut"},
+                                                 {FresnelMode::spectral, "spectral"},
+                                                 {FresnelMode::schlick, "schlick"},
+                                                 {FresnelMode::f82, "f82"}}};
+  return names;
+}
+std::string to_string(FresnelMode f) { return fresnel_mode_names().name(f); }
+
+void set_modes(MetalLibrary& lib, FresnelMode fresnel, Multiscatter multiscatter, const std::string& data_dir) {
+  if (fresnel == FresnelMode::spectral) enable_spectral_fresnel(lib, data_dir);
+  if (fresnel == FresnelMode::schlick) use_cheap_fresnel(lib, CheapFresnel::schlick);
+  if (fresnel == FresnelMode::f82) use_cheap_fresnel(lib, CheapFresnel::f82_tint);
+  lib.fresnel_mode = fresnel;
+  lib.multiscatter = multiscatter;
+  if (multiscatter == Multiscatter::tables && !lib.has_rough_tables())
+    throw std::runtime_error(
+        "--multiscatter tables: the metals have no rough tables (recompile them with this nkc), or pass "
+        "--multiscatter none");
 }
 
 bool MetalLibrary::has_rough_tables() const {

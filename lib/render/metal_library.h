@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "enum_names.h"
 #include "nk_lut.h"
 #include "spectral_fresnel.h"
 #include "vecmath.h"
@@ -17,8 +18,14 @@ namespace nkr {
 // random_walk: Heitz et al. 2016's stochastic walk on the microsurface (exact for the model; Fresnel per
 // wavelength along the walk with --fresnel spectral, the product of RGB values with the LUT).
 enum class Multiscatter { none, tables, random_walk };
+const nk::EnumNames<Multiscatter>& multiscatter_names();  // none, tables, random-walk
 std::string to_string(Multiscatter);
-Multiscatter multiscatter_from_string(const std::string&);  // throws std::invalid_argument
+
+// --fresnel: the conductors' Fresnel term. lut: the compiled LUT; spectral: the full spectral integral per
+// hit (ground truth); schlick, f82: an engine's cheap model with parameters read off the LUT (cheap_fresnel.h).
+enum class FresnelMode { lut, spectral, schlick, f82 };
+const nk::EnumNames<FresnelMode>& fresnel_mode_names();  // lut, spectral, schlick, f82
+std::string to_string(FresnelMode);
 
 struct MetalLibrary {
   std::vector<nklut::Lut> luts;
@@ -29,6 +36,7 @@ struct MetalLibrary {
   std::vector<std::shared_ptr<nklut::RoughLut>> rough_storage;  // owns run-time loaded rough tables
   std::vector<std::shared_ptr<nklut::FilmLut>> film_storage;    // owns run-time loaded film tables
   Multiscatter multiscatter = Multiscatter::tables;
+  FresnelMode fresnel_mode = FresnelMode::lut;  // what make_metals applied (recorded with every render)
 
   // --fresnel spectral: per metal, the exact integral the LUT was compiled from.
   bool spectral = false;
@@ -56,6 +64,15 @@ struct MetalLibrary {
 
 // The LUTs compiled in from generated/metals.h.
 MetalLibrary compiled_metals();
+
+// The metals every tool renders with: those of an nkc manifest.json (empty: the compiled-in ones), their
+// Fresnel term as `fresnel` asks (data_dir: the dataset root for spectral) and their rough lobes as
+// `multiscatter` asks. Throws if multiscatter is tables and the metals have no rough tables. Defined
+// beside compiled_metals (nkrender_lib).
+MetalLibrary make_metals(const std::string& manifest, FresnelMode fresnel, Multiscatter multiscatter,
+                         const std::string& data_dir);
+// The same for a library already loaded (what make_metals does after loading; in nkrender_core).
+void set_modes(MetalLibrary& lib, FresnelMode fresnel, Multiscatter multiscatter, const std::string& data_dir);
 
 // A manifest.json written by nkc, with the metals.exr beside it.
 MetalLibrary load_manifest_metals(const std::string& manifest_path);

@@ -138,7 +138,8 @@ Material parse_material(const Reader& r, const json& j, const std::string& where
     if (m.metal < 0) r.fail(where + ".metal", "unknown metal '" + name + "'; known metals: " + metals.known_names());
     m.roughness = r.number(j, where, "roughness", 0.0f);
     m.scratches = r.number(j, where, "scratches", 0.0f);
-    if (m.roughness < 0 || m.roughness > 1) r.fail(where + ".roughness", "expected a GGX alpha in [0, 1]");
+    if (m.roughness < 0 || m.roughness > 1)
+      r.fail(where + ".roughness", "expected a GGX alpha (not r = sqrt(alpha)) in [0, 1]");
     if (m.scratches < 0) r.fail(where + ".scratches", "expected a non-negative density");
     parse_film(r, j, where, metals, m);
   } else if (type == "dielectric") {
@@ -156,37 +157,27 @@ Material parse_material(const Reader& r, const json& j, const std::string& where
   return m;
 }
 
-}  // namespace
-
-Scene load_scene_file(const std::string& path, MetalLibrary metals) {
-  return load_scene_text(path, nk::read_file_text(path), std::move(metals));
+// "camera": {"position", "look_at", "up", "fov", "aperture", "focus_distance"}, each with a default.
+void parse_camera(const Reader& r, const json& c, Camera& cam) {
+  r.only(c, "camera", {"position", "look_at", "up", "fov", "aperture", "focus_distance"});
+  cam.position = r.vec(c, "camera", "position", cam.position);
+  cam.look_at = r.vec(c, "camera", "look_at", cam.look_at);
+  cam.up = r.vec(c, "camera", "up", cam.up);
+  cam.vfov_deg = r.number(c, "camera", "fov", cam.vfov_deg);
+  cam.aperture = r.number(c, "camera", "aperture", 0.0f);
+  cam.focus_distance = r.number(c, "camera", "focus_distance", 0.0f);
+  if (!(cam.vfov_deg > 0 && cam.vfov_deg < 180))
+    r.fail("camera.fov", "expected a vertical field of view in (0, 180) degrees");
+  if (cam.aperture < 0) r.fail("camera.aperture", "expected a non-negative lens radius");
+  if (length(cam.position - cam.look_at) == 0) r.fail("camera.look_at", "must differ from camera.position");
+  if (length(cross(cam.up, cam.position - cam.look_at)) == 0)
+    r.fail("camera.up", "must not be parallel to the view direction");
 }
 
-Scene load_scene_text(const std::string& path, const std::string& text, MetalLibrary metals) {
-  const json j = nk::parse_json_text(path, text);
-  const Reader r{path};
-  r.only(j, "", {"camera", "environment", "materials", "objects", "comment"});
-  Scene s;
-  s.metals = std::move(metals);
-  if (j.contains("camera")) {
-    const json& c = j["camera"];
-    r.only(c, "camera", {"position", "look_at", "up", "fov", "aperture", "focus_distance"});
-    s.camera.position = r.vec(c, "camera", "position", s.camera.position);
-    s.camera.look_at = r.vec(c, "camera", "look_at", s.camera.look_at);
-    s.camera.up = r.vec(c, "camera", "up", s.camera.up);
-    s.camera.vfov_deg = r.number(c, "camera", "fov", s.camera.vfov_deg);
-    s.camera.aperture = r.number(c, "camera", "aperture", 0.0f);
-    s.camera.focus_distance = r.number(c, "camera", "focus_distance", 0.0f);
-    if (!(s.camera.vfov_deg > 0 && s.camera.vfov_deg < 180))
-      r.fail("camera.fov", "expected a vertical field of view in (0, 180) degrees");
-    if (s.camera.aperture < 0) r.fail("camera.aperture", "expected a non-negative lens radius");
-    if (length(s.camera.position - s.camera.look_at) == 0) r.fail("camera.look_at", "must differ from camera.position");
-    if (length(cross(s.camera.up, s.camera.position - s.camera.look_at)) == 0)
-      r.fail("camera.up", "must not be parallel to the view direction");
-  }
-  const auto dir = std::filesystem::path(path).parent_path();
+// "environment": a uniform radiance [r, g, b], or a map {"file": lat-long EXR relative to the scene file,
+// "rotation_deg": about +y, "intensity": scale}.
+void parse_environment(const Reader& r, const json& j, const std::filesystem::path& dir, Scene& s) {
   if (j.contains("environment") && j["environment"].is_object()) {
-    // {"file": lat-long EXR relative to the scene file, "rotation_deg": about +y, "intensity": scale}
     const json& e = j["environment"];
     r.only(e, "environment", {"file", "rotation_deg", "intensity"});
     const std::string file = (dir / r.string(e, "environment", "file")).string();
@@ -205,7 +196,87 @@ Scene load_scene_text(const std::string& path, const std::string& text, MetalLib
              "s}");
     s.environment = r.vec(j, "", "environment", V3{0, 0, 0});
   }
+}
 
+// One object of "objects" (its material already resolved): a sphere, quad, mesh, torus or coin.
+void parse_object(const Reader& r, const json& o, const std::string& where, int material,
+                  const std::filesystem::path& dir, Scene& s) {
+  const std::string type = r.string(o, where, "type");
+  if (type == "sphere") {
+    r.only(o, where, {"type", "center", "radius", "material"});
+    const float radius = r.number(o, where, "radius");
+    if (!(radius > 0)) r.fail(where + ".radius", "expected a positive radius");
+    s.spheres.push_back({r.vec(o, where, "center"), radius, material});
+  } else if (type == "quad") {
+    r.only(o, where, {"type", "corner", "u", "v", "material"});
+    s.quads.emplace_back(r.vec(o, where, "corner"), r.vec(o, where, "u"), r.vec(o, where, "v"), material);
+  } else if (type == "mesh") {
+    r.only(o, where, {"type", "file", "scale", "translate", "material"});
+    const std::string file = (dir / r.string(o, where, "file")).string();
+    const float scale = r.number(o, where, "scale", 1.0f);
+    const V3 translate = r.vec(o, where, "translate", V3{0, 0, 0});
+    try {
+      s.meshes.emplace_back(load_obj(file, material, scale, translate));
+    } catch (const nk::InputError& e) {
+      r.fail(where + ".file", e.what());
+    }
+  } else if (type == "torus") {
+    r.only(o, where, {"type", "center", "axis", "spin_deg", "major_radius", "minor_radius", "segments", "material"});
+    TorusShape t;
+    const Placement at = r.placement(o, where, V3{0, 1, 0});
+    t.major_radius = r.number(o, where, "major_radius"), t.minor_radius = r.number(o, where, "minor_radius");
+    if (!(t.major_radius > 0)) r.fail(where + ".major_radius", "expected a positive radius");
+    if (!(t.minor_radius > 0 && t.minor_radius < t.major_radius))
+      r.fail(where + ".minor_radius", "expected a radius in (0, major_radius)");
+    const auto seg = r.segments(o, where, {t.segments_u, t.segments_v});
+    t.segments_u = seg[0], t.segments_v = seg[1];
+    s.meshes.emplace_back(make_torus(t, at, material));
+  } else if (type == "coin") {
+    r.only(o, where,
+           {"type", "center", "axis", "spin_deg", "radius", "thickness", "bevel", "rim_width", "relief", "motif",
+            "segments", "material"});
+    CoinShape c;
+    const Placement at = r.placement(o, where, V3{0, 1, 0});
+    c.radius = r.number(o, where, "radius");
+    if (!(c.radius > 0)) r.fail(where + ".radius", "expected a positive radius");
+    c.thickness = r.number(o, where, "thickness", 0.12f * c.radius);
+    if (!(c.thickness > 0)) r.fail(where + ".thickness", "expected a positive thickness");
+    c.bevel = r.number(o, where, "bevel", 0.25f * c.thickness);
+    if (!(c.bevel > 0 && c.bevel <= c.thickness / 2 && c.bevel < c.radius))
+      r.fail(where + ".bevel", "expected a radius in (0, thickness / 2] and below the coin's radius");
+    c.rim_width = r.number(o, where, "rim_width", 0.08f * c.radius);
+    if (!(c.rim_width >= 0 && c.rim_width < c.radius - c.bevel))
+      r.fail(where + ".rim_width", "expected a width in [0, radius - bevel)");
+    c.relief = r.number(o, where, "relief", 0.12f * c.thickness);
+    if (!(c.relief >= 0 && c.relief < c.thickness / 2))
+      r.fail(where + ".relief", "expected a height in [0, thickness / 2)");
+    const std::string motif = o.contains("motif") ? r.string(o, where, "motif") : "star";
+    if (motif != "star" && motif != "none")
+      r.fail(where + ".motif", "expected \"star\" or \"none\", got \"" + motif + "\"");
+    c.motif = motif == "star" ? CoinMotif::star : CoinMotif::none;
+    const auto seg = r.segments(o, where, {c.segments, c.face_rings});
+    c.segments = seg[0], c.face_rings = seg[1];
+    s.meshes.emplace_back(make_coin(c, at, material));
+  } else {
+    r.fail(where + ".type", "expected \"sphere\", \"quad\", \"mesh\", \"torus\" or \"coin\", got \"" + type + "\"");
+  }
+}
+
+}  // namespace
+
+Scene load_scene_file(const std::string& path, MetalLibrary metals) {
+  return load_scene_text(path, nk::read_file_text(path), std::move(metals));
+}
+
+Scene load_scene_text(const std::string& path, const std::string& text, MetalLibrary metals) {
+  const json j = nk::parse_json_text(path, text);
+  const Reader r{path};
+  r.only(j, "", {"camera", "environment", "materials", "objects", "comment"});
+  Scene s;
+  s.metals = std::move(metals);
+  if (j.contains("camera")) parse_camera(r, j["camera"], s.camera);
+  const auto dir = std::filesystem::path(path).parent_path();
+  parse_environment(r, j, dir, s);
   std::map<std::string, int> named;
   if (j.contains("materials")) {
     if (!j["materials"].is_object()) r.fail("materials", "expected an object of named materials");
@@ -230,65 +301,7 @@ Scene load_scene_text(const std::string& path, const std::string& text, MetalLib
       s.materials.push_back(parse_material(r, o["material"], where + ".material", s.metals));
       material = static_cast<int>(s.materials.size()) - 1;
     }
-    const std::string type = r.string(o, where, "type");
-    if (type == "sphere") {
-      r.only(o, where, {"type", "center", "radius", "material"});
-      const float radius = r.number(o, where, "radius");
-      if (!(radius > 0)) r.fail(where + ".radius", "expected a positive radius");
-      s.spheres.push_back({r.vec(o, where, "center"), radius, material});
-    } else if (type == "quad") {
-      r.only(o, where, {"type", "corner", "u", "v", "material"});
-      s.quads.emplace_back(r.vec(o, where, "corner"), r.vec(o, where, "u"), r.vec(o, where, "v"), material);
-    } else if (type == "mesh") {
-      r.only(o, where, {"type", "file", "scale", "translate", "material"});
-      const std::string file = (dir / r.string(o, where, "file")).string();
-      const float scale = r.number(o, where, "scale", 1.0f);
-      const V3 translate = r.vec(o, where, "translate", V3{0, 0, 0});
-      try {
-        s.meshes.emplace_back(load_obj(file, material, scale, translate));
-      } catch (const nk::InputError& e) {
-        r.fail(where + ".file", e.what());
-      }
-    } else if (type == "torus") {
-      r.only(o, where, {"type", "center", "axis", "spin_deg", "major_radius", "minor_radius", "segments", "material"});
-      TorusShape t;
-      const Placement at = r.placement(o, where, V3{0, 1, 0});
-      t.major_radius = r.number(o, where, "major_radius"), t.minor_radius = r.number(o, where, "minor_radius");
-      if (!(t.major_radius > 0)) r.fail(where + ".major_radius", "expected a positive radius");
-      if (!(t.minor_radius > 0 && t.minor_radius < t.major_radius))
-        r.fail(where + ".minor_radius", "expected a radius in (0, major_radius)");
-      const auto seg = r.segments(o, where, {t.segments_u, t.segments_v});
-      t.segments_u = seg[0], t.segments_v = seg[1];
-      s.meshes.emplace_back(make_torus(t, at, material));
-    } else if (type == "coin") {
-      r.only(o, where,
-             {"type", "center", "axis", "spin_deg", "radius", "thickness", "bevel", "rim_width", "relief", "motif",
-              "segments", "material"});
-      CoinShape c;
-      const Placement at = r.placement(o, where, V3{0, 1, 0});
-      c.radius = r.number(o, where, "radius");
-      if (!(c.radius > 0)) r.fail(where + ".radius", "expected a positive radius");
-      c.thickness = r.number(o, where, "thickness", 0.12f * c.radius);
-      if (!(c.thickness > 0)) r.fail(where + ".thickness", "expected a positive thickness");
-      c.bevel = r.number(o, where, "bevel", 0.25f * c.thickness);
-      if (!(c.bevel > 0 && c.bevel <= c.thickness / 2 && c.bevel < c.radius))
-        r.fail(where + ".bevel", "expected a radius in (0, thickness / 2] and below the coin's radius");
-      c.rim_width = r.number(o, where, "rim_width", 0.08f * c.radius);
-      if (!(c.rim_width >= 0 && c.rim_width < c.radius - c.bevel))
-        r.fail(where + ".rim_width", "expected a width in [0, radius - bevel)");
-      c.relief = r.number(o, where, "relief", 0.12f * c.thickness);
-      if (!(c.relief >= 0 && c.relief < c.thickness / 2))
-        r.fail(where + ".relief", "expected a height in [0, thickness / 2)");
-      const std::string motif = o.contains("motif") ? r.string(o, where, "motif") : "star";
-      if (motif != "star" && motif != "none")
-        r.fail(where + ".motif", "expected \"star\" or \"none\", got \"" + motif + "\"");
-      c.motif = motif == "star" ? CoinMotif::star : CoinMotif::none;
-      const auto seg = r.segments(o, where, {c.segments, c.face_rings});
-      c.segments = seg[0], c.face_rings = seg[1];
-      s.meshes.emplace_back(make_coin(c, at, material));
-    } else {
-      r.fail(where + ".type", "expected \"sphere\", \"quad\", \"mesh\", \"torus\" or \"coin\", got \"" + type + "\"");
-    }
+    parse_object(r, o, where, material, dir, s);
   }
   s.collect_lights();
   return s;

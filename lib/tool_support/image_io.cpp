@@ -88,6 +88,17 @@ std::vector<unsigned char> read_png_rgb(const std::string& path, int& width, int
   return rgb;
 }
 
+std::vector<float> display_rgb(const std::vector<float>& rgb, const ColorSpace& cs) {
+  if (cs.name == "srgb") return rgb;
+  const Mat3 m = display_matrix(cs);
+  std::vector<float> out(rgb.size());
+  for (size_t i = 0; i + 2 < out.size(); i += 3) {
+    const Vec3 v = mul(m, Vec3{rgb[i], rgb[i + 1], rgb[i + 2]});
+    for (int c = 0; c < 3; ++c) out[i + c] = static_cast<float>(v[c]);
+  }
+  return out;
+}
+
 void write_png_srgb(const std::string& path, int width, int height, const std::vector<float>& rgb) {
   write_atomically(path, [&](const std::string& tmp) { write_png_file(tmp, width, height, rgb, path); });
 }

@@ -23,6 +23,10 @@ void write_exr_file(const std::string& file, Imf::Header header, const std::vect
 // Reads an RGB OpenEXR image (any pixel type) into linear float RGB; throws naming the file.
 std::vector<float> read_exr_rgb(const std::string& path, int& width, int& height);
 
+// Linear RGB in `cs` as linear sRGB (display_matrix), what the PNG of an image in `cs` is written from;
+// sRGB itself is returned as it is.
+std::vector<float> display_rgb(const std::vector<float>& rgb, const ColorSpace& cs);
+
 // sRGB encoding of a linear value (IEC 61966-2-1).
 float srgb_encode(float linear);
 

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "numbers.h"
+
 namespace nkr {
 
-constexpr float kPi = 3.14159265358979f;
+constexpr float kPi = static_cast<float>(nk::kPi);  // the one π, rounded to float
 
 // A point of the unit square (or the disk): what samplers hand out.
 struct P2 {

@@ -1,18 +1,9 @@
-// `nkc report`: per metal, plots of its reflectance against angle and of the n, k it came from; a swatch
-// sheet rendered with the LUT and with the spectral integral and their CIEDE2000 difference; the errors of
-// the cheap models; all gathered in one self-contained HTML page. And `nkc film-report` for the coated metals.
 #pragma once
 #include <string>
 
-struct ReportOptions {
-  std::string manifest = "generated/manifest.json";
-  std::string data_dir;
-  std::string out = "out/report";
-  int swatch_size = 160, swatch_spp = 64;
-  int threads = 0;
-};
-
-int run_report(const ReportOptions& o);
+namespace CLI {
+class App;
+}
 
 // `nkc film-report`: for every coated material of a manifest, thickness ramps (the LUT's bilinear lookup beside
 // the exact spectral integral, and their ΔE00) at 0° and 60°, and what the RGB shortcuts (three wavelengths,
@@ -27,3 +18,5 @@ struct FilmReportOptions {
 };
 
 int run_film_report(const FilmReportOptions& o);
+// Registers `film-report` and its options on `app` (nkreport, run as nkc film-report).
+CLI::App* add_film_report_command(CLI::App& app, FilmReportOptions& o);

@@ -1,5 +1,7 @@
 #include "compensation_report.h"
 
+#include <CLI/CLI.hpp>
+
 #include <fmt/format.h>
 
 #include <chrono>
@@ -9,6 +11,7 @@
 #include <stdexcept>
 
 #include "atomic_file.h"
+#include "cli_checks.h"
 #include "compensation.h"
 #include "data_path.h"
 #include "json_file.h"
@@ -32,7 +35,7 @@ struct MetalResult {
 // One metal's comparisons at every r; the F_avg check against the manifest says the rebuilt integral is the compiled
 // one.
 void compare_metal(const nlohmann::json& j, const Recipe& recipe, const std::vector<std::string>& roots,
-                   const ColorSpace& space, const std::vector<double>& roughness, const CompensationOptions& co,
+                   const ColorSpace& space, const std::vector<double>& r_values, const CompensationOptions& co,
                    MetalResult& res) {
   const CompensationMetal metal = compensation_metal(recipe, j.at("source").get<std::string>(), roots, vec3(j.at("f0")),
                                                      vec3(j.at("models").at("f82_tint").at("a")));
@@ -42,7 +45,7 @@ void compare_metal(const nlohmann::json& j, const Recipe& recipe, const std::vec
     for (int ch = 0; ch < 3; ++ch)
       res.f_avg_vs_manifest = std::max(res.f_avg_vs_manifest, std::abs(got[ch] - want[ch]));
   }
-  for (double r : roughness) {
+  for (double r : r_values) {
     std::fprintf(stderr, "nkc compensation: %s r=%g\n", res.name.c_str(), r);
     res.per_r.push_back(compare_compensation(metal, r, space, co));
   }
@@ -158,10 +161,10 @@ std::string markdown(const std::vector<MetalResult>& metals, const std::vector<s
 
 int run_compensation(const CompensationReportOptions& o) {
   if (o.walks < 2) throw std::invalid_argument("nkc compensation: --walks must be at least 2");
-  if (o.roughness.empty()) throw std::invalid_argument("nkc compensation: --roughness needs at least one value");
-  for (double r : o.roughness)
+  if (o.r_values.empty()) throw std::invalid_argument("nkc compensation: --roughness needs at least one value");
+  for (double r : o.r_values)
     if (!(r >= 0 && r <= 1))
-      throw std::invalid_argument(fmt::format("nkc compensation: roughness {} is outside [0, 1]", r));
+      throw std::invalid_argument(fmt::format("nkc compensation: roughness r = {} is outside [0, 1]", r));
   const auto start = std::chrono::steady_clock::now();
   const nlohmann::json manifest = read_json_file(o.manifest);
   const nlohmann::json& settings = manifest.at("settings");
@@ -191,7 +194,7 @@ int run_compensation(const CompensationReportOptions& o) {
     MetalResult& res = results[i];
     res.name = j.at("name").get<std::string>();
     try {
-      compare_metal(j, recipe, roots, space, o.roughness, co, res);
+      compare_metal(j, recipe, roots, space, o.r_values, co, res);
     } catch (const std::exception& e) {  // reported below, with every other metal's
       res.error = e.what();
     }
@@ -227,9 +230,28 @@ int run_compensation(const CompensationReportOptions& o) {
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf(
       "CIEDE2000 against the spectral random walk, %zu metals x %zu roughness values, %d walks per estimate\n%s",
-      results.size(), o.roughness.size(), o.walks, summary_text(results).c_str());
+      results.size(), o.r_values.size(), o.walks, summary_text(results).c_str());
   std::printf("nkc compensation: %s/compensation.csv, %s/compensation.md in %.1f s\n", o.out.c_str(), o.out.c_str(), s);
   return 0;
+}
+
+CLI::App* add_compensation_command(CLI::App& app, CompensationReportOptions& o) {
+  using namespace nk::cli;
+  auto* c = app.add_subcommand("compensation",
+                               "CIEDE2000 of each multiple-scattering shortcut against the spectral random walk");
+  c->add_option("--manifest", o.manifest, "manifest.json written by nkc compile")->capture_default_str();
+  c->add_option("--data-dir", o.data_dir, "root of the datasets");
+  c->add_option("--roughness", o.r_values,
+                "roughness values r = sqrt(alpha) (the rough tables' axis; GGX alpha = r^2), comma-separated")
+      ->delimiter(',')
+      ->capture_default_str()
+      ->check(range(0.0, 1.0));
+  c->add_option("--walks", o.walks, "random walks per estimate")->capture_default_str()->check(range(2, 1 << 30));
+  c->add_option("--out", o.out, "output folder")->capture_default_str();
+  c->add_option("--threads", o.threads, "worker threads (0: all cores); outputs do not depend on it")
+      ->capture_default_str()
+      ->check(threads());
+  return c;
 }
 
 }  // namespace nk
