@@ -57,15 +57,14 @@ DeltaEStats delta_e_stats(const std::vector<float>& map, const std::vector<unsig
   return s;
 }
 
-namespace {
-
-// The models fresnel-maps compares with spectral: every Fresnel mode but spectral itself.
 std::vector<std::string> compared_models() {
   std::vector<std::string> v;
   for (const auto& m : nkr::fresnel_mode_names().names())
     if (m != nkr::to_string(nkr::FresnelMode::spectral)) v.push_back(m);
   return v;
 }
+
+namespace {
 
 // What the option checks cannot see: the model list and the noise seed (the ranges are checked by CLI11).
 void validate(const FresnelMapsOptions& o) {

@@ -15,10 +15,13 @@ namespace CLI {
 class App;
 }
 
+// The models fresnel-maps can compare with spectral: every nkr::FresnelMode but spectral itself.
+std::vector<std::string> compared_models();
+
 struct FresnelMapsOptions {
   std::string scene_file;  // empty: the built-in Cornell box
   std::string out = "out/fresnel_maps";
-  std::vector<std::string> models{"lut", "schlick", "f82"};  // each compared with spectral, the reference
+  std::vector<std::string> models = compared_models();  // each compared with spectral, the reference
   int spp = 256, width = 480, height = 270, threads = 0, max_depth = 8;
   uint64_t seed = 1;
   uint64_t noise_seed = 2;  // the second spectral render, whose ΔE against the first is the noise floor

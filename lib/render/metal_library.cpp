@@ -71,99 +71,125 @@ std::string MetalLibrary::color_space() const {
   return luts[0].meta.color_space;
 }
 
+namespace {
+
+using nlohmann::json;
+
+// Reads the parts of a manifest into a library that owns their storage.
+struct ManifestReader {
+  const std::string& path;
+  MetalLibrary& lib;
+
+  const char* keep(const std::string& v) { return lib.strings.emplace_back(std::make_shared<std::string>(v))->c_str(); }
+  const float* keep_floats(std::vector<float> v) {
+    return lib.storage.emplace_back(std::make_shared<std::vector<float>>(std::move(v)))->data();
+  }
+  std::string beside(const json& file) const {
+    return (std::filesystem::path(path).parent_path() / file.get<std::string>()).string();
+  }
+
+  // The rough tables' E from metals_rough.exr (its first block) and E_avg from the manifest; returns the EXR's
+  // pixels, every metal's E_F block, or nothing when the manifest has no rough tables.
+  std::vector<float> rough_albedo(const json& j, int mu_n, int r_n) {
+    std::vector<float> rough_px;
+    if (!j.contains("rough_exr")) return rough_px;
+    const std::string rexr = beside(j.at("rough_exr"));
+    int rw = 0, rh = 0;
+    rough_px = nk::read_exr_rgb(rexr, rw, rh);
+    if (rw != mu_n || rh % r_n != 0)
+      throw nk::InputError(rexr, 0, "size differs from the manifest's rough.mu_count x r_count blocks");
+    std::vector<float> e(static_cast<size_t>(mu_n) * r_n);
+    for (size_t i = 0; i < e.size(); ++i) e[i] = rough_px[i * 3];
+    std::vector<float> e_avg;
+    for (const json& v : j.at("ggx_albedo").at("e_avg")) e_avg.push_back(v.get<float>());
+    if (static_cast<int>(e_avg.size()) != r_n)
+      throw nk::InputError(path, 0, "ggx_albedo.e_avg: expected " + std::to_string(r_n) + " values");
+    lib.albedo = {mu_n, r_n, keep_floats(std::move(e)), keep_floats(std::move(e_avg))};
+    return rough_px;
+  }
+
+  // A coated material's film table: <name>_film.exr, its axes in the manifest.
+  const nklut::FilmLut* film_of(const json& m) {
+    if (!m.contains("film") || m["film"].is_null()) return nullptr;
+    const json& f = m["film"];
+    const std::string fexr = beside(f.at("exr"));
+    int fw = 0, fh = 0;
+    std::vector<float> px = nk::read_exr_rgb(fexr, fw, fh);
+    if (fw != f.at("mu_count").get<int>() || fh != f.at("d_count").get<int>())
+      throw nk::InputError(fexr, 0, "size differs from the manifest's film mu_count x d_count");
+    const auto range = f.at("thickness_nm").get<std::vector<double>>();
+    if (range.size() != 2 || !(range[1] > range[0]))
+      throw nk::InputError(path, 0,
+                           "film.thickness_nm of " + m.at("name").get<std::string>() + ": expected [min, max]");
+    return lib.film_storage
+        .emplace_back(std::make_shared<nklut::FilmLut>(nklut::FilmLut{
+            fw, fh, range[0], range[1], keep_floats(std::move(px)), keep(f.at("dataset")), keep(f.at("citation"))}))
+        .get();
+  }
+
+  // A metal's rough tables: its E_F block of metals_rough.exr, F_avg and F_ms from the manifest.
+  const nklut::RoughLut* rough_of(const json& m, const std::vector<float>& rough_px, int mu_n, int r_n) {
+    if (rough_px.empty() || !m.contains("rough")) return nullptr;
+    const size_t block = m.at("rough_exr_block").get<size_t>(), cells = static_cast<size_t>(mu_n) * r_n;
+    if ((block + 1) * cells * 3 > rough_px.size())
+      throw nk::InputError(path, 0, "rough_exr_block of " + m.at("name").get<std::string>() + " is outside the EXR");
+    std::vector<float> f_avg, f_ms;
+    for (const json& v : m.at("rough").at("f_avg")) f_avg.push_back(v.get<float>());
+    for (const json& rgb : m.at("rough").at("f_ms"))
+      for (const json& v : rgb) f_ms.push_back(v.get<float>());
+    if (f_avg.size() != 3 || f_ms.size() != static_cast<size_t>(r_n) * 3)
+      throw nk::InputError(path, 0, "rough tables of " + m.at("name").get<std::string>() + " have the wrong size");
+    const float* e_f = keep_floats(std::vector<float>(rough_px.begin() + static_cast<long>(block * cells * 3),
+                                                      rough_px.begin() + static_cast<long>((block + 1) * cells * 3)));
+    return lib.rough_storage
+        .emplace_back(std::make_shared<nklut::RoughLut>(nklut::RoughLut{e_f, keep_floats(f_avg), keep_floats(f_ms)}))
+        .get();
+  }
+
+  // A metal's LUT metadata: its own fields from the manifest entry, the recipe's for the rest.
+  nklut::Metadata metadata(const json& m, const nk::Recipe& recipe, int size) {
+    return {keep(m.at("name")),
+            keep(m.at("display_name")),
+            keep(m.at("citation")),
+            keep(m.at("source")),
+            keep(m.at("sha256")),
+            size,
+            recipe.param,
+            keep(recipe.illuminant),
+            keep(recipe.space),
+            recipe.ambient_ior,
+            keep(nk::to_string(recipe.interpolation)),
+            keep(nk::to_string(recipe.extrapolation)),
+            keep(recipe.observer),
+            recipe.grid.start_nm,
+            recipe.grid.end_nm,
+            recipe.grid.step_nm};
+  }
+};
+
+}  // namespace
+
 MetalLibrary load_manifest_metals(const std::string& path) {
-  using nlohmann::json;
   const json j = nk::read_json_file(path);
   MetalLibrary lib;
   try {
     const nk::Recipe recipe = nk::recipe_from_json(j.at("settings"), path);
     lib.catalog = recipe.catalog, lib.cie_catalog = recipe.cie_catalog;
-    const std::string exr = (std::filesystem::path(path).parent_path() / j.at("exr").get<std::string>()).string();
+    ManifestReader read{path, lib};
+    const std::string exr = read.beside(j.at("exr"));
     int w = 0, h = 0;
     const std::vector<float> px = nk::read_exr_rgb(exr, w, h);
     if (w != recipe.angles) throw nk::InputError(exr, 0, "width differs from the manifest's angle count");
-    auto keep = [&](const std::string& v) {
-      return lib.strings.emplace_back(std::make_shared<std::string>(v))->c_str();
-    };
-    auto keep_floats = [&](std::vector<float> v) {
-      return lib.storage.emplace_back(std::make_shared<std::vector<float>>(std::move(v)))->data();
-    };
-    // The rough tables: E and each metal's E_F from metals_rough.exr, F_avg and F_ms from the manifest.
-    std::vector<float> rough_px;
-    const int mu_n = recipe.rough_mu, r_n = recipe.rough_r;
-    if (j.contains("rough_exr")) {
-      const std::string rexr =
-          (std::filesystem::path(path).parent_path() / j.at("rough_exr").get<std::string>()).string();
-      int rw = 0, rh = 0;
-      rough_px = nk::read_exr_rgb(rexr, rw, rh);
-      if (rw != mu_n || rh % r_n != 0)
-        throw nk::InputError(rexr, 0, "size differs from the manifest's rough.mu_count x r_count blocks");
-      std::vector<float> e(static_cast<size_t>(mu_n) * r_n);
-      for (size_t i = 0; i < e.size(); ++i) e[i] = rough_px[i * 3];
-      std::vector<float> e_avg;
-      for (const json& v : j.at("ggx_albedo").at("e_avg")) e_avg.push_back(v.get<float>());
-      if (static_cast<int>(e_avg.size()) != r_n)
-        throw nk::InputError(path, 0, "ggx_albedo.e_avg: expected " + std::to_string(r_n) + " values");
-      lib.albedo = {mu_n, r_n, keep_floats(std::move(e)), keep_floats(std::move(e_avg))};
-    }
-    // A coated material's film table: <name>_film.exr, its axes in the manifest.
-    auto film_of = [&](const json& m) -> const nklut::FilmLut* {
-      if (!m.contains("film") || m["film"].is_null()) return nullptr;
-      const json& f = m["film"];
-      const std::string fexr = (std::filesystem::path(path).parent_path() / f.at("exr").get<std::string>()).string();
-      int fw = 0, fh = 0;
-      std::vector<float> px = nk::read_exr_rgb(fexr, fw, fh);
-      if (fw != f.at("mu_count").get<int>() || fh != f.at("d_count").get<int>())
-        throw nk::InputError(fexr, 0, "size differs from the manifest's film mu_count x d_count");
-      const auto range = f.at("thickness_nm").get<std::vector<double>>();
-      if (range.size() != 2 || !(range[1] > range[0]))
-        throw nk::InputError(path, 0,
-                             "film.thickness_nm of " + m.at("name").get<std::string>() + ": expected [min, max]");
-      return lib.film_storage
-          .emplace_back(std::make_shared<nklut::FilmLut>(nklut::FilmLut{
-              fw, fh, range[0], range[1], keep_floats(std::move(px)), keep(f.at("dataset")), keep(f.at("citation"))}))
-          .get();
-    };
-    auto rough_of = [&](const json& m) -> const nklut::RoughLut* {
-      if (rough_px.empty() || !m.contains("rough")) return nullptr;
-      const size_t block = m.at("rough_exr_block").get<size_t>(), cells = static_cast<size_t>(mu_n) * r_n;
-      if ((block + 1) * cells * 3 > rough_px.size())
-        throw nk::InputError(path, 0, "rough_exr_block of " + m.at("name").get<std::string>() + " is outside the EXR");
-      std::vector<float> f_avg, f_ms;
-      for (const json& v : m.at("rough").at("f_avg")) f_avg.push_back(v.get<float>());
-      for (const json& rgb : m.at("rough").at("f_ms"))
-        for (const json& v : rgb) f_ms.push_back(v.get<float>());
-      if (f_avg.size() != 3 || f_ms.size() != static_cast<size_t>(r_n) * 3)
-        throw nk::InputError(path, 0, "rough tables of " + m.at("name").get<std::string>() + " have the wrong size");
-      const float* e_f = keep_floats(std::vector<float>(rough_px.begin() + static_cast<long>(block * cells * 3),
-                                                        rough_px.begin() + static_cast<long>((block + 1) * cells * 3)));
-      return lib.rough_storage
-          .emplace_back(std::make_shared<nklut::RoughLut>(nklut::RoughLut{e_f, keep_floats(f_avg), keep_floats(f_ms)}))
-          .get();
-    };
+    const std::vector<float> rough_px = read.rough_albedo(j, recipe.rough_mu, recipe.rough_r);
     for (const json& m : j.at("materials")) {
       const int row = m.at("exr_row").get<int>();
       if (row < 0 || row >= h)
         throw nk::InputError(path, 0, "exr_row of " + m.at("name").get<std::string>() + " is outside the atlas");
       auto data = std::make_shared<std::vector<float>>(px.begin() + static_cast<long>(row) * w * 3,
                                                        px.begin() + static_cast<long>(row + 1) * w * 3);
-      nklut::Metadata meta{keep(m.at("name")),
-                           keep(m.at("display_name")),
-                           keep(m.at("citation")),
-                           keep(m.at("source")),
-                           keep(m.at("sha256")),
-                           w,
-                           recipe.param,
-                           keep(recipe.illuminant),
-                           keep(recipe.space),
-                           recipe.ambient_ior,
-                           keep(nk::to_string(recipe.interpolation)),
-                           keep(nk::to_string(recipe.extrapolation)),
-                           keep(recipe.observer),
-                           recipe.grid.start_nm,
-                           recipe.grid.end_nm,
-                           recipe.grid.step_nm};
-      lib.luts.push_back({meta, data->data(), rough_of(m), film_of(m)});
+      const nklut::Metadata meta = read.metadata(m, recipe, w);
+      const nklut::RoughLut* rough = read.rough_of(m, rough_px, recipe.rough_mu, recipe.rough_r);
+      lib.luts.push_back({meta, data->data(), rough, read.film_of(m)});
       lib.storage.push_back(data);
     }
   } catch (const json::exception& e) {
