@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -335,11 +336,11 @@ CLI::App* add_compare_command(CLI::App& app, CompareCommand& c) {
                   "2D dimensions drawn from the sampler's sets (pixel, lens, then light and BSDF per bounce); later "
                   "ones are PCG32")
       ->capture_default_str()
-      ->check(range(0, 1 << 16));
+      ->check(range(0u, std::numeric_limits<uint32_t>::max()));  // 4294967295: all structured
   cmd->add_option("--structured-1d", co.sampler_options.structured_1d,
                   "1D dimensions drawn from the sampler's sets (light choice, BSDF choice, roulette per bounce)")
       ->capture_default_str()
-      ->check(range(0, 1 << 16));
+      ->check(range(0u, std::numeric_limits<uint32_t>::max()));  // 4294967295: all structured
   return cmd;
 }
 

@@ -9,6 +9,7 @@
 #include "input_error.h"
 #include "json_file.h"
 #include "recipe.h"
+#include "text_format.h"
 
 namespace nkr {
 
@@ -19,9 +20,9 @@ int MetalLibrary::find(const std::string& name) const {
 }
 
 std::string MetalLibrary::known_names() const {
-  std::string s;
-  for (const auto& l : luts) s += (s.empty() ? "" : ", ") + std::string(l.meta.name);
-  return s;
+  std::vector<std::string> names;
+  for (const auto& l : luts) names.emplace_back(l.meta.name);
+  return nk::join(names);
 }
 
 const nk::EnumNames<Multiscatter>& multiscatter_names() {
