@@ -8,23 +8,28 @@
 #include <vector>
 
 #include "color_space.h"
+#include "metal_library.h"
 #include "renderer.h"
 
 namespace CLI {
 class App;
 }
 
+// The models fresnel-maps can compare with spectral: every nkr::FresnelMode but spectral itself.
+std::vector<std::string> compared_models();
+
 struct FresnelMapsOptions {
   std::string scene_file;  // empty: the built-in Cornell box
   std::string out = "out/fresnel_maps";
-  std::vector<std::string> models{"lut", "schlick", "f82"};  // each compared with spectral, the reference
+  std::vector<std::string> models = compared_models();  // each compared with spectral, the reference
   int spp = 256, width = 480, height = 270, threads = 0, max_depth = 8;
   uint64_t seed = 1;
   uint64_t noise_seed = 2;  // the second spectral render, whose ΔE against the first is the noise floor
   bool noise_floor = true;
   double white_y = 1;    // CIELAB white: the space's white chromaticity at this Y (1: the PNG's white)
   double scale_max = 3;  // ΔE00 at the top of the false-colour scale: 1 purple, 2 orange, 3 and above pale yellow
-  std::string sampler = "random", multiscatter = "tables", manifest, data_dir;
+  std::string sampler = nkr::RenderSettings{}.sampler;
+  std::string multiscatter = nkr::to_string(nkr::MetalLibrary{}.multiscatter), manifest, data_dir;
   bool quiet = false;
 };
 

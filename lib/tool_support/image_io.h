@@ -28,6 +28,10 @@ constexpr long long kMaxImagePixels = 1LL << 27;
 std::vector<float> read_exr_rgb(const std::string& path, int& width, int& height,
                                 long long max_pixels = kMaxImagePixels);
 
+// Linear RGB in `cs` as linear sRGB (display_matrix), what the PNG of an image in `cs` is written from;
+// sRGB itself is returned as it is.
+std::vector<float> display_rgb(const std::vector<float>& rgb, const ColorSpace& cs);
+
 // sRGB encoding of a linear value (IEC 61966-2-1).
 float srgb_encode(float linear);
 
