@@ -112,6 +112,7 @@ add_dependencies(example_lookup luts)
 if(PROJECT_IS_TOP_LEVEL)
   enable_testing()
   add_subdirectory(tests)
+  add_subdirectory(tests/web)  # the three.js viewer in headless chromium (needs node and chromium)
   add_subdirectory(tests/fuzz)  # fuzzers with -DNK_FUZZ=ON, otherwise seed replays in the suite
 
   # Benchmarks: `cmake --build build --target bench` builds them; scripts/bench.sh runs them.

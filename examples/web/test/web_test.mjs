@@ -106,6 +106,21 @@ async function checkStudio(browser, url, out) {
   checkErrors(`studio, split view, ${materials} materials, screenshots in ${out}`, errors);
 }
 
+// Every catalog metal and coating draws through nkc's tables: finite values, and the sphere's centre lit
+// (neither black nor the white background).
+async function checkEveryMaterial(page) {
+  const stats = await page.evaluate(() => window.nk.manifest.materials.map((m) => m.name).map((metal) => {
+    window.nk.show({metal, roughness: 0.4, model: 'nkc', ms: true});
+    const {width, height, data} = window.nk.readLinear();
+    const centre = [0, 1, 2].map((c) => data[((height / 2) * width + width / 2) * 4 + c]);
+    return {metal, finite: data.every(Number.isFinite), centre};
+  }));
+  const lit = (rgb) => rgb.some((v) => v > 0.02) && rgb.some((v) => v < 0.999);
+  const bad = stats.filter((s) => !s.finite || !lit(s.centre));
+  check('every material draws', stats.length > 30 && bad.length === 0,
+        `${stats.length} materials, ${bad.length} with non-finite or unlit pixels ${bad.map((s) => s.metal).join(' ')}`);
+}
+
 // A smooth metal in a uniform white environment reads its F0 at the centre.
 async function checkF0(show, manifest) {
   for (const metal of ['gold', 'copper', 'silver', 'chromium', 'iron']) {
@@ -159,6 +174,9 @@ async function checkAgainstNkrender(show, opts) {
         }
       check(`page vs nkrender, ${metal} r = ${r}`, n > 5000 && sum / n < 1,
             `mean ΔE00 ${(sum / n).toFixed(3)} over ${n} sphere pixels (max ${worst.toFixed(2)})`);
+      const three = await show({metal, roughness: r, model: 'three', ms: true});
+      console.log(`INFO ${metal} r = ${r} at the centre: page (nkc) ${fmt(centre(img))}, nkrender ${fmt(centre(ref))}, ` +
+                  `three.js metalness ${fmt(centre(three))}`);
     }
   }
 }
@@ -192,6 +210,11 @@ async function checkFurnace(show, manifest) {
   const at = (mu) => three.reduce((a, s) => (Math.abs(s.mu - mu) < Math.abs(a.mu - mu) ? s : a));
   console.log(`INFO three.js's own furnace (F0 = 1, roughness 1): ` +
               [1, 0.5, 0.2].map((mu) => `${at(mu).v.toFixed(4)} at μ = ${at(mu).mu.toFixed(3)}`).join(', '));
+  for (const metal of ['gold', 'copper']) {
+    const nk = centre(await show({metal, roughness: 1, model: 'nkc', ms: true}));
+    const th = centre(await show({metal, roughness: 1, model: 'three', ms: true}));
+    console.log(`INFO ${metal}, roughness 1, uniform white, centre: nkc ${fmt(nk)}, three.js metalness ${fmt(th)}`);
+  }
 }
 
 function halfBits(h) {
@@ -213,6 +236,7 @@ async function main() {
   try {
     await checkStudio(browser, url, opts.out);
     const {page, errors, show} = await openView(browser, `${url}?metal=gold&model=nkc&${UNIFORM}`, {width: SIZE, height: SIZE});
+    await checkEveryMaterial(page);
     await checkF0(show, manifest);
     await checkQueryAndLoaders(browser, url, show);
     await checkAgainstNkrender(show, opts);
