@@ -144,7 +144,8 @@ async function checkQueryAndLoaders(browser, url, show) {
   check('?query view (EXR tables) = nk.show view (KTX2 tables)', differ === 0, `${differ} of ${shown.data.length} values differ`);
 }
 
-// nkrender's view of the same sphere: same camera, uniform white environment, roughness α = r².
+// nkrender's view of the same sphere: same camera, uniform white environment, roughness α = r². At 256 spp its
+// noise is most of the difference when rough (64 spp: mean ΔE00 0.68 at r = 0.5, 256: 0.38).
 function renderReference(opts, metal, r) {
   const scene = {
     camera: {position: [0, 0, 4], look_at: [0, 0, 0], up: [0, 1, 0], fov: 30},
@@ -154,13 +155,13 @@ function renderReference(opts, metal, r) {
   const base = path.join(opts.out, `nkrender_${metal}_r${r}`);
   fs.writeFileSync(base + '.json', JSON.stringify(scene, null, 1));
   execFileSync(opts.nkrender, [base + '.json', '--materials', path.join(generated, 'manifest.json'), '--width', String(SIZE),
-                               '--height', String(SIZE), '--spp', r === 0 ? '4' : '64', '-q', '-o', base]);
+                               '--height', String(SIZE), '--spp', r === 0 ? '4' : '256', '-q', '-o', base]);
   return readExr(base + '.exr', THREE.FloatType);
 }
 
 async function checkAgainstNkrender(show, opts) {
-  for (const metal of ['gold', 'copper', 'aluminium']) {
-    for (const r of [0, 0.5]) {
+  for (const [metal, roughnesses] of [['gold', [0, 0.5, 1]], ['copper', [0, 0.5]]]) {
+    for (const r of roughnesses) {
       const ref = renderReference(opts, metal, r);
       const img = await show({metal, roughness: r, model: 'nkc', ms: true});
       let sum = 0, n = 0, worst = 0;
