@@ -129,6 +129,16 @@ async function checkF0(show, manifest) {
     const worst = Math.max(...got.map((g, c) => Math.abs(g / want[c] - 1)));
     check(`F0 at the centre, ${metal}`, worst < 0.01, `page ${fmt(got)}, manifest ${fmt(want)}, worst ${(100 * worst).toFixed(2)}%`);
   }
+  // A coating through nk_film: anodised titanium at 150 nm (a row of its table) reads that row's μ = 1 texel.
+  const coated = manifest.materials.find((m) => m.name === 'anodised_titanium').film;
+  const film = readKtx2(new Uint8Array(fs.readFileSync(path.join(generated, 'anodised_titanium_film_half.ktx2'))));
+  const row = ((150 - coated.thickness_nm[0]) / (coated.thickness_nm[1] - coated.thickness_nm[0])) * (film.pixelHeight - 1);
+  const lv = film.levels[0].levelData, texels = new DataView(lv.buffer, lv.byteOffset);
+  const want = [0, 1, 2].map((c) => halfBits(texels.getUint16((row * film.pixelWidth * 4 + c) * 2, true)));
+  const got = centre(await show({metal: 'anodised_titanium', film: 150, roughness: 0, model: 'nkc', ms: true}));
+  const worst = Math.max(...got.map((g, c) => Math.abs(g / want[c] - 1)));
+  check('F0 at the centre, anodised titanium at 150 nm', Number.isInteger(row) && worst < 0.01,
+        `page ${fmt(got)}, film table row ${row} ${fmt(want)}, worst ${(100 * worst).toFixed(2)}%`);
 }
 
 // The query string alone chooses the view, and the EXR path (EXRLoader into a half-float DataTexture) gives the
