@@ -40,7 +40,7 @@ configure_file(${PROJECT_BINARY_DIR}/lookup_header_text.cpp.in ${PROJECT_BINARY_
 find_package(GTest REQUIRED)
 include(GoogleTest)
 enable_testing()
-# Layout and allowed dependencies: README.md, "Layout".
+# Layout and allowed dependencies: README.md, "Code map".
 foreach(concept util datasets color optics tool_support nkc microfacet film multiscatter compensation gpu outputs)
   add_subdirectory(lib/${concept})
 endforeach()
@@ -131,11 +131,11 @@ if(PROJECT_IS_TOP_LEVEL)
   target_compile_definitions(nk_bench PRIVATE NKC_EXE="$<TARGET_FILE:nkc>" NKRENDER_EXE="$<TARGET_FILE:nkrender>")
   add_dependencies(nk_bench nkc nkrender)
   add_custom_target(bench DEPENDS nk_bench)
-  # The integrators' equal-time efficiency (README, Integrators): minutes per run, so a program of its own
+  # The integrators' equal-time efficiency (docs/studies/integrators.md): minutes per run, so a program of its own
   # (built with everything, so that it cannot rot; run by hand).
   add_executable(integrator_efficiency bench/integrator_efficiency.cpp)
   target_link_libraries(integrator_efficiency PRIVATE nkrender_lib)
-  # Which BDPT strategies carry its variance (README, Integrators).
+  # Which BDPT strategies carry its variance (docs/studies/integrators.md).
   add_executable(bdpt_strategies bench/bdpt_strategies.cpp)
   target_link_libraries(bdpt_strategies PRIVATE nkrender_lib)
 endif()

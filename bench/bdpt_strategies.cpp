@@ -1,5 +1,5 @@
 // Where BDPT's noise comes from: the variance of each connection strategy (s light vertices, t camera vertices)
-// in the pixel estimate, summed over the image, and its share of the total (README, Integrators). One thread:
+// in the pixel estimate, summed over the image, and its share of the total (docs/studies/integrators.md). One thread:
 //   (built with the project)
 //   build/bdpt_strategies <scene.json | box> <width> <height> <spp> [bdpt | path+light]
 // e.g. `build/bdpt_strategies tests/scenes/smallpt_quad_light.json 128 96 64`. A strategy's variance is that of its

@@ -1,5 +1,5 @@
 // Equal-time efficiency of the integrators, 1 / (MSE × CPU seconds), each against one long reference, as the
-// README's Integrators table reports it. Not a Google Benchmark (one run per render, minutes each):
+// Integrators table in docs/studies/integrators.md reports it. Not a Google Benchmark (one run per render, minutes each):
 //   (built with the project)
 //   build/integrator_efficiency <scene.json | box> <width> <height> <reference spp> <integrator> [<render> <spp>]...
 // each <render> is an integrator (path, bdpt, path+light), optionally with a sampler, `bdpt:sobol` (default random);

@@ -2,7 +2,7 @@
 #              [SPACE srgb|rec2020|acescg] [ILLUMINANT D65|E|A] [AMBIENT_IOR <x>] [STEP <nm>] [ROUGH_SIZE <mu>,<r>]
 #              [CIE <colorimetry catalog>] [THREADS <n>])
 #
-# Runs `nkc compile` at build time over CATALOG (a material catalog: see nkc's README) into OUTPUT_DIR (default
+# Runs `nkc compile` at build time over CATALOG (a material catalog: see docs/catalog.md) into OUTPUT_DIR (default
 # <binary dir>/<target>_luts), adds OUTPUT_DIR to <target>'s include path (#include "metals.h") and makes <target>
 # depend on it. The compile reruns exactly when one of its inputs changes: the catalog, a dataset it names, the
 # colorimetry catalog or one of its tables (nkc writes a Make/Ninja depfile naming every file it read), or nkc

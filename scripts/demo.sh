@@ -3,7 +3,7 @@
 # demo: the Cornell box with gold, platinum and copper into out/render.exr and out/render.png, and the
 # coated metals (anodised titanium, heat-tinted iron, ...) into out/coated.exr and out/coated.png, and four
 # metals under a generated studio environment into out/studio.exr and out/studio.png, and rings and coins
-# (generated meshes) under it into out/rings_and_coins.exr and .png (a quick 32 spp; the README's has more).
+# (generated meshes) under it into out/rings_and_coins.exr and .png (a quick 32 spp; docs/nkrender.md's has more).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh build

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Sets up, then measures the README's equal-time efficiency tables in one run: each scene with every
+# Sets up, then measures the equal-time efficiency tables of docs/studies/samplers.md in one run: each scene with every
 # integrator (path, bdpt, path+light) and every sampler at 16, 50 and 256 spp, against a path-traced reference,
 # all relative to path tracing with random sampling (nkrender compare). Writes out/efficiency/<scene>/ and copies
 # each results.json and efficiency.md to bench/efficiency/<scene>.json and .md. About 25 minutes on 2 cores.

@@ -31,15 +31,20 @@ declare -A seeds=([nk_text]="$data/nk/freesnell" [refractiveindex_yaml]="$data/n
                   [obj_mesh]="tests/scenes/tri.obj $s/obj_mesh" [exr_environment]="$s/exr_environment")
 status=0
 for target in "${targets[@]}"; do
-  corpus=out/fuzz/corpus/$target crashes=out/fuzz/crashes/$target regressions=tests/fuzz_regressions/$target
+  corpus=out/fuzz/corpus/$target crashes=out/fuzz/crashes/$target seed_dir=out/fuzz/seeds/$target
   mkdir -p "$corpus" "$crashes"
-  [ -d "$regressions" ] || regressions=""
+  # libFuzzer takes folders only: the seed files and folders (and any regressions) copied into one.
+  rm -rf "$seed_dir" && mkdir -p "$seed_dir"
+  # shellcheck disable=SC2086
+  for s in ${seeds[$target]} tests/fuzz_regressions/$target; do
+    if [ -d "$s" ]; then find "$s" -type f -exec cp -t "$seed_dir" {} +; elif [ -f "$s" ]; then cp "$s" "$seed_dir"; fi
+  done
   echo "fuzz: $target for ${seconds}s"
   # The corpus folder first: libFuzzer writes new inputs only there.
   # shellcheck disable=SC2086
   if ! ./build-fuzz/tests/fuzz/fuzz_$target -max_total_time="$seconds" -timeout=10 -rss_limit_mb=4096 \
        -malloc_limit_mb=3072 -print_final_stats=1 -artifact_prefix="$crashes/" \
-       "$corpus" ${seeds[$target]} $regressions 2>out/fuzz/$target.log; then
+       "$corpus" "$seed_dir" 2>out/fuzz/$target.log; then
     echo "fuzz: $target FOUND A PROBLEM: see out/fuzz/$target.log and $crashes/" >&2
     status=1
   fi

@@ -1,5 +1,5 @@
 // `nkrender fresnel-maps`: one scene rendered with each conductor Fresnel model at the same seed, spp and
-// size, and per-pixel CIEDE2000 maps of each against `--fresnel spectral` (README, "The cheap models in a
+// size, and per-pixel CIEDE2000 maps of each against `--fresnel spectral` (docs/studies/fresnel_maps.md, "The cheap models in a
 // real image").
 #pragma once
 #include <atomic>

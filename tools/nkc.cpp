@@ -1,5 +1,5 @@
 // nkc: compiles measured n + ik tables into RGB reflectance-versus-angle LUTs (C++ headers, CSV,
-// OpenEXR, JSON manifest). See README.md, section "nkc".
+// OpenEXR, JSON manifest). See docs/nkc.md.
 #include <fmt/format.h>
 #include <unistd.h>
 

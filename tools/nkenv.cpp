@@ -1,5 +1,5 @@
 // nkenv: writes the environments nkrender lights scenes with, as lat-long OpenEXR images (the mapping of
-// lib/render/environment.h): a studio of soft boxes, or a clear sky with a sun. See README.md, "Environments".
+// lib/render/environment.h): a studio of soft boxes, or a clear sky with a sun. See docs/nkrender.md, "Environment light and nkenv".
 #include <ImfHeader.h>
 #include <ImfStandardAttributes.h>
 #include <ImfStringAttribute.h>

@@ -1,4 +1,4 @@
-// nkrender: a small path tracer that renders measured metals through nkc's LUTs. See README.md, "nkrender".
+// nkrender: a small path tracer that renders measured metals through nkc's LUTs. See docs/nkrender.md.
 // The main command renders one scene; `compare` (sampler_comparison.h) and `fresnel-maps` (fresnel_maps.h)
 // are registered by their own functions.
 #include <CLI/CLI.hpp>

@@ -1,5 +1,5 @@
 // nkreport: what nkc's `report` and `film-report` run (nkc hands those subcommands to this program): the
-// material report renders swatches with the renderer, which nkc itself does not link. See README.md, "nkc report".
+// material report renders swatches with the renderer, which nkc itself does not link. See docs/studies/cheap_models.md.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 

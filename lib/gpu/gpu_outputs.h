@@ -1,4 +1,4 @@
-// nkc's outputs for GPUs and engines, written beside the C++ headers (README: "Textures and shaders"):
+// nkc's outputs for GPUs and engines, written beside the C++ headers (docs/using-the-luts.md, "Textures and shaders"):
 //   metals_lut_half.exr/.ktx2    every bare LUT, one row per material, half float
 //   metals_rough_half.exr/.ktx2  the E and E_F(μ, r) blocks of metals_rough.exr, half float
 //   <name>_film_half.exr/.ktx2   a coated material's (angle × thickness) table, half float

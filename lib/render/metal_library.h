@@ -13,7 +13,7 @@
 
 namespace nkr {
 
-// How rough conductors treat the energy single scattering loses (README, "Rough metals"):
+// How rough conductors treat the energy single scattering loses (docs/nkrender.md, "Rough metals"):
 // none: the single-scatter GGX lobe alone (loses up to 59% at α = 1);
 // tables: Kulla & Conty 2017's lobe from nkc's compiled tables, sampled with MIS alongside GGX;
 // random_walk: Heitz et al. 2016's stochastic walk on the microsurface (exact for the model; Fresnel per

@@ -14,7 +14,7 @@
 // 2002) so that dimensions are not correlated with each other. This holds for any N and any depth. 1D
 // dimensions are jittered-stratified and padded the same way. Past the first few dimensions
 // (SamplerOptions::structured_*), numbers come from independent PCG32 numbers in the order they are drawn:
-// measured on the built-in box and scratched_metals.json (README), structuring the second and third bounces
+// measured on the built-in box and scratched_metals.json (docs/studies/samplers.md), structuring the second and third bounces
 // too lowered the RMSE by 3% at most, for 5-10% more render time. next1 and next2 draw untagged dimensions
 // 0, 1, 2, ... in turn (for studies of the point sets).
 #pragma once

@@ -1,5 +1,5 @@
 // Scene files (JSON): camera, materials, objects (spheres, quads, OBJ meshes), emitters and environment.
-// The format is described in README.md, section "Scene files". Errors name the JSON path.
+// The format is described in docs/nkrender.md, section "Scene files". Errors name the JSON path.
 #pragma once
 #include <string>
 
