@@ -311,3 +311,17 @@ TEST(ShaderIncludes, HlslCompiles) {
   EXPECT_EQ(compile("lookup.hlsl", src, "-D -V -e main -S frag"), "");
 }
 #endif
+
+// KTX2 §3.11: each key at most once. The writer refuses a repeated key, and the reader a file that has one (the
+// outputs merge once wrote nkc_parametrisation twice into metals_lut_half.ktx2; npm's ktx-parse caught it).
+TEST(Ktx2, ARepeatedKeyIsRefusedByTheWriterAndTheReader) {
+  const std::vector<uint16_t> px(4, 0x3c00);  // one texel, 1.0 in half
+  EXPECT_THROW(nk::gpu::ktx2_rgba16f(1, 1, px, {{"a", "1"}, {"b", "2"}, {"a", "1"}}, nk::gpu::Ktx2Primaries::bt709),
+               std::logic_error);
+  std::string bytes = nk::gpu::ktx2_rgba16f(1, 1, px, {{"aa", "1"}, {"ab", "1"}}, nk::gpu::Ktx2Primaries::bt709);
+  const size_t ab = bytes.find(std::string("ab\0", 3));  // rename the second key to the first: still sorted
+  ASSERT_NE(ab, std::string::npos);
+  bytes[ab + 1] = 'a';
+  ASSERT_NE(bytes.find(std::string("aa\0001\0", 5)), bytes.rfind(std::string("aa\0001\0", 5)));
+  EXPECT_THROW(nk::gpu::read_ktx2(bytes, "twice.ktx2"), std::runtime_error);
+}

@@ -44,11 +44,12 @@ Texture lut_texture(const CompileResult& r) {
       {"nkc_layout",
        "row y = material nkc_materials[y] (a coated material's row is its bare substrate); column x = LUT entry x, "
        "0 normal incidence to width-1 grazing; the texel centre of entry x is u = (x + 0.5)/width"},
-      {"nkc_parametrisation", to_string(s.param)},
       {"nkc_axes", theta ? "entry x at theta = 90 deg x/(width-1)" : "entry x at cos theta = 1 - x/(width-1)"},
-      {"nkc_mapping", std::string(theta ? "t = acos(clamp(cos_theta, 0, 1)) (2/pi) (width-1)"
-                                        : "t = (1 - clamp(cos_theta, 0, 1)) (width-1)") +
-                          "; u = (t + 0.5)/width; v = (row + 0.5)/height (nk_lut.glsl: nk_lut_uv)"}};
+      {"nkc_mapping",
+       std::string(theta ? "t = acos(clamp(cos_theta, 0, 1)) (2/pi) (width-1)"
+                         : "t = (1 - clamp(cos_theta, 0, 1)) (width-1)") +
+           "; entries floor(t) and floor(t) + 1 of row y blended with weight t - floor(t) (nk_lut.glsl: nk_lut, by "
+           "texel fetches; a filtered read is at u = (t + 0.5)/width, v = (row + 0.5)/height, nk_lut_uv)"}};
   for (auto& a : common(r)) t.attributes.push_back(a);
   return t;
 }
@@ -77,7 +78,8 @@ Texture rough_texture(const CompileResult& r) {
       {"nkc_mapping",
        "u = (clamp(mu, 0, 1) (mu_count-1) + 0.5)/mu_count; v = (b r_count + clamp(r, 0, 1) (r_count-1) + 0.5)/height, "
        "b the block "
-       "(nk_lut.glsl: nk_rough_uv); v stays within the block's texel centres, so blocks never bleed"}};
+       "(nk_lut.glsl: nk_rough_uv); nk_rough_ef and nk_ggx_albedo fetch the four texels and blend them, so that no "
+       "filtered read reaches into the next block"}};
   for (auto& c : common(r)) t.attributes.push_back(c);
   return t;
 }

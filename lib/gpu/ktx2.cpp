@@ -37,6 +37,8 @@ std::string ktx2_rgba16f(int width, int height, const std::vector<uint16_t>& rgb
   if (width < 1 || height < 1 || rgba.size() != static_cast<size_t>(width) * height * 4)
     throw std::logic_error("ktx2: pixel count does not match");
   std::sort(kv.begin(), kv.end());  // keys in byte order (§3.11); each key once
+  for (size_t i = 1; i < kv.size(); ++i)
+    if (kv[i].first == kv[i - 1].first) throw std::logic_error("ktx2: key '" + kv[i].first + "' given twice");
   // Descriptor: total size, then the basic block (Khronos Data Format 1.3 §5).
   std::string dfd;
   put32(dfd, 4 + kBasicBlockSize);
@@ -121,6 +123,8 @@ Ktx2Image read_ktx2(const std::string& b, const std::string& path) {
     at += (4 + n + 3) / 4 * 4;
   }
   if (!std::is_sorted(k.kv.begin(), k.kv.end())) throw fail("key/value data not sorted by key");
+  for (size_t i = 1; i < k.kv.size(); ++i)
+    if (k.kv[i].first == k.kv[i - 1].first) throw fail("key '" + k.kv[i].first + "' appears twice");
   k.rgba.resize(static_cast<size_t>(k.width) * k.height * 4);
   for (size_t i = 0; i < k.rgba.size(); ++i) {
     Imath::half h;
