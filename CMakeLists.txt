@@ -121,6 +121,7 @@ if(PROJECT_IS_TOP_LEVEL)
   enable_testing()
   add_subdirectory(tests)
   add_subdirectory(tests/gles)
+  add_subdirectory(tests/vulkan)  # the HLSL include on Mesa's lavapipe (needs libvulkan-dev, mesa-vulkan-drivers)
   add_subdirectory(tests/web)  # the three.js viewer in headless chromium (needs node and chromium)
   add_subdirectory(tests/fuzz)  # fuzzers with -DNK_FUZZ=ON, otherwise seed replays in the suite
 

@@ -7,6 +7,7 @@ packages=(cmake g++ make pkg-config libopenexr-dev openexr nlohmann-json3-dev li
           libyaml-cpp-dev libgtest-dev libbenchmark-dev libssl-dev libpng-dev zlib1g-dev gnuplot-nox libfmt-dev
           ninja-build glslang-tools python3 dpkg-dev file  # the package tests, the shader compile, cpack -G DEB
           libegl-dev libgles-dev libgl1-mesa-dri           # the shaders run on Mesa (tests/gles)
+          libvulkan-dev mesa-vulkan-drivers                # the HLSL runs on Mesa's lavapipe (tests/vulkan)
           chromium)  # the web viewer's browser test (examples/web; node and npm as the machine has them)
 missing=()
 for p in "${packages[@]}"; do
