@@ -9,7 +9,9 @@
 
 #include <Imath/half.h>
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
