@@ -1,4 +1,5 @@
 #include "ggx_albedo.h"
+#include "ggx.h"
 #include "numbers.h"
 
 #include <algorithm>
@@ -17,25 +18,7 @@ constexpr int kRadial = 32;  // Gauss-Legendre points on each ray
 constexpr int kBisections = 24;
 static_assert(kAlbedoNodes == kRays * kRadial, "node count");
 
-struct V3 {
-  double x, y, z;
-};
-V3 normalize(V3 v) {
-  const double l = std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z);
-  return {v.x / l, v.y / l, v.z / l};
-}
-
-// Smith Λ(w) = (−1 + sqrt(1 + α² tan²θ)) / 2 rewritten with c = cos θ, s² = sin²θ as
-// α² s² / (2 c (c + sqrt(c² + α² s²))): no cancellation at small α, finite for every c > 0.
-double smith_lambda(double c, double a2) {
-  const double s2 = std::max(0.0, 1 - c * c);
-  return a2 * s2 / (2 * c * (c + std::sqrt(c * c + a2 * s2)));
-}
-// G1 = 1 / (1 + Λ) = 2c / (c + sqrt(c² + α² s²)): 0 at c = 0 instead of 1/∞.
-double smith_g1(double c, double a2) {
-  const double s2 = std::max(0.0, 1 - c * c);
-  return 2 * c / (c + std::sqrt(c * c + a2 * s2));
-}
+using V3 = ggx::Vec3<double>;
 
 // Gauss-Legendre nodes and weights on [0, 1], by Newton on the three-term recurrence (Numerical Recipes §4.6).
 struct GaussLegendre {
@@ -80,26 +63,14 @@ const RadialRule& radial_rule() {
   return rule;
 }
 
-// Heitz 2018 visible-normal sampling for wo = (sinθo, 0, μ) in the xz plane, with the frame
-// t1 = (0, 1, 0), t2 = vh × t1, so that a disk point (p1, d2) and (−p1, d2) are mirror images in y.
+// The visible normals of wo = (sinθo, 0, μ) in the xz plane (ggx.h): there the disk's frame is t1 = (0, 1, 0),
+// t2 = v × t1, so that a disk point (p1, d2) and (−p1, d2) are mirror images in y.
 struct VisibleNormals {
-  double mu, sin_o, a, a2, s;
-  V3 vh;
+  double mu, sin_o, a;
+  ggx::VisibleNormals<double> frame;
   VisibleNormals(double mu_, double a_)
-      : mu(mu_),
-        sin_o(std::sqrt(std::max(0.0, 1 - mu_ * mu_))),
-        a(a_),
-        a2(a_ * a_),
-        s(0),
-        vh(normalize({a_ * sin_o, 0, mu_})) {
-    s = 0.5 * (1 + vh.z);
-  }
-  V3 h(double p1, double d2) const {  // d2: the disk's second coordinate, before the warp onto the projection
-    const double p2 = (1 - s) * std::sqrt(std::max(0.0, 1 - p1 * p1)) + s * d2;
-    const double lift = std::sqrt(std::max(0.0, 1 - p1 * p1 - p2 * p2));
-    const V3 nh{-p2 * vh.z + lift * vh.x, p1, p2 * vh.x + lift * vh.z};  // p1 t1 + p2 t2 + lift vh
-    return normalize({a * nh.x, a * nh.y, std::max(0.0, nh.z)});
-  }
+      : mu(mu_), sin_o(std::sqrt(std::max(0.0, 1 - mu_ * mu_))), a(a_), frame(V3{sin_o, 0, mu_}, a_) {}
+  V3 h(double p1, double d2) const { return frame.normal(p1, d2); }  // d2: before the warp onto the projection
   double cos_h(V3 h) const { return sin_o * h.x + mu * h.z; }
   double wi_z(V3 h) const { return 2 * cos_h(h) * h.z - mu; }  // wi = 2 (wo·h) h − wo
 };
@@ -153,7 +124,7 @@ AlbedoQuadrature ggx_albedo_quadrature(double mu, double r) {
   const double a = r * r;
   if (a * a < std::numeric_limits<double>::min()) return mirror(mu);  // α² would underflow the Smith terms
   const VisibleNormals vn(mu, a);
-  const double g1o = smith_g1(mu, vn.a2);
+  const double g1o = ggx::g1_cos(mu, a);
   const RadialRule& rule = radial_rule();
   AlbedoQuadrature q;
   q.weight.reserve(kAlbedoNodes), q.cos_h.reserve(kAlbedoNodes);
@@ -166,7 +137,7 @@ AlbedoQuadrature ggx_albedo_quadrature(double mu, double r) {
       const V3 h = vn.h(rho * cp, rho * sp);
       const double wz = vn.wi_z(h);
       // G2/G1(wo) = (1 + Λo)/(1 + Λo + Λi) = 1/(1 + Λi G1(wo)): 1 at μ = 0, where Λo = ∞.
-      const double g2_over_g1 = wz > 0 ? 1 / (1 + smith_lambda(wz, vn.a2) * g1o) : 0;
+      const double g2_over_g1 = wz > 0 ? 1 / (1 + ggx::lambda_cos(wz, a) * g1o) : 0;
       // (1/π) (2π/kRays) (w_j ρ_cut) ρ: the disk's uniform density, the φ weight of a ray with its mirror
       // image, the radial rule stretched onto [0, ρ_cut], and the polar Jacobian.
       q.weight.push_back((2.0 / kRays) * rule.w[j] * rho_cut * rho * g2_over_g1);

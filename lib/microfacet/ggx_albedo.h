@@ -2,7 +2,7 @@
 // any Fresnel F, its hemispherical average, tables of both, and the two multiple-scattering compensations
 // built on them (Kulla & Conty 2017, Turquin 2019).
 //
-// The model is the renderer's (lib/render/microfacet.h): GGX / Trowbridge-Reitz NDF
+// The model is ggx.h's, which the renderer and the random walk use too: GGX / Trowbridge-Reitz NDF
 //   D(h) = α² / (π ((α² − 1) cos²θh + 1)²),
 // height-correlated Smith G2 = 1 / (1 + Λ(wo) + Λ(wi)), G1 = 1 / (1 + Λ), Λ(w) = (−1 + sqrt(1 + α² tan²θ)) / 2.
 // Conventions, everywhere below: r is the perceptual roughness with α = r² (the renderer's `roughness` is

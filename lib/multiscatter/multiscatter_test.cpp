@@ -14,7 +14,7 @@
 #include <numeric>
 #include <vector>
 
-#include "microfacet.h"
+#include "ggx.h"
 #include "pcg.h"
 
 namespace {
@@ -137,12 +137,13 @@ double two_bounce_albedo_alpha1_normal() {
 
 // ---- tests ----
 
-TEST(MultiscatterLambda, MatchesRendererAboveAndIsMirroredBelow) {
+TEST(MultiscatterLambda, MatchesTheUnsignedGgxAboveAndIsMirroredBelow) {
   for (float alpha : {0.01f, 0.25f, 1.0f, 2.0f})
     for (float mu : {1.0f, 0.9f, 0.5f, 0.1f, 1e-3f}) {
       const V3 w = direction(mu, 0.7);
       const float up = ggx_lambda(w, alpha);
-      EXPECT_NEAR(up, Ggx{alpha}.lambda(w), 2e-6f * (1 + up)) << alpha << " " << mu;
+      EXPECT_NEAR(up, nk::ggx::lambda(nk::ggx::Vec3<float>{w.x, w.y, w.z}, alpha), 2e-6f * (1 + up))
+          << alpha << " " << mu;
       EXPECT_NEAR(up, lambda_up(mu, alpha), 2e-6 * (1 + up)) << alpha << " " << mu;
       EXPECT_FLOAT_EQ(ggx_lambda(-w, alpha), -1 - up);
     }
