@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <vector>
 
 namespace {
@@ -118,6 +119,7 @@ TEST(Ggx, VisibleNormalSamplerMatchesItsDensity) {
       }
       if (pooled_e > 0) chi2 += (pooled_o - pooled_e) * (pooled_o - pooled_e) / pooled_e, ++cells;
       const double k = cells - 1, q = k * std::pow(1 - 2 / (9 * k) + 3.719 * std::sqrt(2 / (9 * k)), 3);
+      std::printf("  alpha %.1f, mu_o %.2f: chi2 %.1f over %d cells (limit %.1f)\n", alpha, mu_o, chi2, cells, q);
       EXPECT_LT(chi2, q) << alpha << " " << mu_o << " (" << cells << " cells)";
       EXPECT_GT(cells, 40) << alpha << " " << mu_o;  // enough cells for the test to see a wrong shape
     }
