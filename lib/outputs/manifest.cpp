@@ -124,6 +124,7 @@ std::string manifest_json(const CompileResult& r, const std::string& manifest_di
             {"settings", settings},
             {"exr", "metals.exr"},
             {"rough_exr", "metals_rough.exr"},
+            {"gltf", "metals.gltf"},
             {"ggx_albedo", {{"e_avg", r.albedo.e_avg}, {"e", "metals_rough.exr block 0 (all three channels)"}}},
             {"materials", materials},
             {"warnings", r.warnings}};

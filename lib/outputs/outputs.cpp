@@ -11,6 +11,7 @@ namespace nk {
   X(csv_tables)       \
   X(exr_tables)       \
   X(gpu)              \
+  X(gltf)             \
   X(manifest)
 
 #define NK_DECLARE_OUTPUT(name) void write_##name(StagedWrites&, const std::string&, const CompileResult&);

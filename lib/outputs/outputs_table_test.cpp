@@ -34,7 +34,7 @@ TEST(OutputTable, ListsTheOutputsInStagingOrderThenTheRegisteredOne) {
   std::vector<std::string> names;
   for (const Output& o : output_table()) names.push_back(o.name);
   EXPECT_EQ(names,
-            (std::vector<std::string>{"cpp_headers", "csv_tables", "exr_tables", "gpu", "manifest", "test_extra"}));
+            (std::vector<std::string>{"cpp_headers", "csv_tables", "exr_tables", "gpu", "gltf", "manifest", "test_extra"}));
   EXPECT_THROW(register_output({"gpu", nullptr}), std::logic_error);  // a name is taken once
 }
 

@@ -9,6 +9,13 @@ if(NK_SANITIZE)
 endif()
 find_program(NODE_EXE node)
 find_program(CHROMIUM_EXE chromium)
+# generated/metals.gltf through the Khronos glTF validator (npm gltf-validator, from the same package-lock.json):
+# needs node only, not chromium.
+if(NODE_EXE)
+  add_test(NAME gltf_validator COMMAND ${NODE_EXE} ${CMAKE_CURRENT_SOURCE_DIR}/gltf_validate.mjs
+                                       ${PROJECT_SOURCE_DIR}/generated/metals.gltf)
+  set_tests_properties(gltf_validator PROPERTIES TIMEOUT 120)
+endif()
 if(NOT NODE_EXE OR NOT CHROMIUM_EXE)
   message(STATUS "tests/web: node or chromium not found, the browser test is not registered")
   return()
