@@ -10,6 +10,7 @@
 #include "cheap_models.h"
 #include "ciede2000.h"
 #include "dataset.h"
+#include "outputs.h"
 #include "test_support.h"
 
 namespace nk {
@@ -104,6 +105,28 @@ TEST(GltfPresets, ACoatedMetalCarriesItsFilmsIndexAndThicknessRange) {
   EXPECT_GE(coated, 1);
   const std::vector<std::string> used = g["extensionsUsed"];
   EXPECT_EQ(used, (std::vector<std::string>{"KHR_materials_specular", "KHR_materials_iridescence"}));
+}
+
+// A Rec.2020 compile's base colour is its F0 taken to linear sRGB (display_matrix), then clamped; the asset says so.
+TEST(GltfPresets, ARec2020CompileIsConvertedToLinearSrgb) {
+  test::ScratchDir dir("gltf_rec2020");
+  CompileSettings s;
+  s.catalog =
+      test::write_file(dir, "catalog.json", R"({"materials": [{"name": "gold", "dataset": "nk/freesnell/au.nk"}]})");
+  s.cie_catalog = std::string(NKC_SOURCE_DIR) + "/cie/catalog.json";
+  s.space = "rec2020";
+  s.angles = 16, s.rough_mu = 4, s.rough_r = 4, s.threads = 1, s.grid.step_nm = 5;
+  s.out_dir = dir / "out";
+  const CompileResult r = compile_catalog(s);
+  ASSERT_TRUE(r.failures.empty());
+  write_outputs(r, s);
+  const json g = json::parse(test::read_file(s.out_dir + "/metals.gltf"));
+  EXPECT_NE(g["asset"]["extras"]["conversion"].get<std::string>().find("rec2020 to linear sRGB"), std::string::npos);
+  const Vec3 srgb = mul(display_matrix(color_space("rec2020")), r.materials[0].f0);
+  const json& base = g["materials"][0]["pbrMetallicRoughness"]["baseColorFactor"];
+  for (int c = 0; c < 3; ++c) EXPECT_FLOAT_EQ(base[c].get<double>(), std::clamp(srgb[c], 0.0, 1.0));
+  EXPECT_GT(srgb[0], 1.0);                   // gold's red is outside sRGB from Rec.2020 too, and clamped
+  EXPECT_NE(r.materials[0].f0[1], srgb[1]);  // a conversion took place
 }
 
 }  // namespace
