@@ -3,11 +3,23 @@
 // view is a URL; document.title becomes 'ready' when the frame for the current state is drawn.
 import * as THREE from 'three';
 import {EXRLoader} from 'three/addons/loaders/EXRLoader.js';
+import {GLTFLoader} from 'three/addons/loaders/GLTFLoader.js';
 import {OrbitControls} from 'three/addons/controls/OrbitControls.js';
 import {filmAverages, kullaContyFms, lerpR, loadTables} from './nk_tables.js';
 import {makeNkMaterial, makeNkUniforms} from './nk_material.js';
 
 const FURNACE = 'furnace';  // a pseudo-material: F = 1 at every angle, the white furnace
+const MODELS = ['split', 'nkc', 'three', 'gltf'];
+
+// nkc's glTF presets (generated/metals.gltf) through three's own GLTFLoader: name -> MeshPhysicalMaterial.
+// A material library has no scene, so the materials are asked for one by one.
+async function loadGltfPresets(url) {
+  const gltf = await new GLTFLoader().loadAsync(url).catch((e) => {
+    throw new Error(`${url}: ${e.message}`);
+  });
+  const materials = await gltf.parser.getDependencies('material');
+  return new Map(materials.map((m) => [m.name, m]));
+}
 
 function readState() {
   const q = new URLSearchParams(location.search);
@@ -87,7 +99,7 @@ function materialList(manifest) {
 }
 
 // Puts the state into the two materials: nkc's uniforms and three's base colour = F0.
-function applyMaterial(state, tables, uniforms, nkMaterial, threeMaterial) {
+function applyMaterial(state, tables, uniforms, nkMaterial, threeMaterial, gltfMaterials) {
   const entry = tables.manifest.materials.find((m) => m.name === state.metal);
   const r = state.roughness, eavg = lerpR(tables.manifest.ggx_albedo.e_avg, r);
   let f0 = [1, 1, 1], fms = kullaContyFms([1, 1, 1], eavg);
@@ -115,6 +127,7 @@ function applyMaterial(state, tables, uniforms, nkMaterial, threeMaterial) {
   }
   u.nkFms.value.set(...(state.ms ? fms : [0, 0, 0]));
   nkMaterial.roughness = threeMaterial.roughness = r;
+  for (const m of gltfMaterials.values()) m.roughness = r;  // the presets' 0 is for polished samples
   nkMaterial.color.setRGB(f0[0], f0[1], f0[2], THREE.LinearSRGBColorSpace);
   threeMaterial.color.setRGB(f0[0], f0[1], f0[2], THREE.LinearSRGBColorSpace);
   return {f0, fms};
@@ -125,6 +138,15 @@ function setDisplay(renderer, display) {
   renderer.outputColorSpace = display === 'off' ? THREE.LinearSRGBColorSpace : THREE.SRGBColorSpace;
 }
 
+// The one material of a single-model view: the glTF preset of the metal (three.js's metalness one for the
+// furnace, which has no preset).
+function single(view) {
+  const {state, nkMaterial, threeMaterial, gltfMaterials} = view;
+  if (state.model === 'nkc') return nkMaterial;
+  if (state.model === 'gltf' && gltfMaterials.has(state.metal)) return gltfMaterials.get(state.metal);
+  return threeMaterial;
+}
+
 // Draws the view into `target` (null: the canvas): one model over the whole view, or the split: nkc in the left
 // half and three.js in the right, the same camera and objects in each.
 function draw(view, target) {
@@ -132,7 +154,7 @@ function draw(view, target) {
   const w = target ? target.width : renderer.domElement.width, h = target ? target.height : renderer.domElement.height;
   const half = Math.floor(w / 2);
   const parts = state.model === 'split' ? [[nkMaterial, 0, half], [threeMaterial, half, w - half]]
-                                        : [[state.model === 'nkc' ? nkMaterial : threeMaterial, 0, w]];
+                                        : [[single(view), 0, w]];
   const dpr = target ? 1 : renderer.getPixelRatio();
   renderer.setRenderTarget(target);
   renderer.setScissorTest(!target);
@@ -213,7 +235,8 @@ function updateTags(state, f0) {
   const left = document.getElementById('tag-left'), right = document.getElementById('tag-right');
   const nk = `nkc: exact Fresnel LUT, E_F${state.ms ? ' + Kulla-Conty F_ms' : ' (no compensation)'}`;
   const three = `three.js metalness, color = F0 (${f0.map((v) => v.toFixed(3)).join(', ')})`;
-  left.textContent = state.model === 'three' ? three : nk;
+  const gltf = 'glTF preset (generated/metals.gltf) through GLTFLoader';
+  left.textContent = state.model === 'three' ? three : state.model === 'gltf' ? gltf : nk;
   right.textContent = state.model === 'split' ? three : '';
   right.classList.toggle('hidden', state.model !== 'split' || !state.ui);
   left.classList.toggle('hidden', !state.ui);
@@ -222,7 +245,7 @@ function updateTags(state, f0) {
 
 async function main() {
   const state = readState();
-  check('model', state.model, ['split', 'nkc', 'three']);
+  check('model', state.model, MODELS);
   check('env', state.env, ['studio', 'uniform']);
   check('display', state.display, ['aces', 'srgb', 'off']);
   check('object', state.object, ['both', 'sphere', 'ring']);
@@ -239,9 +262,10 @@ async function main() {
   const uniforms = makeNkUniforms(tables);
   const nkMaterial = makeNkMaterial(tables.glsl, uniforms);
   const threeMaterial = new THREE.MeshPhysicalMaterial({metalness: 1});
-  const view = {renderer, scene, camera, meshes, nkMaterial, threeMaterial, state};
+  const gltfMaterials = await loadGltfPresets('generated/metals.gltf');
+  const view = {renderer, scene, camera, meshes, nkMaterial, threeMaterial, gltfMaterials, state};
   const drawNow = () => {
-    const {f0} = applyMaterial(state, tables, uniforms, nkMaterial, threeMaterial);
+    const {f0} = applyMaterial(state, tables, uniforms, nkMaterial, threeMaterial, gltfMaterials);
     setDisplay(renderer, state.display);
     updateTags(state, f0);
     draw(view, null);
@@ -268,12 +292,17 @@ async function main() {
       state[key] = value;
     }
     check('metal', state.metal, materialList(tables.manifest).map((m) => m.name));
-    check('model', state.model, ['split', 'nkc', 'three']);
+    check('model', state.model, MODELS);
     check('display', state.display, ['aces', 'srgb', 'off']);
     syncControls();
     drawNow();
   };
-  window.nk = {state, show, readLinear: () => readLinear(view), manifest: tables.manifest};
+  // gltfColor(name): the loaded preset's base colour, linear sRGB, as GLTFLoader read it.
+  const gltfColor = (name) => {
+    const m = gltfMaterials.get(name);
+    return m ? [m.color.r, m.color.g, m.color.b] : null;
+  };
+  window.nk = {state, show, readLinear: () => readLinear(view), manifest: tables.manifest, gltfColor};
   redraw();
 }
 

@@ -16,7 +16,7 @@ const repo = path.resolve(here, '..', '..');
 const types = {
   '.html': 'text/html; charset=utf-8', '.js': 'text/javascript; charset=utf-8', '.mjs': 'text/javascript; charset=utf-8',
   '.json': 'application/json', '.glsl': 'text/plain; charset=utf-8', '.css': 'text/css', '.png': 'image/png',
-  '.exr': 'application/octet-stream', '.ktx2': 'image/ktx2', '.wasm': 'application/wasm',
+  '.exr': 'application/octet-stream', '.ktx2': 'image/ktx2', '.wasm': 'application/wasm', '.gltf': 'model/gltf+json',
 };
 
 // Maps a URL path to a file under one of the served roots, refusing anything that climbs out of it.

@@ -233,6 +233,25 @@ function halfBits(h) {
   return e === 0 ? s * f * 2 ** -24 : s * (1 + f / 1024) * 2 ** (e - 15);
 }
 
+// nkc's glTF presets through three's GLTFLoader: the loaded base colour is the manifest's F0 clamped to [0, 1],
+// and a smooth preset renders as three's metalness model with that colour (KHR_materials_specular leaves metals
+// alone, in three as in the glTF spec).
+async function checkGltf(page, show, manifest) {
+  for (const metal of ['gold', 'copper', 'silver', 'chromium', 'iron']) {
+    const got = await page.evaluate((m) => window.nk.gltfColor(m), metal);
+    const want = manifest.materials.find((m) => m.name === metal).f0.map((v) => Math.min(Math.max(v, 0), 1));
+    const worst = got ? Math.max(...got.map((g, c) => Math.abs(g - want[c]))) : Infinity;
+    check(`glTF preset's base colour, ${metal}`, worst < 1e-6, `GLTFLoader ${got && fmt(got)}, clamped manifest F0 ${fmt(want)}`);
+  }
+  for (const metal of ['copper', 'silver', 'chromium']) {  // F0 inside [0, 1]: the same colour as ?model=three
+    const gltf = centre(await show({metal, roughness: 0, model: 'gltf', ms: true}));
+    const three = centre(await show({metal, roughness: 0, model: 'three', ms: true}));
+    const worst = Math.max(...gltf.map((g, c) => Math.abs(g / three[c] - 1)));
+    check(`glTF preset renders as three.js metalness, ${metal}`, worst < 0.005,
+          `gltf ${fmt(gltf)}, three ${fmt(three)}, worst ${(100 * worst).toFixed(2)}%`);
+  }
+}
+
 async function main() {
   const opts = parseArgs(process.argv.slice(2));
   fs.mkdirSync(opts.out, {recursive: true});
@@ -249,6 +268,7 @@ async function main() {
     const {page, errors, show} = await openView(browser, `${url}?metal=gold&model=nkc&${UNIFORM}`, {width: SIZE, height: SIZE});
     await checkEveryMaterial(page);
     await checkF0(show, manifest);
+    await checkGltf(page, show, manifest);
     await checkQueryAndLoaders(browser, url, show);
     await checkAgainstNkrender(show, opts);
     await checkFurnace(show, manifest);
