@@ -4,7 +4,7 @@
 // What glTF can and cannot carry (docs/using-the-luts.md, "glTF presets"):
 // - baseColorFactor = F0 in linear sRGB (glTF's only space; a Rec.2020 or ACEScg compile is converted with
 //   display_matrix, Bradford between the whites), clamped to [0, 1] as the schema requires.
-// - glTF's metal BRDF is Schlick on the base colour (glTF 2.0 spec, Appendix B.3.5). KHR_materials_specular
+// - glTF's metal BRDF is Schlick on the base colour (glTF 2.0 spec, Appendix B, "Metals"). KHR_materials_specular
 //   changes the dielectric BRDF only ("The metal BRDF is not affected"), so the F82 tint it carries here is
 //   for importers that map it onto OpenPBR / Adobe Standard Material's specular colour, not for glTF viewers.
 // - Coated metals add KHR_materials_iridescence: one real film index (the film dataset's n at 550 nm) and the
