@@ -100,6 +100,16 @@ TEST(Hardening, ObjDegenerateTrianglesAreDroppedWithOneWarningGivingTheirCount) 
   EXPECT_EQ(e, path + ": every face is degenerate (zero area)");
 }
 
+// A fuzzer's find: an index too large for a long was converted before it was range-checked (undefined).
+TEST(Hardening, ObjIndexBeyondAnyIntegerIsOutOfRange) {
+  const nk::test::ScratchDir dir("obj_huge_index");
+  const std::string path = nk::test::write_file(dir.path, "m.obj", "v 0 0 0\nf 1 2 5555555555555555555555555555\n");
+  EXPECT_EQ(error_of([&] { load_obj(path, 0, 1, {}); }), path + ":2: vertex index 2 out of range (1 so far)");
+  const std::string huge = nk::test::write_file(dir.path, "h.obj", "v 0 0 0\nf 1 -5555555555555555555555555555 1\n");
+  EXPECT_EQ(error_of([&] { load_obj(huge, 0, 1, {}); }),
+            huge + ":2: vertex index -5555555555555555555555555555 out of range (1 so far)");
+}
+
 TEST(Hardening, ObjNonFiniteCoordinateNamesTheLine) {
   const nk::test::ScratchDir dir("obj_inf");
   const std::string path = nk::test::write_file(dir.path, "m.obj", "v 0 0 0\nv 1e39 0 0\nv 0 1 0\nf 1 2 3\n");

@@ -41,7 +41,10 @@ std::vector<Triangle> load_obj(const std::string& path, int material, float scal
     auto x = nk::parse_number(field);
     if (!x || *x != std::floor(*x) || *x == 0)
       throw nk::InputError(path, ln, std::string("expected a ") + what + " index, got '" + field + "'");
-    const long n = static_cast<long>(*x), i = n > 0 ? n - 1 : static_cast<long>(size) + n;
+    const double limit = static_cast<double>(size);  // checked in double: a long cannot hold every number read
+    const long n = std::fabs(*x) <= limit ? static_cast<long>(*x) : 0, i = n > 0   ? n - 1
+                                                                           : n < 0 ? static_cast<long>(size) + n
+                                                                                   : -1;
     if (i < 0 || i >= static_cast<long>(size))
       throw nk::InputError(
           path, ln, std::string(what) + " index " + field + " out of range (" + std::to_string(size) + " so far)");

@@ -66,11 +66,14 @@ std::vector<float> read_exr_rgb(const std::string& path, int& width, int& height
     width = static_cast<int>(w), height = static_cast<int>(h);
     std::vector<float> rgb(static_cast<size_t>(width) * height * 3);
     Imf::FrameBuffer fb;
-    const size_t px = 3 * sizeof(float),
-                 offset = static_cast<size_t>(box.min.x) + static_cast<size_t>(box.min.y) * width;
-    char* base = reinterpret_cast<char*>(rgb.data()) - offset * px;
+    const size_t px = 3 * sizeof(float);
+    // Slice::Make offsets the buffer by the data window's origin in integer arithmetic: the usual
+    // `data - origin * stride` pointer is undefined behaviour for a far origin (a fuzzer found one).
     for (int c = 0; c < 3; ++c)
-      fb.insert(c == 0 ? "R" : c == 1 ? "G" : "B", Imf::Slice(Imf::FLOAT, base + c * sizeof(float), px, px * width));
+      fb.insert(c == 0   ? "R"
+                : c == 1 ? "G"
+                         : "B",
+                Imf::Slice::Make(Imf::FLOAT, rgb.data() + c, box, px, px * static_cast<size_t>(width)));
     file.setFrameBuffer(fb);
     file.readPixels(box.min.y, box.max.y);
     return rgb;

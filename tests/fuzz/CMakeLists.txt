@@ -11,6 +11,11 @@ set(seeds_colorimetry_json ${PROJECT_SOURCE_DIR}/cie/catalog.json ${CMAKE_CURREN
 set(seeds_obj_mesh ${PROJECT_SOURCE_DIR}/tests/scenes/tri.obj ${CMAKE_CURRENT_SOURCE_DIR}/seeds/obj_mesh)
 set(seeds_exr_environment ${CMAKE_CURRENT_SOURCE_DIR}/seeds/exr_environment)
 foreach(target ${NK_FUZZ_TARGETS})
+  # Inputs a fuzzer once crashed on are replayed with the seeds (tests/fuzz_regression_test.cpp replays the
+  # first three targets' too, through their parsers).
+  if(EXISTS ${PROJECT_SOURCE_DIR}/tests/fuzz_regressions/${target})
+    list(APPEND seeds_${target} ${PROJECT_SOURCE_DIR}/tests/fuzz_regressions/${target})
+  endif()
   if(NK_FUZZ)
     add_executable(fuzz_${target} fuzz_${target}.cpp)
     target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
