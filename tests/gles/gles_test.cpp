@@ -19,6 +19,7 @@
 
 #include "image_io.h"
 #include "metals.h"
+#include "gpu_reference.h"
 #include "test_support.h"
 
 namespace {
@@ -168,65 +169,19 @@ std::vector<float> run(const std::string& include, const std::string& body, cons
   return rgb;
 }
 
-// The worst error of the GPU against the C++ lookup, in units of the allowed error: half precision (2^-11
-// relative, README) on the reference plus the step between neighbouring entries times the GPU's sub-texel weight
-// resolution (llvmpipe, like most hardware, keeps 8 fractional bits: 1/256 of a step at most).
-struct Worst {
-  double ratio = 0;
-  std::string where;
-  int over = 0;  // values beyond the allowed error
-};
-Worst worst(const std::vector<float>& gpu, const std::vector<float>& ref, const std::vector<float>& step,
-            const std::vector<float>& points) {
-  Worst w;
-  for (size_t i = 0; i < ref.size(); ++i) {
-    const double tol = std::ldexp(std::fabs(ref[i]), -11) + step[i] / 256 + 1e-6;
-    const double r = std::fabs(gpu[i] - ref[i]) / tol;
-    w.over += !(r < 1);
-    w.over += !(r < 1);
-    if (r > w.ratio || std::isnan(gpu[i])) {
-      w.ratio = std::isnan(gpu[i]) ? 1e30 : r;
-      const size_t p = i / 3;
-      w.where = "point (" + std::to_string(points[p * 4]) + ", " + std::to_string(points[p * 4 + 1]) + ", " +
-                std::to_string(points[p * 4 + 2]) + ") channel " + std::to_string(i % 3) + ": GPU " +
-                std::to_string(gpu[i]) + ", C++ " + std::to_string(ref[i]);
-    }
-  }
-  return w;
-}
-
-// Random points: x, y, z uniform in [0, 1) (a test scales them), fixed seed; every eighth point has y and z on
-// the edges 0 or 1 (normal incidence, grazing, a mirror, roughness 1), where a lookup clamps.
-std::vector<float> random_points(int n, uint32_t seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> u(0.0f, 1.0f);
-  std::vector<float> p(static_cast<size_t>(n) * 4, 0.0f);
-  for (int i = 0; i < n; ++i)
-    for (int c = 0; c < 3; ++c) p[i * 4 + c] = c > 0 && i % 8 == 0 ? static_cast<float>((i / 8 + c) % 2) : u(rng);
-  return p;
-}
-
-const int kRows = static_cast<int>(std::size(nklut::catalog));
+using nk::test::random_points;
+using nk::test::Worst;
+using nk::test::worst;
 
 // nk_lut at (row = floor(x · rows), cos θ = y) against nklut::lookup.
 Worst check_lut(Upload how, const std::function<std::string(std::string)>& mutate = {}) {
   const auto pts = random_points(4096, 1);
-  std::vector<float> ref, step;
-  for (size_t i = 0; i < pts.size() / 4; ++i) {
-    const nklut::Lut& lut = *nklut::catalog[std::min(kRows - 1, static_cast<int>(pts[i * 4] * kRows))];
-    const nklut::Rgb a = nklut::lookup(lut, pts[i * 4 + 1]);
-    // The step between the two entries blended there: the lookup's own slope times one entry's width in cos θ.
-    const float dc = 1.0f / static_cast<float>(lut.meta.size - 1);
-    const nklut::Rgb b = nklut::lookup(lut, std::max(0.0f, pts[i * 4 + 1] - dc));
-    for (float v : {a.r, a.g, a.b}) ref.push_back(v);
-    for (float d : {std::fabs(a.r - b.r), std::fabs(a.g - b.g), std::fabs(a.b - b.b)}) step.push_back(d);
-  }
   const GLuint t = upload("metals_lut_half.exr", how);
   const auto gpu =
       run(include_text(mutate),
           "int row = min(NK_LUT_ROWS - 1, int(p.x * float(NK_LUT_ROWS))); v = nk_lut(t0, row, p.y);", pts, {t});
   glDeleteTextures(1, &t);
-  return worst(gpu, ref, step, pts);
+  return worst(gpu, nk::test::lut_reference(pts), pts);
 }
 
 #define REQUIRE_GLES()                                              \
@@ -251,29 +206,12 @@ TEST(Gles, LutTestCatchesAFlippedVAndAnSrgbUpload) {
 TEST(Gles, RoughTablesReadBackWithinHalfPrecisionOfTheCppLookup) {
   REQUIRE_GLES();
   const auto pts = random_points(4096, 2);
-  std::vector<float> ref_e, step_e, ref_ef, step_ef;
-  const nklut::GgxAlbedo& g = nklut::ggx_albedo;
-  for (size_t i = 0; i < pts.size() / 4; ++i) {
-    const nklut::Lut& lut = *nklut::catalog[std::min(kRows - 1, static_cast<int>(pts[i * 4] * kRows))];
-    const float mu = pts[i * 4 + 1], r = pts[i * 4 + 2];
-    const float dmu = 1.0f / (g.mu_count - 1), dr = 1.0f / (g.r_count - 1);
-    auto at = [&](const float* table, int ch, int c, float m, float rr) {
-      return nklut::bilinear(table, ch, c, g.mu_count, g.r_count, m, rr);
-    };
-    for (int c = 0; c < 3; ++c) {
-      ref_e.push_back(at(g.e, 1, 0, mu, r));
-      step_e.push_back(std::fabs(at(g.e, 1, 0, mu, r) - at(g.e, 1, 0, mu - dmu, r)) +
-                       std::fabs(at(g.e, 1, 0, mu, r) - at(g.e, 1, 0, mu, r - dr)));
-      ref_ef.push_back(at(lut.rough->e_f, 3, c, mu, r));
-      step_ef.push_back(std::fabs(at(lut.rough->e_f, 3, c, mu, r) - at(lut.rough->e_f, 3, c, mu - dmu, r)) +
-                        std::fabs(at(lut.rough->e_f, 3, c, mu, r) - at(lut.rough->e_f, 3, c, mu, r - dr)));
-    }
-  }
+  nk::test::Reference ref_e, ref_ef;
+  nk::test::rough_reference(pts, ref_e, ref_ef);
   const GLuint t = upload("metals_rough_half.exr");
   const std::string row = "int m = min(NK_LUT_ROWS - 1, int(p.x * float(NK_LUT_ROWS)));";
-  const Worst e = worst(run(include_text(), "v = vec3(nk_ggx_albedo(t0, p.y, p.z));", pts, {t}), ref_e, step_e, pts);
-  const Worst ef =
-      worst(run(include_text(), row + " v = nk_rough_ef(t0, m + 1, p.y, p.z);", pts, {t}), ref_ef, step_ef, pts);
+  const Worst e = worst(run(include_text(), "v = vec3(nk_ggx_albedo(t0, p.y, p.z));", pts, {t}), ref_e, pts);
+  const Worst ef = worst(run(include_text(), row + " v = nk_rough_ef(t0, m + 1, p.y, p.z);", pts, {t}), ref_ef, pts);
   glDeleteTextures(1, &t);
   EXPECT_LT(e.ratio, 1.0) << e.where;
   EXPECT_LT(ef.ratio, 1.0) << ef.where;
@@ -282,27 +220,13 @@ TEST(Gles, RoughTablesReadBackWithinHalfPrecisionOfTheCppLookup) {
 
 // nk_film at (cos θ, d) = (y, d_min + z (d_max − d_min)) for one coated material, against nklut::lookup_film.
 Worst check_film(const nklut::Lut& lut, uint32_t seed, const std::function<std::string(std::string)>& mutate = {}) {
-  const nklut::FilmLut& f = *lut.film;
   const auto pts = random_points(2048, seed);
-  std::vector<float> ref, step;
-  for (size_t i = 0; i < pts.size() / 4; ++i) {
-    const float c = pts[i * 4 + 1], d = static_cast<float>(f.d_min_nm + pts[i * 4 + 2] * (f.d_max_nm - f.d_min_nm));
-    const float dd = static_cast<float>((f.d_max_nm - f.d_min_nm) / (f.d_count - 1));
-    const nklut::Rgb a = nklut::lookup_film(f, c, d), b = nklut::lookup_film(f, c, d - dd);
-    // Along the angle axis the entries are uniform in √cos θ: one entry back is (√c + 1/(n−1))².
-    const float sc = std::min(1.0f, std::sqrt(c) + 1.0f / (f.mu_count - 1));
-    const nklut::Rgb e = nklut::lookup_film(f, sc * sc, d);
-    for (float v : {a.r, a.g, a.b}) ref.push_back(v);
-    for (float s : {std::fabs(a.r - b.r) + std::fabs(a.r - e.r), std::fabs(a.g - b.g) + std::fabs(a.g - e.g),
-                    std::fabs(a.b - b.b) + std::fabs(a.b - e.b)})
-      step.push_back(s);
-  }
   std::string upper = lut.meta.name;
   for (char& ch : upper) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
   const GLuint t = upload(std::string(lut.meta.name) + "_film_half.exr");
   const std::string body = "vec2 range = NK_FILM_RANGE_NM_" + upper + "; v = nk_film(t0, p.y, range.x + p.z * " +
                            "(range.y - range.x), NK_FILM_SIZE_" + upper + ", range);";
-  const Worst w = worst(run(include_text(mutate), body, pts, {t}), ref, step, pts);
+  const Worst w = worst(run(include_text(mutate), body, pts, {t}), nk::test::film_reference(*lut.film, pts), pts);
   glDeleteTextures(1, &t);
   return w;
 }

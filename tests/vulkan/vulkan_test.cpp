@@ -23,6 +23,7 @@
 
 #include "image_io.h"
 #include "metals.h"
+#include "gpu_reference.h"
 #include "test_support.h"
 
 namespace {
@@ -301,62 +302,15 @@ std::vector<float> run(Params params, const std::vector<float>& points, const Te
   return rgb;
 }
 
-// The worst error of the GPU against the C++ lookup, in units of the allowed error (as tests/gles): half precision
-// (2^-11 relative, README) on the reference plus the step between neighbouring entries times the GPU's sub-texel
-// weight resolution (8 fractional bits on lavapipe as on llvmpipe: 1/256 of a step at most).
-struct Worst {
-  double ratio = 0;
-  std::string where;
-  int over = 0;  // values beyond the allowed error
-};
-Worst worst(const std::vector<float>& gpu, const std::vector<float>& ref, const std::vector<float>& step,
-            const std::vector<float>& points) {
-  Worst w;
-  for (size_t i = 0; i < ref.size(); ++i) {
-    const double tol = std::ldexp(std::fabs(ref[i]), -11) + step[i] / 256 + 1e-6;
-    const double r = std::fabs(gpu[i] - ref[i]) / tol;
-    w.over += !(r < 1);
-    if (r > w.ratio || std::isnan(gpu[i])) {
-      w.ratio = std::isnan(gpu[i]) ? 1e30 : r;
-      const size_t p = i / 3;
-      w.where = "point (" + std::to_string(points[p * 4]) + ", " + std::to_string(points[p * 4 + 1]) + ", " +
-                std::to_string(points[p * 4 + 2]) + ") channel " + std::to_string(i % 3) + ": GPU " +
-                std::to_string(gpu[i]) + ", C++ " + std::to_string(ref[i]);
-    }
-  }
-  return w;
-}
-
-// Random points: x, y, z uniform in [0, 1) (a test scales them), fixed seed; every eighth point has y and z on
-// the edges 0 or 1 (normal incidence, grazing, a mirror, roughness 1), where a lookup clamps.
-std::vector<float> random_points(int n, uint32_t seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> u(0.0f, 1.0f);
-  std::vector<float> p(static_cast<size_t>(n) * 4, 0.0f);
-  for (int i = 0; i < n; ++i)
-    for (int c = 0; c < 3; ++c) p[i * 4 + c] = c > 0 && i % 8 == 0 ? static_cast<float>((i / 8 + c) % 2) : u(rng);
-  return p;
-}
-
-const int kRows = static_cast<int>(std::size(nklut::catalog));
-
-const nklut::Lut& row_of(float x) { return *nklut::catalog[std::min(kRows - 1, static_cast<int>(x * kRows))]; }
+using nk::test::random_points;
+using nk::test::Worst;
+using nk::test::worst;
 
 // nk_lut at (row = floor(x · rows), cos θ = y) against nklut::lookup.
 Worst check_lut(Upload how) {
   const auto pts = random_points(4096, 1);
-  std::vector<float> ref, step;
-  for (size_t i = 0; i < pts.size() / 4; ++i) {
-    const nklut::Lut& lut = row_of(pts[i * 4]);
-    const nklut::Rgb a = nklut::lookup(lut, pts[i * 4 + 1]);
-    // The step between the two entries blended there: the lookup's own slope times one entry's width in cos θ.
-    const float dc = 1.0f / static_cast<float>(lut.meta.size - 1);
-    const nklut::Rgb b = nklut::lookup(lut, std::max(0.0f, pts[i * 4 + 1] - dc));
-    for (float v : {a.r, a.g, a.b}) ref.push_back(v);
-    for (float d : {std::fabs(a.r - b.r), std::fabs(a.g - b.g), std::fabs(a.b - b.b)}) step.push_back(d);
-  }
   Texture t = upload("metals_lut_half.exr", how);
-  const Worst w = worst(run({kLut}, pts, t), ref, step, pts);
+  const Worst w = worst(run({kLut}, pts, t), nk::test::lut_reference(pts), pts);
   Vk::get().free(t);
   return w;
 }
@@ -384,26 +338,11 @@ TEST(Vulkan, LutTestCatchesAFlippedUpload) {
 TEST(Vulkan, RoughTablesReadBackWithinHalfPrecisionOfTheCppLookup) {
   REQUIRE_VULKAN();
   const auto pts = random_points(4096, 2);
-  std::vector<float> ref_e, step_e, ref_ef, step_ef;
-  const nklut::GgxAlbedo& g = nklut::ggx_albedo;
-  const float dmu = 1.0f / (g.mu_count - 1), dr = 1.0f / (g.r_count - 1);
-  for (size_t i = 0; i < pts.size() / 4; ++i) {
-    const nklut::Lut& lut = row_of(pts[i * 4]);
-    const float mu = pts[i * 4 + 1], r = pts[i * 4 + 2];
-    auto at = [&](const float* table, int ch, int c, float m, float rr) {
-      return nklut::bilinear(table, ch, c, g.mu_count, g.r_count, m, rr);
-    };
-    // The step: the sum of the differences to one entry back along each axis.
-    auto push = [&](std::vector<float>& ref, std::vector<float>& step, const float* table, int ch, int c) {
-      const float v = at(table, ch, c, mu, r);
-      ref.push_back(v);
-      step.push_back(std::fabs(v - at(table, ch, c, mu - dmu, r)) + std::fabs(v - at(table, ch, c, mu, r - dr)));
-    };
-    for (int c = 0; c < 3; ++c) push(ref_e, step_e, g.e, 1, 0), push(ref_ef, step_ef, lut.rough->e_f, 3, c);
-  }
+  nk::test::Reference ref_e, ref_ef;
+  nk::test::rough_reference(pts, ref_e, ref_ef);
   Texture t = upload("metals_rough_half.exr");
-  const Worst e = worst(run({kGgxAlbedo}, pts, t), ref_e, step_e, pts);
-  const Worst ef = worst(run({kRoughEf}, pts, t), ref_ef, step_ef, pts);
+  const Worst e = worst(run({kGgxAlbedo}, pts, t), ref_e, pts);
+  const Worst ef = worst(run({kRoughEf}, pts, t), ref_ef, pts);
   Vk::get().free(t);
   EXPECT_LT(e.ratio, 1.0) << e.where;
   EXPECT_LT(ef.ratio, 1.0) << ef.where;
@@ -433,23 +372,9 @@ TEST(Vulkan, FilmTablesReadBackWithinHalfPrecisionOfTheCppLookup) {
   int coated = 0;
   for (const nklut::Lut* lut : nklut::catalog) {
     if (!lut->film) continue;
-    const nklut::FilmLut& f = *lut->film;
     const auto pts = random_points(2048, 3 + ++coated);
-    std::vector<float> ref, step;
-    for (size_t i = 0; i < pts.size() / 4; ++i) {
-      const float c = pts[i * 4 + 1], d = static_cast<float>(f.d_min_nm + pts[i * 4 + 2] * (f.d_max_nm - f.d_min_nm));
-      const float dd = static_cast<float>((f.d_max_nm - f.d_min_nm) / (f.d_count - 1));
-      const nklut::Rgb a = nklut::lookup_film(f, c, d), b = nklut::lookup_film(f, c, d - dd);
-      // Along the angle axis the entries are uniform in √cos θ: one entry back is (√c + 1/(n−1))².
-      const float sc = std::min(1.0f, std::sqrt(c) + 1.0f / (f.mu_count - 1));
-      const nklut::Rgb e = nklut::lookup_film(f, sc * sc, d);
-      for (float v : {a.r, a.g, a.b}) ref.push_back(v);
-      for (float s : {std::fabs(a.r - b.r) + std::fabs(a.r - e.r), std::fabs(a.g - b.g) + std::fabs(a.g - e.g),
-                      std::fabs(a.b - b.b) + std::fabs(a.b - e.b)})
-        step.push_back(s);
-    }
     Texture t = upload(std::string(lut->meta.name) + "_film_half.exr");
-    const Worst w = worst(run(film_params(lut->meta.name), pts, t), ref, step, pts);
+    const Worst w = worst(run(film_params(lut->meta.name), pts, t), nk::test::film_reference(*lut->film, pts), pts);
     Vk::get().free(t);
     EXPECT_LT(w.ratio, 1.0) << lut->meta.name << ": " << w.where;
     std::printf("nk_film %s: worst %.3f of the allowed\n", lut->meta.name, w.ratio);
