@@ -45,9 +45,14 @@ foreach(concept util datasets color optics tool_support nkc microfacet film mult
   add_subdirectory(lib/${concept})
 endforeach()
 
+# nkc rgb-cost's computation (what RGB transport costs, the primaries search), also linked by its tests.
+add_library(nk_rgb_cost STATIC tools/reports/rgb_cost.cpp tools/reports/rgb_cost_report.cpp)
+target_include_directories(nk_rgb_cost PUBLIC tools/reports PRIVATE tools)
+target_link_libraries(nk_rgb_cost PUBLIC nkcore nk_tool_support CLI11::CLI11)
+
 add_executable(nkc tools/nkc.cpp tools/reports/compensation_report.cpp)
 target_include_directories(nkc PRIVATE tools)
-target_link_libraries(nkc PRIVATE nk_outputs CLI11::CLI11 nk_compensation)
+target_link_libraries(nkc PRIVATE nk_outputs CLI11::CLI11 nk_compensation nk_rgb_cost)
 
 # Compile the catalog at build time when the datasets are present; otherwise build against the
 # committed generated/. Outputs regenerate only when the catalog, a dataset or nkc changes.

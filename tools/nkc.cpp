@@ -20,6 +20,7 @@
 #include "input_error.h"
 #include "recipe.h"
 #include "reports/compensation_report.h"
+#include "reports/rgb_cost_report.h"
 
 namespace {
 
@@ -179,6 +180,7 @@ int main(int argc, char** argv) {
       "  nkc film-report                              # coated metals: ramps and RGB thin-film shortcuts -> "
       "out/film_report/\n"
       "  nkc compensation --roughness 0.5,1           # multiple-scattering shortcuts against the random walk\n"
+      "  nkc rgb-cost                                 # what RGB products cost at 2-4 bounces, per space\n"
       "Datasets are found through --data-dir, then $NKC_DATA_DIR, then ../shared/data beside the repository.");
   app.require_subcommand(1);
   CompileCommand compile;
@@ -187,12 +189,19 @@ int main(int argc, char** argv) {
   CLI::App* info_cmd = add_info_command(app, info);
   nk::CompensationReportOptions comp;  // nkc compensation: tools/reports/compensation_report.h
   CLI::App* comp_cmd = nk::add_compensation_command(app, comp);
+  nk::RgbCostOptions rgb_cost;  // nkc rgb-cost: tools/reports/rgb_cost_report.h
+  CLI::App* rgb_cost_cmd = nk::add_rgb_cost_command(app, rgb_cost);
   CLI11_PARSE(app, argc, argv);
   try {
     if (*info_cmd) return run_info(info.file, info.data_dir);
     if (*comp_cmd) {
       comp.manifest = nk::locate_default(comp.manifest);
       return nk::run_compensation(comp);
+    }
+    if (*rgb_cost_cmd) {
+      rgb_cost.manifest = nk::locate_default(rgb_cost.manifest);
+      rgb_cost.scenes = nk::locate_default(rgb_cost.scenes);
+      return nk::run_rgb_cost(rgb_cost);
     }
     return run_compile_command(compile);
   } catch (const std::exception& e) {
