@@ -12,6 +12,8 @@ target_sources(nkc_tests PRIVATE readme_test.cpp cli_options_test.cpp docs_test.
 # docs_test runs every tool's --help against the option lists in docs/; cli_options_test their range checks.
 target_compile_definitions(nkc_tests PRIVATE NKENV_EXE="$<TARGET_FILE:nkenv>" NKSAMPLING_EXE="$<TARGET_FILE:nksampling>")
 target_link_libraries(nkc_tests PRIVATE nkrender_core)  # the report's parts: gnuplot, the crop grid
+target_sources(nkc_tests PRIVATE rgb_cost_test.cpp)
+target_link_libraries(nkc_tests PRIVATE nk_rgb_cost)  # nkc rgb-cost's computation
 add_dependencies(nkc_tests nkc nkrender nkenv nksampling nkreport example_lookup luts)
 # Every test is bounded: the slowest take a few seconds in Release, a few times that under ASan + UBSan.
 gtest_discover_tests(nkc_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)

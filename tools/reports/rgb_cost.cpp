@@ -135,25 +135,37 @@ Point nelder_mead(const std::function<double(const Point&)>& f, const Point& x0,
 }  // namespace
 
 PrimaryFit optimise_primaries(const std::vector<BounceCase>& cases, const Observer& obs, const Illuminant& ill,
-                              const ColorSpace& start, int max_evaluations) {
+                              const Chromaticity& white, PrimaryNorm norm, int max_evaluations) {
+  const ColorSpace named{"nk-metals", {}, {}, {}, white};
   auto objective = [&](const Point& p) {
-    const ColorSpace cs = space_at(p, start);
+    const ColorSpace cs = space_at(p, named);
     if (!valid_space(cs)) return std::numeric_limits<double>::infinity();
-    return summarise_cost(cases, make_colorimetry(obs, ill, cs)).mean_2_to_4;
+    const CostSummary s = summarise_cost(cases, make_colorimetry(obs, ill, cs));
+    return norm == PrimaryNorm::mean ? s.mean_2_to_4 : s.max_2_to_4;
   };
-  Point x{start.red.x, start.red.y, start.green.x, start.green.y, start.blue.x, start.blue.y};
   PrimaryFit fit;
-  double fx = objective(x);
-  ++fit.evaluations;
-  // Restarts with a fresh simplex: Nelder-Mead's simplex can collapse short of a minimum in 6 dimensions.
-  for (double step = 0.05; fit.evaluations < max_evaluations;) {
-    const Point y = nelder_mead(objective, x, step, max_evaluations, fit.evaluations);
-    const double fy = objective(y);
+  Point x{};
+  double fx = std::numeric_limits<double>::infinity();
+  // Three starts (each with a third of the budget), the best kept: on the shipped catalog all three reach the
+  // same minimum, which says it is not an accident of the start.
+  const char* starts[] = {"srgb", "rec2020", "acescg"};
+  for (int k = 0; k < 3; ++k) {
+    const ColorSpace c = color_space(starts[k]);
+    Point p{c.red.x, c.red.y, c.green.x, c.green.y, c.blue.x, c.blue.y};
+    double fp = objective(p);
+    const int budget = max_evaluations * (k + 1) / 3;
     ++fit.evaluations;
-    if (!(fy < fx - 1e-6)) break;
-    x = y, fx = fy, step = 0.02;
+    // Restarts with a fresh simplex: Nelder-Mead's simplex can collapse short of a minimum in 6 dimensions.
+    for (double step = 0.05; fit.evaluations < budget; step = 0.02) {
+      const Point y = nelder_mead(objective, p, step, budget, fit.evaluations);
+      const double fy = objective(y);
+      ++fit.evaluations;
+      if (!(fy < fp - 1e-6)) break;
+      p = y, fp = fy;
+    }
+    if (fp < fx) x = p, fx = fp;
   }
-  fit.space = space_at(x, start);
+  fit.space = space_at(x, named);
   const CostSummary s = summarise_cost(cases, make_colorimetry(obs, ill, fit.space));
   fit.mean = s.mean_2_to_4, fit.max = s.max_2_to_4;
   return fit;

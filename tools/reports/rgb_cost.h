@@ -46,15 +46,17 @@ struct CostSummary {
 CostSummary summarise_cost(const std::vector<BounceCase>& cases, const Colorimetry& space);
 
 // The search for a rendering space for metals: the three primaries' xy chromaticities (white fixed) that
-// minimise the mean ΔE00 of the product over n = 2..4 and every case, by Nelder-Mead (Nelder & Mead 1965; the
-// standard coefficients 1, 2, 1/2, 1/2) from `start`'s primaries, restarted from the best point until a
-// restart no longer improves. Spaces whose white lies outside the primaries' triangle are rejected.
+// minimise the ΔE00 of the product over n = 2..4 and every case, by its mean or its maximum, by Nelder-Mead
+// (Nelder & Mead 1965; coefficients 1, 2, 1/2, 1/2) from the primaries of sRGB, Rec.2020 and ACEScg in turn,
+// each restarted from its best point until a restart no longer improves. One-bounce values stay exact in any
+// space (a LUT is integrated in it); spaces whose white lies outside the primaries' triangle are rejected.
+enum class PrimaryNorm { mean, max };
 struct PrimaryFit {
-  ColorSpace space;
+  ColorSpace space;          // named "nk-metals"
   double mean = 0, max = 0;  // ΔE00 over n = 2..4 at the optimum
   int evaluations = 0;
 };
 PrimaryFit optimise_primaries(const std::vector<BounceCase>& cases, const Observer& obs, const Illuminant& ill,
-                              const ColorSpace& start, int max_evaluations);
+                              const Chromaticity& white, PrimaryNorm norm, int max_evaluations);
 
 }  // namespace nk

@@ -34,8 +34,7 @@ struct Study {
   std::vector<std::string> skipped;  // coated materials
   std::vector<Colorimetry> spaces;   // lib/color's, then the optimised one
   std::vector<CostSummary> summaries;
-  PrimaryFit fit;
-  bool fitted = false;
+  std::vector<PrimaryFit> fits;  // minimising the mean, then the maximum
 };
 
 std::vector<double> angle_grid(double step) {
@@ -168,11 +167,11 @@ std::string markdown(const Study& st, const RgbCostOptions& o, const Recipe& r) 
   s += "## Per metal at 45 deg: n = 2 / 3 / 4\n\n" + angle_table(st, 45) + "\n";
   s += "## The spaces\n\n";
   for (const Colorimetry& c : st.spaces) s += "- " + space_line(c.space) + "\n";
-  if (st.fitted)
+  for (const PrimaryFit& f : st.fits)
     s += fmt::format(
-        "\nThe optimised space (the last) minimises the mean over n = 2..4, every metal and angle, by Nelder-Mead "
-        "from ACEScg's primaries with the white fixed to the illuminant's space white ({} evaluations).\n",
-        st.fit.evaluations);
+        "\n{}: the primaries that minimise the {} ΔE00 over n = 2..4, every metal and angle (Nelder-Mead from "
+        "sRGB's, Rec.2020's and ACEScg's primaries, the white fixed; {} evaluations).\n",
+        f.space.name, f.space.name == "opt-mean" ? "mean" : "largest", f.evaluations);
   s += "\n## Renderer inputs in each space\n\n" + scene_gamut(o.scenes, st);
   return s;
 }
@@ -182,13 +181,15 @@ void plot(const Study& st, const std::string& png, const std::string& dat) {
   const int bounces = static_cast<int>(st.summaries[0].mean.size());
   for (const CostSummary& c : st.summaries) {
     d += "# " + c.space + "\n";
-    for (int n = 1; n <= bounces; ++n) d += fmt::format("{} {:.6g} {:.6g}\n", n, c.mean[n - 1], c.max[n - 1]);
+    for (int n = 2; n <= bounces; ++n) d += fmt::format("{} {:.6g} {:.6g}\n", n, c.mean[n - 1], c.max[n - 1]);
     d += "\n\n";
   }
   write_text_atomically(dat, d);
   std::string s = "set terminal pngcairo size 900,560 font ',11'\nset output '" + png +
-                  "'\nset xlabel 'bounces n'\nset ylabel 'CIEDE2000, (exact 1-bounce RGB)^n against the exact n-bounce "
-                  "colour'\nset key top left\nset grid\nset logscale y\nset xtics 1\nset yrange [0.01:*]\n"
+                  "'\nset xlabel 'bounces n (n = 1 is exact)'\nset ylabel 'CIEDE2000, (exact 1-bounce RGB)^n against "
+                  "the exact n-bounce colour'\nset key top left\nset grid\nset logscale y\nset xtics 1\n"
+                  "set yrange [0.05:*]\n" +
+                  fmt::format("set xrange [1.9:{}.1]\n", bounces) +
                   "set title 'RGB transport cost, every bare metal of the catalog, 0-85 deg: mean (solid), max "
                   "(dashed)'\nplot ";
   for (size_t k = 0; k < st.summaries.size(); ++k) {
@@ -216,14 +217,15 @@ int run_rgb_cost(const RgbCostOptions& o) {
   if (st.cases.empty()) throw std::runtime_error(recipe.catalog + ": no bare metals to compare");
   for (const std::string& name : color_space_names())
     st.spaces.push_back(make_colorimetry(base.observer, base.illuminant, color_space(name)));
-  if (o.evaluations > 0 && o.max_bounces >= 2) {
-    ColorSpace from = color_space("acescg");
-    from.white = color_space("srgb").white;  // D65, the illuminant's own white
-    st.fit = optimise_primaries(st.cases, base.observer, base.illuminant, from, o.evaluations);
-    st.fit.space.name = "optimised";
-    st.spaces.push_back(make_colorimetry(base.observer, base.illuminant, st.fit.space));
-    st.fitted = true;
-  }
+  if (o.evaluations > 0 && o.max_bounces >= 2)
+    for (const PrimaryNorm norm : {PrimaryNorm::mean, PrimaryNorm::max}) {
+      // White: the illuminant's own space white (D65 for the shipped recipe), as sRGB's and Rec.2020's.
+      PrimaryFit f =
+          optimise_primaries(st.cases, base.observer, base.illuminant, base.space.white, norm, o.evaluations);
+      f.space.name = norm == PrimaryNorm::mean ? "opt-mean" : "opt-max";
+      st.spaces.push_back(make_colorimetry(base.observer, base.illuminant, f.space));
+      st.fits.push_back(f);
+    }
   for (const Colorimetry& c : st.spaces) st.summaries.push_back(summarise_cost(st.cases, c));
   std::filesystem::create_directories(o.out);
   const std::string md = markdown(st, o, recipe);
@@ -231,7 +233,7 @@ int run_rgb_cost(const RgbCostOptions& o) {
   out.write_text(o.out + "/rgb_cost.csv", csv(st));
   out.write_text(o.out + "/rgb_cost.md", md);
   out.commit();
-  plot(st, o.out + "/rgb_cost.png", o.out + "/rgb_cost_plot.dat");
+  if (o.max_bounces >= 2) plot(st, o.out + "/rgb_cost.png", o.out + "/rgb_cost_plot.dat");
   std::printf("%s", md.c_str());
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("\nnkc rgb-cost: %s/rgb_cost.csv, .md, .png in %.1f s\n", o.out.c_str(), s);
