@@ -252,7 +252,7 @@ TEST(Docs, OptionListsAreTheHelp) {
 TEST(Docs, EveryCommandHasAnOptionsList) {
   const auto lists = docs_option_lists();
   std::set<std::string> required = {"nkc compile",      "nkc info",  "nkc report",       "nkc film-report",
-                                    "nkc compensation", "nkrender",  "nkrender compare", "nkrender fresnel-maps",
+                                    "nkc compensation", "nkc rgb-cost", "nkrender",  "nkrender compare", "nkrender fresnel-maps",
                                     "nkenv studio",     "nkenv sky", "nksampling"};
   for (const std::string tool : {"nkc", "nkrender", "nkenv"})
     for (const auto& sub : subcommands(help_of(tool))) required.insert(tool + " " + sub);
