@@ -119,6 +119,16 @@ std::string angle_table(const Study& st, double angle) {
   return s;
 }
 
+// The most negative component of `from`'s pure red, green and blue expressed in `to`.
+double lowest_primary(const std::string& from, const ColorSpace& to) {
+  const Mat3 m = mul(inverse(display_matrix(to)), display_matrix(color_space(from)));
+  double lowest = 0;
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i)
+      if (m[i][j] < -1e-9) lowest = std::min(lowest, m[i][j]);  // not the rounding of a space into itself
+  return lowest;
+}
+
 // Diffuse albedos of the shipped scenes (linear sRGB, as they are written) in each space: how many leave [0, 1].
 std::string scene_gamut(const std::string& dir, const Study& st) {
   std::vector<Vec3> albedos;
@@ -136,7 +146,9 @@ std::string scene_gamut(const std::string& dir, const Study& st) {
   }
   std::string s = fmt::format(
       "{} diffuse albedos in the {} scenes of {}/, written as linear sRGB, converted to each space (Bradford between "
-      "the whites):\n\n| space | outside [0, 1] | most negative component |\n|---|---|---|\n",
+      "the whites), and the most negative component of a saturated input, the pure primaries of sRGB and of "
+      "Rec.2020:\n\n| space | albedos outside [0, 1] | their most negative component | sRGB primaries | Rec.2020 "
+      "primaries |\n|---|---|---|---|---|\n",
       albedos.size(), files.size(), std::filesystem::path(dir).filename().string());
   for (const Colorimetry& c : st.spaces) {
     const Mat3 from_srgb = inverse(display_matrix(c.space));
@@ -148,7 +160,8 @@ std::string scene_gamut(const std::string& dir, const Study& st) {
       for (double x : v) out |= x < -1e-6 || x > 1 + 1e-6, lowest = std::min(lowest, x);
       outside += out;
     }
-    s += fmt::format("| {} | {} of {} | {:.3f} |\n", c.space.name, outside, albedos.size(), lowest);
+    s += fmt::format("| {} | {} of {} | {:.3f} | {:.3f} | {:.3f} |\n", c.space.name, outside, albedos.size(), lowest,
+                     lowest_primary("srgb", c.space), lowest_primary("rec2020", c.space));
   }
   return s;
 }
@@ -156,7 +169,7 @@ std::string scene_gamut(const std::string& dir, const Study& st) {
 std::string markdown(const Study& st, const RgbCostOptions& o, const Recipe& r) {
   std::string s = "# What an RGB renderer pays even with exact LUTs (CIEDE2000)\n\n";
   s += fmt::format(
-      "n bounces off the same metal at the same angle: the exact colour (the {} -weighted CIE integral of R(lambda, "
+      "n bounces off the same metal at the same angle: the exact colour (the {}-weighted CIE integral of R(lambda, "
       "theta)^n, {} to {} nm by {} nm, through each space's own XYZ -> RGB) against the RGB product (the exact "
       "one-bounce RGB)^n. {} metals x {} angles (0 to 85 deg by {} deg); coated materials skipped:",
       r.illuminant, r.grid.start_nm, r.grid.end_nm, r.grid.step_nm, st.cases.size() / angle_grid(o.angle_step).size(),
