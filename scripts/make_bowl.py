@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Writes scenes/bowl.obj: a hemispherical bowl (inner radius 1, wall 0.06) opening up (+y), its lowest point
-at the origin, with smooth vertex normals: the gold bowl of scenes/interreflections.json. Run from the
+at the origin, with smooth vertex normals and every face wound counter-clockwise about its normals: the gold bowl of scenes/interreflections.json. Run from the
 repository root: scripts/make_bowl.py > scenes/bowl.obj"""
 import math
 
@@ -22,7 +22,7 @@ def shell(radius, inward):
     ring = lambda j, i: base + 1 + (j - 1) * SEG_U + i % SEG_U  # 0-based index of ring j >= 1
     for i in range(SEG_U):  # the cap round the pole, then quads as two triangles
         tri = (base, ring(1, i), ring(1, i + 1))
-        f.append(tri if inward else tri[::-1])
+        f.append(tri[::-1] if inward else tri)
     for j in range(1, SEG_V):
         for i in range(SEG_U):
             a, b, c, d = ring(j, i), ring(j, i + 1), ring(j + 1, i + 1), ring(j + 1, i)
@@ -43,5 +43,5 @@ for tri in f:
     print("f " + " ".join("%d//%d" % (k + 1, k + 1) for k in tri))
 for i in range(SEG_U):  # the flat rim between the two shells, facing up
     a, b, c, d = inner(i), inner(i + 1), outer(i + 1), outer(i)
-    print("f " + " ".join("%d//%d" % (k + 1, up + 1) for k in (a, d, c)))
-    print("f " + " ".join("%d//%d" % (k + 1, up + 1) for k in (a, c, b)))
+    print("f " + " ".join("%d//%d" % (k + 1, up + 1) for k in (a, c, d)))
+    print("f " + " ".join("%d//%d" % (k + 1, up + 1) for k in (a, b, c)))

@@ -163,6 +163,7 @@ PrimaryFit optimise_primaries(const std::vector<BounceCase>& cases, const Observ
       if (!(fy < fp - 1e-6)) break;
       p = y, fp = fy;
     }
+    fit.from_start.push_back(fp);
     if (fp < fx) x = p, fx = fp;
   }
   fit.space = space_at(x, named);

@@ -55,6 +55,7 @@ struct PrimaryFit {
   ColorSpace space;          // named "nk-metals"
   double mean = 0, max = 0;  // ΔE00 over n = 2..4 at the optimum
   int evaluations = 0;
+  std::vector<double> from_start;  // the norm each start reached (sRGB's, Rec.2020's, ACEScg's primaries)
 };
 PrimaryFit optimise_primaries(const std::vector<BounceCase>& cases, const Observer& obs, const Illuminant& ill,
                               const Chromaticity& white, PrimaryNorm norm, int max_evaluations);

@@ -37,9 +37,12 @@ struct Study {
   std::vector<PrimaryFit> fits;  // minimising the mean, then the maximum
 };
 
+// 0 to 85° by `step`, and 45° (the figures) whatever the step.
 std::vector<double> angle_grid(double step) {
   std::vector<double> a;
   for (int i = 0; i * step <= 85 + 1e-9; ++i) a.push_back(i * step);
+  if (std::none_of(a.begin(), a.end(), [](double x) { return std::abs(x - 45) < 1e-9; }))
+    a.insert(std::upper_bound(a.begin(), a.end(), 45.0), 45.0);
   return a;
 }
 
@@ -171,7 +174,7 @@ std::string markdown(const Study& st, const RgbCostOptions& o, const Recipe& r) 
   s += fmt::format(
       "n bounces off the same metal at the same angle: the exact colour (the {}-weighted CIE integral of R(lambda, "
       "theta)^n, {} to {} nm by {} nm, through each space's own XYZ -> RGB) against the RGB product (the exact "
-      "one-bounce RGB)^n. {} metals x {} angles (0 to 85 deg by {} deg); coated materials skipped:",
+      "one-bounce RGB)^n. {} metals x {} angles (0 to 85 deg by {} deg, and 45); coated materials skipped:",
       r.illuminant, r.grid.start_nm, r.grid.end_nm, r.grid.step_nm, st.cases.size() / angle_grid(o.angle_step).size(),
       angle_grid(o.angle_step).size(), o.angle_step);
   for (const auto& n : st.skipped) s += " " + n;
@@ -183,8 +186,10 @@ std::string markdown(const Study& st, const RgbCostOptions& o, const Recipe& r) 
   for (const PrimaryFit& f : st.fits)
     s += fmt::format(
         "\n{}: the primaries that minimise the {} ΔE00 over n = 2..4, every metal and angle (Nelder-Mead from "
-        "sRGB's, Rec.2020's and ACEScg's primaries, the white fixed; {} evaluations).\n",
-        f.space.name, f.space.name == "opt-mean" ? "mean" : "largest", f.evaluations);
+        "sRGB's, Rec.2020's and ACEScg's primaries, the white fixed; {} evaluations; the three starts reached "
+        "{:.4f}, {:.4f} and {:.4f}).\n",
+        f.space.name, f.space.name == "opt-mean" ? "mean" : "largest", f.evaluations, f.from_start.at(0),
+        f.from_start.at(1), f.from_start.at(2));
   s += "\n## Renderer inputs in each space\n\n" + scene_gamut(o.scenes, st);
   return s;
 }
