@@ -251,9 +251,9 @@ TEST(Docs, OptionListsAreTheHelp) {
 // Every command has a list: those named here, and every subcommand a tool's --help shows.
 TEST(Docs, EveryCommandHasAnOptionsList) {
   const auto lists = docs_option_lists();
-  std::set<std::string> required = {"nkc compile",      "nkc info",  "nkc report",       "nkc film-report",
-                                    "nkc compensation", "nkc rgb-cost", "nkrender",  "nkrender compare", "nkrender fresnel-maps",
-                                    "nkenv studio",     "nkenv sky", "nksampling"};
+  std::set<std::string> required = {"nkc compile",           "nkc info",     "nkc report", "nkc film-report",
+                                    "nkc compensation",      "nkc rgb-cost", "nkrender",   "nkrender compare",
+                                    "nkrender fresnel-maps", "nkenv studio", "nkenv sky",  "nksampling"};
   for (const std::string tool : {"nkc", "nkrender", "nkenv"})
     for (const auto& sub : subcommands(help_of(tool))) required.insert(tool + " " + sub);
   for (const auto& command : required)
