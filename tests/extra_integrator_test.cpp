@@ -25,14 +25,14 @@ const IntegratorRegistrar kAlbedo("albedo",
                                   [](const IntegratorSettings&) { return std::make_unique<AlbedoIntegrator>(); });
 
 TEST(ExtraIntegrator, IsListedAfterTheBuiltInOnesAndInTheErrorText) {
-  EXPECT_EQ(integrator_names(), (std::vector<std::string>{"path", "bdpt", "path+light", "albedo"}));
+  EXPECT_EQ(integrator_names(), (std::vector<std::string>{"path", "bdpt", "path+light", "vcm", "vm", "bpt", "albedo"}));
   IntegratorSettings unknown;
   unknown.name = "nope";
   try {
     make_integrator(unknown);
     FAIL() << "no error for an unknown integrator";
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "unknown integrator 'nope': expected path, bdpt, path+light or albedo");
+    EXPECT_STREQ(e.what(), "unknown integrator 'nope': expected path, bdpt, path+light, vcm, vm, bpt or albedo");
   }
   EXPECT_THROW(register_integrator("albedo", [](const IntegratorSettings&) { return nullptr; }), std::logic_error);
 }

@@ -43,10 +43,26 @@ void add_render_options(CLI::App& app, RenderOptions& o) {
       ->capture_default_str()
       ->check(range(0, 1000));
   app.add_option("--integrator", o.integrator,
-                 "path (path tracing with next-event estimation), bdpt (bidirectional: converges on caustics) or "
-                 "path+light (only the path-tracing and light-tracing strategies of bdpt: cheaper, caustics too)")
+                 "path (path tracing with next-event estimation), bdpt (bidirectional: converges on caustics), "
+                 "path+light (only the path-tracing and light-tracing strategies of bdpt: cheaper, caustics too), "
+                 "vcm (vertex connection and merging: also caustics seen in mirrors; spp is its iterations), vm "
+                 "(vcm's merging only) or bpt (vcm's connections only)")
       ->capture_default_str()
       ->check(CLI::IsMember(nkr::integrator_names()));
+  app.add_option("--vcm-radius", o.rs.integrator.vcm_radius,
+                 "vcm, vm: the first iteration's merge radius in scene units (0: 0.003 x the scene's radius)")
+      ->capture_default_str()
+      ->check(non_negative());
+  app.add_option("--vcm-alpha", o.rs.integrator.vcm_alpha,
+                 "vcm, vm: the merge radius shrinks as iteration^((alpha - 1) / 2); spp is the iteration count")
+      ->capture_default_str()
+      ->check(CLI::Validator(
+          [](std::string& in) {
+            double v = 0;
+            if (CLI::detail::lexical_cast(in, v) && v > 0 && v <= 1) return std::string();
+            return "expected a number in (0, 1], got " + in;
+          },
+          "(0, 1]"));
   app.add_option("--sampler", o.rs.sampler, "sampling strategy")
       ->capture_default_str()
       ->check(CLI::IsMember(nkr::sampler_names()));

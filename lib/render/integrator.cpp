@@ -5,6 +5,7 @@
 
 #include "bdpt.h"
 #include "path_tracer.h"
+#include "vcm.h"
 
 namespace nkr {
 namespace {
@@ -20,6 +21,9 @@ std::vector<Entry>& registry() {
       {"path", make_path_tracer},
       {"bdpt", [](const IntegratorSettings& s) { return make_bdpt(s, Strategies::all); }},
       {"path+light", [](const IntegratorSettings& s) { return make_bdpt(s, Strategies::path_and_light); }},
+      {"vcm", [](const IntegratorSettings& s) { return make_vcm(s, VcmMode::vcm); }},
+      {"vm", [](const IntegratorSettings& s) { return make_vcm(s, VcmMode::vm); }},
+      {"bpt", [](const IntegratorSettings& s) { return make_vcm(s, VcmMode::bpt); }},
   };
   return entries;
 }

@@ -20,6 +20,8 @@ struct IntegratorSettings {
   std::string name = "path";  // a registered integrator: path, bdpt, path+light, ... (integrator_names())
   int max_depth = 8;          // bounces
   int rr_depth = 3;           // Russian roulette starts after this many bounces
+  float vcm_radius = 0;       // vcm, vm: the first iteration's merge radius (0: from the scene's size, vcm.h)
+  float vcm_alpha = 0.75f;    // vcm, vm: the radius shrinks as iteration^((alpha - 1) / 2)
 };
 
 struct RenderSettings {

@@ -1,0 +1,489 @@
+#include "vcm.h"
+
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <cmath>
+#include <ctime>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include "bdpt.h"
+#include "hash_grid.h"
+#include "path_vertex.h"
+#include "pixel_integrator.h"
+
+namespace nkr {
+namespace {
+
+constexpr int kTile = 16;
+
+long long thread_cpu_ns() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec * 1000000000LL + t.tv_nsec;
+}
+
+// The light pass draws only the light subpath's dimensions, so they come first: a structured sampler then
+// serves its light point, first direction and first bounces from its own sets. The camera pass draws as
+// BDPT's camera side (the path tracer's layout).
+SampleLayout light_pass_layout() {
+  SampleLayout l;
+  l[Dim::emit_point] = {0, 0}, l[Dim::emit_dir] = {1, 0};
+  l[Dim::light_bsdf_dir] = {2, 2}, l[Dim::lens_point] = {3, 2};
+  l[Dim::emit_pick] = {0, 0}, l[Dim::light_bsdf_pick] = {1, 2}, l[Dim::light_roulette] = {2, 2};
+  return l;
+}
+
+// Which strategies a mode weighs and uses, and the merges' density factor η = π r² N_light (Georgiev et al.
+// 2012, eq. 12: a merge at x_j has density p_conn(s = j) · p→(x_j) · π r², N_light of them per camera path).
+struct Mis {
+  bool connect, merge;
+  double eta;
+};
+
+// Every pixel's light subpath of one iteration, and the vertices among them that merges gather.
+struct LightPaths {
+  std::vector<Vertex> v;
+  std::vector<uint32_t> first;  // pixel p's subpath is v[first[p], first[p] + count[p])
+  std::vector<uint16_t> count;
+  std::vector<uint32_t> merge_v;  // per grid point: its vertex in v
+  std::vector<uint16_t> merge_j;  // and its index in its subpath (≥ 1)
+  HashGrid grid;
+};
+
+struct Pass {
+  PathContext pc;
+  Mis mis;
+  int width, height;
+  float radius;
+  const LightPaths* light = nullptr;
+};
+
+// The densities of one full path x_0 (on a light) ... x_{n−1} (the camera) as the strategies sample it: fwd
+// from the light's side, rev from the camera's, per unit area (pbrt-v3 §16.3.4's pdfFwd / pdfRev).
+struct Chain {
+  int n = 0;
+  std::vector<double> fwd, rev;
+  std::vector<uint8_t> delta;
+  double nee0 = 0;  // x_0's density under next-event estimation from x_1 (0 when x_1 is not a surface)
+};
+
+// The path light[0 .. s) followed by cam[t − 1] ... cam[0]; `sampled` stands for light[0] when s = 1 and
+// for cam[0] when t = 1 (as mis_weight's). The four densities the join changes are recomputed.
+void build_chain(const PathContext& c, const Vertex* light, int s, const Vertex* cam, int t, const Vertex& sampled,
+                 Chain& ch) {
+  const int n = s + t;
+  ch.n = n, ch.fwd.assign(n, 0), ch.rev.assign(n, 0), ch.delta.assign(n, 0);
+  auto v = [&](int i) -> const Vertex& {
+    if (i < s) return s == 1 ? sampled : light[i];
+    const int j = n - 1 - i;
+    return t == 1 ? sampled : cam[j];
+  };
+  for (int i = 0; i < n; ++i) {
+    const Vertex& x = v(i);
+    ch.delta[i] = x.delta;
+    ch.fwd[i] = i < s ? x.pdf_fwd : x.pdf_rev;
+    ch.rev[i] = i < s ? x.pdf_rev : x.pdf_fwd;
+  }
+  if (s > 0) {
+    const Vertex &a = v(s - 1), &b = v(s);
+    const Vertex* a_prev = s > 1 ? &v(s - 2) : nullptr;
+    const Vertex* b_prev = t > 1 ? &v(s + 1) : nullptr;
+    ch.fwd[s] = pdf(c, a, a_prev, b);
+    ch.rev[s - 1] = pdf(c, b, b_prev, a);
+    if (b_prev) ch.fwd[s + 1] = pdf(c, b, &a, *b_prev);
+    if (a_prev) ch.rev[s - 2] = pdf(c, a, &b, *a_prev);
+  } else {
+    ch.fwd[0] = pdf_light_origin(c.s, v(0).light);
+    if (n > 1) ch.fwd[1] = pdf_emit(v(0), v(1));
+  }
+  ch.nee0 = n > 1 && v(1).type == Vertex::kSurface ? pdf_nee(c.s, v(0), v(1)) : 0;
+}
+
+// The power-heuristic weight of one strategy of the chain's path: the join with s = ref light vertices, or
+// with `merge`, the merge at x_ref. Densities relative to p_conn(ref) are walked outwards from it (delta
+// vertices: 0 stands for 1, pbrt's remap0); next-event estimation (s = 1) draws x_0 with nee0 instead of
+// the light subpath's density.
+double mis_weight_vcm(const Chain& ch, const Mis& m, int ref, bool merge) {
+  const int n = ch.n;
+  thread_local std::vector<double> r;
+  r.assign(n, 0);
+  auto remap = [](double x) { return x != 0 ? x : 1; };
+  r[ref] = 1;
+  for (int s = ref + 1; s < n; ++s) r[s] = r[s - 1] * remap(ch.fwd[s - 1]) / remap(ch.rev[s - 1]);
+  for (int s = ref - 1; s >= 0; --s) r[s] = r[s + 1] * remap(ch.rev[s]) / remap(ch.fwd[s]);
+  const double k = ch.fwd[0] > 0 ? ch.nee0 / ch.fwd[0] : 0;
+  auto conn = [&](int s) { return s == 1 ? r[1] * k : r[s]; };
+  auto mrg = [&](int j) { return r[j] * remap(ch.fwd[j]) * m.eta; };
+  const double own = merge ? mrg(ref) : conn(ref);
+  if (!(own > 0)) return 0;
+  double sum = 0;
+  for (int s = 0; s < n; ++s)
+    if (s == 0 || (m.connect && !ch.delta[s - 1] && !ch.delta[s])) {
+      const double q = conn(s) / own;
+      sum += q * q;
+    }
+  if (m.merge)
+    for (int j = 1; j + 1 < n; ++j)
+      if (!ch.delta[j]) {
+        const double q = mrg(j) / own;
+        sum += q * q;
+      }
+  return sum > 0 ? 1 / sum : 0;
+}
+
+double weigh(const Pass& p, const Vertex* light, int s, const Vertex* cam, int t, const Vertex& sampled) {
+  thread_local Chain ch;
+  build_chain(p.pc, light, s, cam, t, sampled, ch);
+  return mis_weight_vcm(ch, p.mis, s, false);
+}
+
+Color finite_or_zero(Color c) { return finite(c) ? c : Color{}; }
+
+// t = 1: light vertex si − 1 joined to a lens point and splatted; false when it does not reach the film.
+bool light_tracing(const Pass& p, const Vertex* light, int si, Sampler& sampler, Splat& splat) {
+  const Scene& s = p.pc.s;
+  const P2 u = sampler.get2d(Dim::lens_point);
+  const Vertex& qs = light[si - 1];
+  if (qs.delta) return false;
+  Vertex cam;
+  cam.type = Vertex::kCamera, cam.p = s.camera.lens_point(u);
+  P2 raster;
+  if (!s.camera.raster(cam.p, qs.p, p.pc.aspect, raster)) return false;
+  const V3 d = cam.p - qs.p;
+  const float d2 = dot(d, d);
+  const V3 w = d / std::sqrt(d2);
+  // We / pdf with pdf = d² / (cos θ · lens area) per unit solid angle at qs (pbrt-v3's Sample_Wi).
+  const float cos_cam = dot(w, normalize(s.camera.position - s.camera.look_at));
+  const float we = s.camera.importance(-w, p.pc.aspect) * cos_cam * s.camera.lens_area() / d2;
+  const Color contrib = qs.beta * bsdf_f(s, qs, w, true) * (std::abs(dot(w, qs.ns)) * we);
+  if (!nonzero(contrib) || !visible(s, qs, cam)) return false;
+  const int px = std::min(p.width - 1, static_cast<int>(raster.x * p.width)),
+            py = std::min(p.height - 1, static_cast<int>(raster.y * p.height));
+  splat = {static_cast<uint32_t>(py * p.width + px),
+           finite_or_zero(contrib * static_cast<float>(weigh(p, light, si, nullptr, 1, cam)))};
+  return true;
+}
+
+// s = 1, next-event estimation from camera vertex t − 1 (BDPT's). Merging alone keeps only the
+// environment map's (escaping camera paths are weighed against it).
+Color next_event(const Pass& p, const Vertex* cam, int t, Sampler& sampler) {
+  const Scene& s = p.pc.s;
+  const Vertex& pt = cam[t - 1];
+  const float u_pick = sampler.get1d(Dim::light_pick);
+  const P2 u = sampler.get2d(Dim::light_point);
+  if (pt.delta) return {};
+  const V3 x = pt.p + pt.ng * kRayEpsilon;
+  LightSample ls;
+  if (!sample_light(s, x, u_pick, u, ls) || (!p.mis.connect && ls.light >= 0)) return {};
+  const Color contrib = pt.beta * bsdf_f(s, pt, ls.wi, false) * ls.le * (std::abs(dot(ls.wi, pt.ns)) / ls.pdf);
+  if (!nonzero(contrib) || s.occluded({x, ls.wi}, ls.dist * (1 - 1e-4f))) return {};
+  if (ls.light < 0) return contrib * power_heuristic(ls.pdf, pdf_dir(p.pc, pt, cam[t - 2], ls.wi));
+  Vertex sampled;
+  sampled.type = Vertex::kLight, sampled.light = ls.light, sampled.le = ls.le, sampled.p = ls.p;
+  sampled.ng = sampled.ns = ls.n;
+  sampled.pdf_fwd = pdf_light_origin(s, ls.light);
+  return contrib * static_cast<float>(weigh(p, nullptr, 1, cam, t, sampled));
+}
+
+// s, t ≥ 2: light vertex si − 1 joined to camera vertex t − 1.
+Color connect(const Pass& p, const Vertex* light, int si, const Vertex* cam, int t) {
+  const Vertex &qs = light[si - 1], &pt = cam[t - 1];
+  if (qs.delta || pt.delta) return {};
+  const V3 w = normalize(pt.p - qs.p);
+  const Color contrib =
+      qs.beta * bsdf_f(p.pc.s, qs, w, true) * bsdf_f(p.pc.s, pt, -w, false) * pt.beta * geometry(qs, pt);
+  if (!nonzero(contrib) || !visible(p.pc.s, qs, pt)) return {};
+  return contrib * static_cast<float>(weigh(p, light, si, cam, t, Vertex{}));
+}
+
+// The merges at camera vertex t − 1: every stored light vertex y within the radius, as the density estimate
+// f(z, y.wo) · y.beta / (π r² N_light), each weighed as the merge at x_j of the path light[0 .. j) z cam....
+Color merge(const Pass& p, const Vertex* cam, int t) {
+  const Vertex& z = cam[t - 1];
+  if (z.delta) return {};
+  const LightPaths& lp = *p.light;
+  const double norm = p.mis.eta;  // π r² N_light
+  Color sum{};
+  thread_local Chain ch;
+  lp.grid.for_each_near(z.p, p.radius, [&](uint32_t i) {
+    const int j = lp.merge_j[i];
+    if (j + t > p.pc.set.max_depth + 2) return;
+    const Vertex& y = lp.v[lp.merge_v[i]];
+    if (dot(y.ng, z.ng) <= 0) return;  // the other side of a thin wall
+    const Color f = bsdf_f(p.pc.s, z, y.wo, false);
+    if (!nonzero(f)) return;
+    const Vertex* light = &y - j;
+    build_chain(p.pc, light, j, cam, t, light[0], ch);
+    ch.fwd[j] = y.pdf_fwd;  // the merged vertex as the light subpath sampled it
+    const Color c = z.beta * f * y.beta * static_cast<float>(mis_weight_vcm(ch, p.mis, j, true) / norm);
+    if (finite(c)) sum += c;
+  });
+  return sum;
+}
+
+// One camera subpath of pixel `pixel` joined to that pixel's light subpath and merged with the grid.
+Color camera_estimate(const Pass& p, const Ray& ray, Sampler& sampler, uint32_t pixel) {
+  const IntegratorSettings& set = p.pc.set;
+  thread_local std::vector<Vertex> cam_path;
+  cam_path.resize(set.max_depth + 2);
+  const Vertex* cam = cam_path.data();
+  Color l{};
+  const int nc = camera_subpath(p.pc, ray, sampler, cam_path.data(), l);
+  const Vertex* light = p.light->v.data() + p.light->first[pixel];
+  const int nl = p.light->count[pixel];
+  const bool nee = p.pc.s.light_count() > 0;
+  for (int t = 2; t <= nc; ++t) {
+    const Vertex& pt = cam[t - 1];
+    if (nonzero(pt.le)) {  // s = 0
+      const float w = pt.light < 0 ? 1 : static_cast<float>(weigh(p, nullptr, 0, cam, t, Vertex{}));
+      l += finite_or_zero(pt.beta * pt.le * w);
+    }
+    if (nee && t - 1 <= set.max_depth) l += finite_or_zero(next_event(p, cam, t, sampler));
+    if (p.mis.connect)
+      for (int si = 2; si <= nl && si + t - 2 <= set.max_depth; ++si)
+        l += finite_or_zero(connect(p, light, si, cam, t));
+    if (p.mis.merge) l += merge(p, cam, t);
+  }
+  return finite_or_zero(l);
+}
+
+struct Tiles {
+  int x, y, count;
+  Tiles(int width, int height) : x((width + kTile - 1) / kTile), y((height + kTile - 1) / kTile), count(x * y) {}
+  template <typename F>
+  void for_each_pixel(int t, int width, int height, F&& f) const {
+    const int x0 = (t % x) * kTile, y0 = (t / x) * kTile;
+    for (int py = y0; py < std::min(y0 + kTile, height); ++py)
+      for (int px = x0; px < std::min(x0 + kTile, width); ++px) f(px, py);
+  }
+};
+
+// job(tile, worker) for every tile, from `threads` workers; the caller's thread reports progress meanwhile.
+// Returns the workers' CPU time in ns.
+template <typename Job>
+long long for_each_tile(int threads, int tiles, const std::atomic<bool>* cancel, const std::function<void(int)>& tick,
+                        Job&& job) {
+  std::atomic<int> next{0}, done{0}, running{threads};
+  std::atomic<long long> cpu{0};
+  std::mutex mutex;
+  std::condition_variable finished;
+  std::vector<std::thread> pool;
+  for (int w = 0; w < threads; ++w)
+    pool.emplace_back([&, w] {
+      const long long start = thread_cpu_ns();
+      for (int t; (t = next.fetch_add(1)) < tiles && !(cancel && cancel->load()); done.fetch_add(1)) job(t, w);
+      cpu.fetch_add(thread_cpu_ns() - start);
+      std::lock_guard<std::mutex> lock(mutex);
+      if (--running == 0) finished.notify_one();
+    });
+  {  // woken when the last worker ends, not at the next tick: an iteration of a small image takes milliseconds
+    std::unique_lock<std::mutex> lock(mutex);
+    while (!finished.wait_for(lock, std::chrono::milliseconds(100), [&] { return running.load() == 0; }))
+      if (tick) tick(done.load());
+  }
+  for (auto& th : pool) th.join();
+  return cpu.load();
+}
+
+struct Workers {
+  std::vector<std::unique_ptr<Sampler>> camera, light;
+};
+
+// The light pass of iteration `it`: every pixel's light subpath (in tile order), its light-tracing splats
+// into `film`, and the grid of its mergeable vertices.
+long long light_pass(const Pass& p, const RenderSettings& rs, int it, int threads, Workers& w, LightPaths& lp,
+                     SplatFilm* film, const std::atomic<bool>* cancel, const std::function<void(int)>& tick) {
+  const Tiles tiles(rs.width, rs.height);
+  struct TileOut {
+    std::vector<Vertex> v;
+    std::vector<std::pair<uint32_t, uint16_t>> paths;  // pixel, vertex count
+  };
+  std::vector<TileOut> out(tiles.count);
+  const int max_n = p.pc.set.max_depth + 1;
+  const long long cpu = for_each_tile(threads, tiles.count, cancel, tick, [&](int t, int wi) {
+    Sampler& sampler = *w.light[wi];
+    TileOut& o = out[t];
+    std::vector<Splat> splats;
+    tiles.for_each_pixel(t, rs.width, rs.height, [&](int x, int y) {
+      sampler.start(x, y, it, rs.spp);
+      const size_t base = o.v.size();
+      o.v.resize(base + max_n);
+      const int n = light_subpath(p.pc, sampler, &o.v[base]);
+      o.v.resize(base + n);
+      o.paths.push_back({static_cast<uint32_t>(y * rs.width + x), static_cast<uint16_t>(n)});
+      if (!film) return;
+      Splat splat;
+      for (int si = 2; si <= n; ++si)
+        if (light_tracing(p, &o.v[base], si, sampler, splat) && nonzero(splat.l)) splats.push_back(splat);
+    });
+    if (film) film->submit(t, std::move(splats));
+  });
+  size_t total = 0;
+  for (const TileOut& o : out) total += o.v.size();
+  lp.v.clear(), lp.v.reserve(total), lp.merge_v.clear(), lp.merge_j.clear();
+  lp.first.assign(static_cast<size_t>(rs.width) * rs.height, 0), lp.count.assign(lp.first.size(), 0);
+  std::vector<V3> points;
+  for (TileOut& o : out) {
+    size_t k = 0;
+    for (const auto& [pixel, n] : o.paths) {
+      lp.first[pixel] = static_cast<uint32_t>(lp.v.size()), lp.count[pixel] = n;
+      for (int j = 0; j < n; ++j, ++k) {
+        const Vertex& x = o.v[k];
+        if (p.mis.merge && j >= 1 && !x.delta) {
+          lp.merge_v.push_back(static_cast<uint32_t>(lp.v.size())), lp.merge_j.push_back(static_cast<uint16_t>(j));
+          points.push_back(x.p);
+        }
+        lp.v.push_back(x);
+      }
+    }
+    o = TileOut{};
+  }
+  if (p.mis.merge) lp.grid.build(points, p.radius);
+  return cpu;
+}
+
+long long camera_pass(const Pass& p, const RenderSettings& rs, int it, int threads, Workers& w,
+                      std::vector<double>& sum, const std::atomic<bool>* cancel, const std::function<void(int)>& tick) {
+  const Tiles tiles(rs.width, rs.height);
+  return for_each_tile(threads, tiles.count, cancel, tick, [&](int t, int wi) {
+    Sampler& sampler = *w.camera[wi];
+    tiles.for_each_pixel(t, rs.width, rs.height, [&](int x, int y) {
+      sampler.start(x, y, it, rs.spp);
+      const P2 pixel = sampler.get2d(Dim::pixel), lens = sampler.get2d(Dim::lens);
+      const Ray ray = p.pc.s.camera.ray((x + pixel.x) / rs.width, (y + pixel.y) / rs.height, p.pc.aspect, lens);
+      const uint32_t px = static_cast<uint32_t>(y * rs.width + x);
+      const Color l = camera_estimate(p, ray, sampler, px);
+      double* d = &sum[px * 3];
+      d[0] += l.r, d[1] += l.g, d[2] += l.b;
+    });
+  });
+}
+
+class Vcm final : public Integrator {
+ public:
+  Vcm(const IntegratorSettings& settings, VcmMode mode) : settings_(settings), mode_(mode) {}
+  Image render(const Scene& scene, const RenderSettings& rs, RenderStats& stats, const ProgressFn& progress,
+               const std::atomic<bool>* cancel) const override;
+
+ private:
+  IntegratorSettings settings_;
+  VcmMode mode_;
+};
+
+Pass make_pass(const Scene& scene, const RenderSettings& rs, const IntegratorSettings& set, VcmMode mode, int it,
+               float base_radius) {
+  const float aspect = static_cast<float>(rs.width) / rs.height;
+  Pass p{PathContext{scene, set, aspect}, {}, rs.width, rs.height, 0};
+  // Knaus & Zwicker 2011: r_i² ∝ i^(α − 1) keeps the estimate consistent.
+  p.radius = base_radius * std::pow(static_cast<float>(it + 1), (set.vcm_alpha - 1) / 2);
+  const double n_light = static_cast<double>(rs.width) * rs.height;
+  p.mis = {mode != VcmMode::vm, mode != VcmMode::bpt, kPi * static_cast<double>(p.radius) * p.radius * n_light};
+  return p;
+}
+
+Workers make_workers(const RenderSettings& rs, int threads, const SampleLayout& camera, const SampleLayout& light) {
+  Workers w;
+  for (int i = 0; i < threads; ++i) {
+    w.camera.push_back(make_sampler(rs.sampler, rs.seed, rs.sampler_options));
+    w.camera.back()->set_layout(camera);
+    // Another seed: the light subpaths must not be correlated with the camera subpaths they are joined to.
+    w.light.push_back(make_sampler(rs.sampler, rs.seed ^ 0x9e3779b97f4a7c15ULL, rs.sampler_options));
+    w.light.back()->set_layout(light);
+  }
+  return w;
+}
+
+int thread_count(const RenderSettings& rs) {
+  return rs.threads > 0 ? rs.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+Image Vcm::render(const Scene& scene, const RenderSettings& rs, RenderStats& stats, const ProgressFn& progress,
+                  const std::atomic<bool>* cancel) const {
+  const auto start = std::chrono::steady_clock::now();
+  const int threads = thread_count(rs);
+  const SampleLayout camera_layout = bdpt_layout(settings_), light_layout = light_pass_layout();
+  Workers workers = make_workers(rs, threads, camera_layout, light_layout);
+  const float base_radius = vcm_base_radius(scene, settings_, static_cast<float>(rs.width) / rs.height);
+  const size_t pixels = static_cast<size_t>(rs.width) * rs.height;
+  std::vector<double> sum(pixels * 3, 0.0);
+  const int tiles = Tiles(rs.width, rs.height).count;
+  long long cpu = 0;
+  int done = 0;
+  LightPaths lp;
+  for (int it = 0; it < rs.spp && !(cancel && cancel->load()); ++it) {
+    auto tick = [&](int phase) {
+      return std::function<void(int)>([&, phase](int d) {
+        if (progress) progress((2 * it + phase) * tiles + d, 2 * rs.spp * tiles);
+      });
+    };
+    const Pass p = make_pass(scene, rs, settings_, mode_, it, base_radius);
+    SplatFilm film(rs.width, rs.height);
+    cpu += light_pass(p, rs, it, threads, workers, lp, p.mis.connect ? &film : nullptr, cancel, tick(0));
+    Pass q = p;
+    q.light = &lp;
+    std::vector<double> pass_sum(pixels * 3, 0.0);
+    cpu += camera_pass(q, rs, it, threads, workers, pass_sum, cancel, tick(1));
+    if (cancel && cancel->load()) break;  // an unfinished iteration is dropped whole
+    for (size_t i = 0; i < sum.size(); ++i) sum[i] += pass_sum[i] + film.sum()[i];
+    ++done;
+  }
+  Image img{rs.width, rs.height, std::vector<float>(pixels * 3, 0.0f)};
+  for (size_t i = 0; done > 0 && i < sum.size(); ++i) img.rgb[i] = static_cast<float>(sum[i] / done);
+  if (progress) progress(2 * done * tiles, 2 * rs.spp * tiles);
+  stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  stats.cpu_seconds = static_cast<double>(cpu) * 1e-9;
+  stats.interrupted = done < rs.spp;
+  stats.paths = static_cast<long long>(pixels) * done;
+  return img;
+}
+
+}  // namespace
+
+float vcm_scene_radius(const Scene& s, float aspect) {
+  V3 lo{1e30f, 1e30f, 1e30f}, hi{-1e30f, -1e30f, -1e30f};
+  bool any = false;
+  for (int j = 0; j < 16; ++j)
+    for (int i = 0; i < 16; ++i) {
+      Hit h;
+      if (!s.intersect(s.camera.ray((i + 0.5f) / 16, (j + 0.5f) / 16, aspect, {0.5f, 0.5f}), 1e30f, h)) continue;
+      lo = {std::min(lo.x, h.p.x), std::min(lo.y, h.p.y), std::min(lo.z, h.p.z)};
+      hi = {std::max(hi.x, h.p.x), std::max(hi.y, h.p.y), std::max(hi.z, h.p.z)};
+      any = true;
+    }
+  const float r = any ? length(hi - lo) / 2 : 0;
+  return r > 0 ? r : 1;
+}
+
+float vcm_base_radius(const Scene& s, const IntegratorSettings& settings, float aspect) {
+  return settings.vcm_radius > 0 ? settings.vcm_radius : kVcmRadiusFactor * vcm_scene_radius(s, aspect);
+}
+
+VcmLightPassStats vcm_light_pass_stats(const Scene& s, const RenderSettings& rs) {
+  const Pass p = make_pass(s, rs, rs.integrator, VcmMode::vcm, 0,
+                           vcm_base_radius(s, rs.integrator, static_cast<float>(rs.width) / rs.height));
+  const int threads = thread_count(rs);
+  const SampleLayout camera_layout = bdpt_layout(rs.integrator), light_layout = light_pass_layout();
+  Workers w = make_workers(rs, threads, camera_layout, light_layout);
+  LightPaths lp;
+  light_pass(p, rs, 0, threads, w, lp, nullptr, nullptr, {});
+  VcmLightPassStats st;
+  st.vertices = static_cast<long long>(lp.v.size()), st.merge_points = static_cast<long long>(lp.merge_v.size());
+  st.vertex_bytes = sizeof(Vertex);
+  st.grid_bytes = lp.grid.bytes() + lp.merge_v.size() * (sizeof(uint32_t) + sizeof(uint16_t)) +
+                  lp.first.size() * (sizeof(uint32_t) + sizeof(uint16_t));
+  return st;
+}
+
+std::unique_ptr<Integrator> make_vcm(const IntegratorSettings& settings, VcmMode mode) {
+  if (!(settings.vcm_radius >= 0) || !std::isfinite(settings.vcm_radius))
+    throw std::invalid_argument("--vcm-radius: expected a non-negative number (0: from the scene), got " +
+                                std::to_string(settings.vcm_radius));
+  if (!(settings.vcm_alpha > 0 && settings.vcm_alpha <= 1))
+    throw std::invalid_argument("--vcm-alpha: expected a number in (0, 1], got " + std::to_string(settings.vcm_alpha));
+  return std::make_unique<Vcm>(settings, mode);
+}
+
+}  // namespace nkr

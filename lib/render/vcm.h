@@ -1,0 +1,47 @@
+// Vertex connection and merging (Georgiev, Křivánek, Davidovič & Slusallek 2012; SmallVCM is the authors'
+// reference code), in iterations: each traces one light subpath per pixel (from the area lights, as BDPT's),
+// splats its light-tracing strategy (t = 1), stores its vertices on non-delta surfaces in a hash grid
+// (hash_grid.h), then traces one camera subpath per pixel that both connects to its pixel's light subpath
+// (every BDPT strategy: s = 0, next-event estimation s = 1, inner joins) and merges with the stored vertices
+// within radius r_i of each non-delta vertex (a photon-density estimate with a constant kernel). All of them
+// are weighed by the power heuristic over VCM's extended path space: a merge at vertex x_j counts as a
+// strategy of density p_conn(s = j) · p→(x_j) · π r² · N_light (the paper's eq. 11-12 with n_VM = N_light),
+// so the recursive partial weights of the technical report are the same sums; here they are summed along
+// the path's stored forward and reverse area densities (path_vertex.h). The radius shrinks per iteration,
+// r_i = r_1 · i^((α − 1)/2) (Knaus & Zwicker 2011), so the merges' bias vanishes as iterations grow.
+// Modes, through the same code: vcm (all), vm (merging only: s = 0 and merges; progressive photon mapping
+// with MIS) and bpt (connections only: BDPT). Environment maps: camera paths that escape to them and
+// next-event estimation of them, as in BDPT (light subpaths do not start on the map).
+#pragma once
+#include <memory>
+
+#include "integrator.h"
+
+namespace nkr {
+
+enum class VcmMode { vcm, vm, bpt };
+
+// SmallVCM's default: the first iteration's radius is this fraction of the scene's radius.
+constexpr float kVcmRadiusFactor = 0.003f;
+
+// The scene's radius as the camera sees it: half the diagonal of the bounding box of the first hits of a
+// 16 × 16 grid of camera rays (a bounding sphere of the geometry would be useless for smallpt's 1e5 walls).
+float vcm_scene_radius(const Scene& s, float aspect);
+// The first iteration's merge radius: settings.vcm_radius, or kVcmRadiusFactor · vcm_scene_radius.
+float vcm_base_radius(const Scene& s, const IntegratorSettings& settings, float aspect);
+
+// What one iteration's light pass stores (for the memory report): light-subpath vertices kept for the
+// connections, and how many of them are in the grid for merging.
+struct VcmLightPassStats {
+  long long vertices = 0, merge_points = 0;
+  size_t vertex_bytes = 0;  // per stored vertex (the full Vertex)
+  size_t grid_bytes = 0;    // the hash grid's own memory
+  size_t total_bytes() const { return static_cast<size_t>(vertices) * vertex_bytes + grid_bytes; }
+};
+VcmLightPassStats vcm_light_pass_stats(const Scene& s, const RenderSettings& rs);
+
+// Throws std::invalid_argument naming --vcm-radius or --vcm-alpha for a negative or non-finite radius or an
+// alpha outside (0, 1].
+std::unique_ptr<Integrator> make_vcm(const IntegratorSettings& settings, VcmMode mode);
+
+}  // namespace nkr

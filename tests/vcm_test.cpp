@@ -1,0 +1,218 @@
+// Vertex connection and merging (vcm.h): its three modes against closed forms, against the path tracer
+// (block tests), merging's bias against its radius, determinism, option checks, and the specular-diffuse-
+// specular caustic that only merging samples well.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+
+#include "renderer.h"
+#include "scene_file.h"
+#include "vcm.h"
+
+namespace nkr {
+namespace {
+
+const std::string kScenes = std::string(TESTS_DIR) + "/scenes/";
+
+RenderSettings settings(int w, int h, int spp, const std::string& integrator, uint64_t seed = 1) {
+  RenderSettings rs;
+  rs.width = w, rs.height = h, rs.spp = spp, rs.seed = seed, rs.threads = 2;
+  rs.integrator.name = integrator;
+  return rs;
+}
+
+Image render_scene(const Scene& s, const RenderSettings& rs, RenderStats* out = nullptr) {
+  RenderStats stats;
+  Image img = render(s, rs, stats);
+  if (out) *out = stats;
+  return img;
+}
+
+double region_mean(const Image& img, int x0, int y0, int x1, int y1) {
+  double sum = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) {
+      const V3 v = img.at(x, y);
+      sum += (v.x + v.y + v.z) / 3;
+    }
+  return sum / ((x1 - x0) * (y1 - y0));
+}
+
+// Per-pixel variance of one render from two independent ones: E[(a − b)²] / 2.
+double pixel_variance(const Image& a, const Image& b, int x0, int y0, int x1, int y1) {
+  double sum = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x)
+      for (int c = 0; c < 3; ++c) {
+        const double d = a.at(x, y)[c] - b.at(x, y)[c];
+        sum += d * d / 2;
+      }
+  return sum / (3.0 * (x1 - x0) * (y1 - y0));
+}
+
+// The box of the built-in scene with its metal spheres made diffuse (grey): the diffuse box.
+Scene diffuse_box() {
+  Scene s = default_scene(compiled_metals());
+  for (const Sphere& sp : s.spheres) {
+    Material& m = s.materials[sp.material];
+    m = Material{};
+    m.albedo = {0.6f, 0.6f, 0.6f};
+  }
+  return s;
+}
+
+// bdpt_test's block test: 8 × 8 block means of `integrator` (with `is`'s other settings) and of the path
+// tracer agree within the noise four renders of each show.
+void expect_same_image(const Scene& s, int n, int spp_path, int spp, const IntegratorSettings& is) {
+  const int b = 8, k = 4;
+  std::vector<Image> p, q;
+  for (int i = 0; i < k; ++i) {
+    p.push_back(render_scene(s, settings(n, n, spp_path, "path", 1 + i)));
+    RenderSettings rs = settings(n, n, spp, is.name, 1 + k + i);
+    rs.integrator = is;
+    q.push_back(render_scene(s, rs));
+  }
+  auto stats = [&](const std::vector<Image>& r, int x, int y, double& var) {
+    double sum = 0, sum2 = 0;
+    for (const Image& img : r) {
+      const double m = region_mean(img, x, y, x + b, y + b);
+      sum += m, sum2 += m * m;
+    }
+    const double mean = sum / k;
+    var = (sum2 / k - mean * mean) * k / (k - 1) / k;
+    return mean;
+  };
+  double chi2 = 0;
+  int blocks = 0;
+  for (int y = 0; y < n; y += b)
+    for (int x = 0; x < n; x += b, ++blocks) {
+      double vp, vq;
+      const double mp = stats(p, x, y, vp), mq = stats(q, x, y, vq);
+      chi2 += (mp - mq) * (mp - mq) / (vp + vq + 1e-10);
+    }
+  // Each term is about F(1, 6)-distributed (mean 1.5); a bias of a few per cent gives tens.
+  EXPECT_LT(chi2 / blocks, 4.0) << is.name;
+}
+
+IntegratorSettings named(const std::string& name) {
+  IntegratorSettings is;
+  is.name = name;
+  return is;
+}
+
+TEST(Vcm, FurnaceOfEmittersRendersLeOverOneMinusAlbedoInEveryMode) {
+  // Every surface emits 1 and reflects 0.5: L = 2 everywhere. Uniform radiance makes merging unbiased at any
+  // radius, so this checks the merges' normalisation 1 / (π r² N) and that the weights of all strategies,
+  // merges included, sum to one (a weight sum of 1.1 would give 2.2).
+  const Scene s = load_scene_file(kScenes + "bdpt_furnace.json", compiled_metals());
+  for (const char* mode : {"vcm", "vm", "bpt"}) {
+    SCOPED_TRACE(mode);
+    RenderSettings rs = settings(16, 16, 24, mode);
+    rs.integrator.max_depth = 40;
+    rs.integrator.vcm_radius = 0.05f;
+    const Image img = render_scene(s, rs);
+    EXPECT_NEAR(region_mean(img, 0, 0, 16, 16), 2.0, 0.03);
+    for (float v : img.rgb) ASSERT_TRUE(std::isfinite(v));
+  }
+}
+
+TEST(Vcm, BptConvergesToThePathTracer) {
+  // Connections only: BDPT through VCM's code (its own light pass, chain weights, splats).
+  Scene box = default_scene(compiled_metals());
+  box.materials[box.spheres[1].material].roughness = 0.6f;
+  box.materials[box.spheres[2].material].scratches = 40;
+  expect_same_image(box, 32, 128, 32, named("bpt"));
+  expect_same_image(load_scene_file(kScenes + "smallpt_quad_light.json", compiled_metals()), 32, 128, 32, named("bpt"));
+}
+
+TEST(Vcm, VcmConvergesToThePathTracer) {
+  // The default radius (0.3% of the scene's) is small: its bias is far below the noise of these renders.
+  expect_same_image(diffuse_box(), 32, 128, 32, named("vcm"));
+  expect_same_image(default_scene(compiled_metals()), 32, 128, 32, named("vcm"));
+  expect_same_image(load_scene_file(kScenes + "smallpt_quad_light.json", compiled_metals()), 32, 128, 32, named("vcm"));
+}
+
+TEST(Vcm, MergingAloneConvergesToThePathTracerAsTheRadiusShrinks) {
+  // vm at a fixed radius (alpha = 1) is biased by blurring the light over the radius (dark corners, soft
+  // shadows). Its bias per 4 × 4 block, against a path-traced reference, is measured free of noise from two
+  // independent renders a, b: E[(a − ref)(b − ref)] = bias² (+ the reference's small variance). It falls
+  // with the radius.
+  const Scene s = diffuse_box();
+  const int n = 32, b = 4;
+  const Image ref = render_scene(s, settings(n, n, 1024, "path", 99));
+  auto rms_bias = [&](float radius) {
+    RenderSettings rs = settings(n, n, 48, "vm", 7);
+    rs.integrator.vcm_radius = radius, rs.integrator.vcm_alpha = 1;
+    const Image a = render_scene(s, rs);
+    rs.seed = 8;
+    const Image c = render_scene(s, rs);
+    double sum = 0;
+    int blocks = 0;
+    for (int y = 0; y < n; y += b)
+      for (int x = 0; x < n; x += b, ++blocks) {
+        const double r = region_mean(ref, x, y, x + b, y + b);
+        sum += (region_mean(a, x, y, x + b, y + b) - r) * (region_mean(c, x, y, x + b, y + b) - r);
+      }
+    return std::sqrt(std::max(0.0, sum / blocks)) / region_mean(ref, 0, 0, n, n);
+  };
+  const double big = rms_bias(0.4f), mid = rms_bias(0.2f), small = rms_bias(0.1f);
+  std::printf("vm relative RMS bias at r = 0.4, 0.2, 0.1: %.4f %.4f %.4f\n", big, mid, small);
+  EXPECT_GT(big, 2 * mid) << big << " " << mid << " " << small;
+  EXPECT_GT(mid, 1.3 * small) << big << " " << mid << " " << small;
+  EXPECT_LT(small, 0.01) << small;  // at the noise floor: r² scaling predicts 0.005
+}
+
+TEST(Vcm, ImageIsIdenticalForOneTwoAndThreeThreads) {
+  const Scene s = default_scene(compiled_metals());
+  for (const char* mode : {"vcm", "vm", "bpt"}) {
+    SCOPED_TRACE(mode);
+    RenderSettings rs = settings(40, 36, 3, mode);
+    rs.integrator.vcm_radius = 0.05f;
+    rs.threads = 1;
+    const Image a = render_scene(s, rs);
+    for (int threads : {2, 3}) {
+      rs.threads = threads;
+      const Image b = render_scene(s, rs);
+      ASSERT_EQ(a.rgb.size(), b.rgb.size());
+      EXPECT_EQ(std::memcmp(a.rgb.data(), b.rgb.data(), a.rgb.size() * sizeof(float)), 0) << threads;
+    }
+  }
+}
+
+TEST(Vcm, AbsurdRadiusOrAlphaIsAnErrorNamingTheOption) {
+  auto message = [](float radius, float alpha) {
+    IntegratorSettings is = named("vcm");
+    is.vcm_radius = radius, is.vcm_alpha = alpha;
+    try {
+      make_integrator(is);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(message(-0.1f, 0.75f).find("--vcm-radius"), std::string::npos);
+  EXPECT_NE(message(NAN, 0.75f).find("--vcm-radius"), std::string::npos);
+  EXPECT_NE(message(INFINITY, 0.75f).find("--vcm-radius"), std::string::npos);
+  for (float alpha : {0.0f, -0.5f, 1.01f, NAN}) EXPECT_NE(message(0, alpha).find("--vcm-alpha"), std::string::npos);
+  EXPECT_EQ(message(0, 1), "");
+  EXPECT_EQ(message(0.2f, 0.01f), "");
+}
+
+TEST(Vcm, RadiusFollowsTheSceneTheCameraSees) {
+  // The built-in box is [-1, 1] × [0, 2] × [-1, 1], open towards the camera: the first hits of the camera's
+  // grid of rays span most of it (back wall, floor, ceiling and both side walls), half the diagonal √3 at most.
+  const Scene s = default_scene(compiled_metals());
+  const float r = vcm_scene_radius(s, 1);
+  EXPECT_GT(r, 1.2f);
+  EXPECT_LE(r, std::sqrt(3.0f) + 1e-4f);
+  IntegratorSettings is;
+  EXPECT_FLOAT_EQ(vcm_base_radius(s, is, 1), kVcmRadiusFactor * r);
+  is.vcm_radius = 0.25f;
+  EXPECT_FLOAT_EQ(vcm_base_radius(s, is, 1), 0.25f);
+}
+
+}  // namespace
+}  // namespace nkr
