@@ -214,5 +214,35 @@ TEST(Vcm, RadiusFollowsTheSceneTheCameraSees) {
   EXPECT_FLOAT_EQ(vcm_base_radius(s, is, 1), 0.25f);
 }
 
+TEST(Vcm, SpecularDiffuseSpecularCausticHasFarLessVarianceThanBdptAtEqualTime) {
+  // tests/scenes/sds_caustic.json: the wall's caustic under a glass ball, seen in a mirror floor. BDPT finds
+  // those paths only when a camera path hits the lamp through the ball (s = 0); vcm merges at the wall.
+  // Variance per pixel over the caustic's image in the mirror from two renders each, times each render's
+  // measured CPU time: the ratio of the efficiencies at equal time.
+  const Scene s = load_scene_file(kScenes + "sds_caustic.json", compiled_metals());
+  const int w = 48, h = 32, x0 = 20, y0 = 19, x1 = 28, y1 = 26;
+  // A radius of 1.4% of the scene's: the default 0.3% suits 512² images; this one has 48 × 32 light paths per
+  // iteration, too few photons per gather at the default (the ratio measures 2.4 there).
+  const float radius = 0.05f;
+  auto measure = [&](const std::string& m, int spp, double& mean, double& seconds) {
+    RenderStats a_stats, b_stats;
+    RenderSettings rs = settings(w, h, spp, m, 1);
+    rs.integrator.vcm_radius = radius;
+    const Image a = render_scene(s, rs, &a_stats);
+    rs.seed = 2;
+    const Image b = render_scene(s, rs, &b_stats);
+    mean = (region_mean(a, x0, y0, x1, y1) + region_mean(b, x0, y0, x1, y1)) / 2;
+    seconds = (a_stats.cpu_seconds + b_stats.cpu_seconds) / 2;
+    return pixel_variance(a, b, x0, y0, x1, y1);
+  };
+  double mean_b, mean_v, t_b, t_v;
+  const double var_b = measure("bdpt", 64, mean_b, t_b), var_v = measure("vcm", 16, mean_v, t_v);
+  const double ratio = var_b * t_b / (var_v * t_v);
+  std::printf("sds caustic: bdpt var %.4g in %.3f s, vcm var %.4g in %.3f s; means %.4f %.4f; ratio %.1f\n", var_b, t_b,
+              var_v, t_v, mean_b, mean_v, ratio);
+  EXPECT_GT(mean_v, 0.5);  // there is a caustic to speak of
+  EXPECT_GT(ratio, 15.0);  // measured 58 (cpu time varies with the machine's load: a margin of about 4)
+}
+
 }  // namespace
 }  // namespace nkr
