@@ -129,6 +129,7 @@ if(PROJECT_IS_TOP_LEVEL)
   # Benchmarks: `cmake --build build --target bench` builds them; scripts/bench.sh runs them.
   find_package(benchmark REQUIRED)
   add_executable(nk_bench EXCLUDE_FROM_ALL bench/nk_bench.cpp)
+  target_sources(nk_bench PRIVATE bench/vcm_bench.cpp)
   target_link_libraries(nk_bench PRIVATE nkrender_lib nk_outputs benchmark::benchmark)
   target_compile_definitions(nk_bench PRIVATE NKC_EXE="$<TARGET_FILE:nkc>" NKRENDER_EXE="$<TARGET_FILE:nkrender>")
   add_dependencies(nk_bench nkc nkrender)

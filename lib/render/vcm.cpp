@@ -43,14 +43,20 @@ struct Mis {
   double eta;
 };
 
-// Every pixel's light subpath of one iteration, and the vertices among them that merges gather.
+// Every pixel's light subpath of one iteration, kept in the tiles' own arrays (no copy into one: the pass's
+// memory is the vertices once), and the vertices among them that merges gather.
 struct LightPaths {
-  std::vector<Vertex> v;
-  std::vector<uint32_t> first;  // pixel p's subpath is v[first[p], first[p] + count[p])
-  std::vector<uint16_t> count;
-  std::vector<uint32_t> merge_v;  // per grid point: its vertex in v
-  std::vector<uint16_t> merge_j;  // and its index in its subpath (≥ 1)
+  std::vector<std::vector<Vertex>> tiles;  // tile t's subpaths, pixel after pixel
+  std::vector<const Vertex*> path;         // per pixel: its subpath's light vertex
+  std::vector<uint16_t> count;             // and its vertex count
+  std::vector<const Vertex*> merge_v;      // per grid point: its vertex
+  std::vector<uint16_t> merge_j;           // and that vertex's index in its subpath (≥ 1)
   HashGrid grid;
+  long long vertices() const {
+    long long n = 0;
+    for (const auto& t : tiles) n += static_cast<long long>(t.size());
+    return n;
+  }
 };
 
 struct Pass {
@@ -211,7 +217,7 @@ Color merge(const Pass& p, const Vertex* cam, int t) {
   lp.grid.for_each_near(z.p, p.radius, [&](uint32_t i) {
     const int j = lp.merge_j[i];
     if (j + t > p.pc.set.max_depth + 2) return;
-    const Vertex& y = lp.v[lp.merge_v[i]];
+    const Vertex& y = *lp.merge_v[i];
     if (dot(y.ng, z.ng) <= 0) return;  // the other side of a thin wall
     const Color f = bsdf_f(p.pc.s, z, y.wo, false);
     if (!nonzero(f)) return;
@@ -232,7 +238,7 @@ Color camera_estimate(const Pass& p, const Ray& ray, Sampler& sampler, uint32_t 
   const Vertex* cam = cam_path.data();
   Color l{};
   const int nc = camera_subpath(p.pc, ray, sampler, cam_path.data(), l);
-  const Vertex* light = p.light->v.data() + p.light->first[pixel];
+  const Vertex* light = p.light->path[pixel];
   const int nl = p.light->count[pixel];
   const bool nee = p.pc.s.light_count() > 0;
   for (int t = 2; t <= nc; ++t) {
@@ -297,50 +303,45 @@ struct Workers {
 long long light_pass(const Pass& p, const RenderSettings& rs, int it, int threads, Workers& w, LightPaths& lp,
                      SplatFilm* film, const std::atomic<bool>* cancel, const std::function<void(int)>& tick) {
   const Tiles tiles(rs.width, rs.height);
-  struct TileOut {
-    std::vector<Vertex> v;
-    std::vector<std::pair<uint32_t, uint16_t>> paths;  // pixel, vertex count
+  struct PathRecord {
+    uint32_t pixel, offset;
+    uint16_t count;
   };
-  std::vector<TileOut> out(tiles.count);
+  std::vector<std::vector<PathRecord>> records(tiles.count);
+  lp.tiles.resize(tiles.count);
   const int max_n = p.pc.set.max_depth + 1;
   const long long cpu = for_each_tile(threads, tiles.count, cancel, tick, [&](int t, int wi) {
     Sampler& sampler = *w.light[wi];
-    TileOut& o = out[t];
+    std::vector<Vertex>& v = lp.tiles[t];
+    v.clear();
     std::vector<Splat> splats;
     tiles.for_each_pixel(t, rs.width, rs.height, [&](int x, int y) {
       sampler.start(x, y, it, rs.spp);
-      const size_t base = o.v.size();
-      o.v.resize(base + max_n);
-      const int n = light_subpath(p.pc, sampler, &o.v[base]);
-      o.v.resize(base + n);
-      o.paths.push_back({static_cast<uint32_t>(y * rs.width + x), static_cast<uint16_t>(n)});
+      const size_t base = v.size();
+      v.resize(base + max_n);
+      const int n = light_subpath(p.pc, sampler, &v[base]);
+      v.resize(base + n);
+      records[t].push_back(
+          {static_cast<uint32_t>(y * rs.width + x), static_cast<uint32_t>(base), static_cast<uint16_t>(n)});
       if (!film) return;
       Splat splat;
       for (int si = 2; si <= n; ++si)
-        if (light_tracing(p, &o.v[base], si, sampler, splat) && nonzero(splat.l)) splats.push_back(splat);
+        if (light_tracing(p, &v[base], si, sampler, splat) && nonzero(splat.l)) splats.push_back(splat);
     });
+    v.shrink_to_fit();
     if (film) film->submit(t, std::move(splats));
   });
-  size_t total = 0;
-  for (const TileOut& o : out) total += o.v.size();
-  lp.v.clear(), lp.v.reserve(total), lp.merge_v.clear(), lp.merge_j.clear();
-  lp.first.assign(static_cast<size_t>(rs.width) * rs.height, 0), lp.count.assign(lp.first.size(), 0);
+  lp.merge_v.clear(), lp.merge_j.clear();
+  lp.path.assign(static_cast<size_t>(rs.width) * rs.height, nullptr), lp.count.assign(lp.path.size(), 0);
   std::vector<V3> points;
-  for (TileOut& o : out) {
-    size_t k = 0;
-    for (const auto& [pixel, n] : o.paths) {
-      lp.first[pixel] = static_cast<uint32_t>(lp.v.size()), lp.count[pixel] = n;
-      for (int j = 0; j < n; ++j, ++k) {
-        const Vertex& x = o.v[k];
-        if (p.mis.merge && j >= 1 && !x.delta) {
-          lp.merge_v.push_back(static_cast<uint32_t>(lp.v.size())), lp.merge_j.push_back(static_cast<uint16_t>(j));
-          points.push_back(x.p);
-        }
-        lp.v.push_back(x);
-      }
+  for (int t = 0; t < tiles.count; ++t)
+    for (const PathRecord& r : records[t]) {
+      const Vertex* path = lp.tiles[t].data() + r.offset;
+      lp.path[r.pixel] = path, lp.count[r.pixel] = r.count;
+      for (int j = 1; p.mis.merge && j < r.count; ++j)
+        if (!path[j].delta)
+          lp.merge_v.push_back(&path[j]), lp.merge_j.push_back(static_cast<uint16_t>(j)), points.push_back(path[j].p);
     }
-    o = TileOut{};
-  }
   if (p.mis.merge) lp.grid.build(points, p.radius);
   return cpu;
 }
@@ -386,11 +387,15 @@ Pass make_pass(const Scene& scene, const RenderSettings& rs, const IntegratorSet
 
 Workers make_workers(const RenderSettings& rs, int threads, const SampleLayout& camera, const SampleLayout& light) {
   Workers w;
+  // Each iteration visits every pixel once: a structured sampler's per-pixel tables (made for a pixel's run
+  // of consecutive samples) would be remade per sample, so its points are computed per call instead.
+  SamplerOptions options = rs.sampler_options;
+  options.max_table = 0;
   for (int i = 0; i < threads; ++i) {
-    w.camera.push_back(make_sampler(rs.sampler, rs.seed, rs.sampler_options));
+    w.camera.push_back(make_sampler(rs.sampler, rs.seed, options));
     w.camera.back()->set_layout(camera);
     // Another seed: the light subpaths must not be correlated with the camera subpaths they are joined to.
-    w.light.push_back(make_sampler(rs.sampler, rs.seed ^ 0x9e3779b97f4a7c15ULL, rs.sampler_options));
+    w.light.push_back(make_sampler(rs.sampler, rs.seed ^ 0x9e3779b97f4a7c15ULL, options));
     w.light.back()->set_layout(light);
   }
   return w;
@@ -470,10 +475,10 @@ VcmLightPassStats vcm_light_pass_stats(const Scene& s, const RenderSettings& rs)
   LightPaths lp;
   light_pass(p, rs, 0, threads, w, lp, nullptr, nullptr, {});
   VcmLightPassStats st;
-  st.vertices = static_cast<long long>(lp.v.size()), st.merge_points = static_cast<long long>(lp.merge_v.size());
+  st.vertices = lp.vertices(), st.merge_points = static_cast<long long>(lp.merge_v.size());
   st.vertex_bytes = sizeof(Vertex);
-  st.grid_bytes = lp.grid.bytes() + lp.merge_v.size() * (sizeof(uint32_t) + sizeof(uint16_t)) +
-                  lp.first.size() * (sizeof(uint32_t) + sizeof(uint16_t));
+  st.grid_bytes = lp.grid.bytes() + lp.merge_v.size() * (sizeof(const Vertex*) + sizeof(uint16_t)) +
+                  lp.path.size() * (sizeof(const Vertex*) + sizeof(uint16_t));
   return st;
 }
 
