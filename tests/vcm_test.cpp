@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "renderer.h"
+#include "sampler.h"
 #include "scene_file.h"
 #include "vcm.h"
 
@@ -242,6 +243,59 @@ TEST(Vcm, SpecularDiffuseSpecularCausticHasFarLessVarianceThanBdptAtEqualTime) {
               var_v, t_v, mean_b, mean_v, ratio);
   EXPECT_GT(mean_v, 0.5);  // there is a caustic to speak of
   EXPECT_GT(ratio, 15.0);  // measured 58 (cpu time varies with the machine's load: a margin of about 4)
+}
+
+TEST(Vcm, WeightsOfEveryStrategyOfRandomPathsSumToOne) {
+  // Random paths in the built-in box (its gold mirror sphere makes delta vertices): a camera subpath closed by
+  // a light sample on the lamp, every density recomputed from scratch along the full path. Each strategy's
+  // weight comes from its own split of the path, with the four densities a join changes recomputed as the
+  // integrator does; over the strategies a mode uses they sum to one.
+  const Scene s = default_scene(compiled_metals());
+  const IntegratorSettings is;
+  const float aspect = 1;
+  const PathContext pc{s, is, aspect};
+  auto sampler = make_sampler("random", 3);
+  int tested = 0, with_delta = 0, long_paths = 0;
+  for (int k = 0; k < 600; ++k) {
+    sampler->start(k % 32, k / 32, 0, 1);
+    const Ray ray = s.camera.ray(sampler->next1(), sampler->next1(), aspect, {0.5f, 0.5f});
+    std::vector<Vertex> cam(is.max_depth + 2);
+    Color escaped;
+    const int nc = camera_subpath(pc, ray, *sampler, cam.data(), escaped);
+    if (nc < 2 || cam[nc - 1].delta) continue;
+    const Vertex& last = cam[nc - 1];
+    LightSample ls;
+    if (!sample_light(s, last.p + last.ng * kRayEpsilon, sampler->next1(), sampler->next2(), ls) || ls.light < 0)
+      continue;
+    std::vector<Vertex> v(1);
+    v[0].type = Vertex::kLight, v[0].light = ls.light, v[0].p = ls.p, v[0].ng = v[0].ns = ls.n, v[0].le = ls.le;
+    for (int j = nc - 1; j >= 0; --j) v.push_back(cam[j]);
+    const int n = static_cast<int>(v.size());
+    for (int i = 0; i < n; ++i) {
+      v[i].pdf_fwd = i == 0 ? pdf_light_origin(s, v[0].light) : pdf(pc, v[i - 1], i >= 2 ? &v[i - 2] : nullptr, v[i]);
+      v[i].pdf_rev = i == n - 1 ? 0 : pdf(pc, v[i + 1], i + 2 < n ? &v[i + 2] : nullptr, v[i]);
+    }
+    ++tested, long_paths += n >= 5;
+    for (const Vertex& x : v) with_delta += x.delta;
+    for (VcmMode mode : {VcmMode::vcm, VcmMode::vm, VcmMode::bpt}) {
+      const VcmStrategyWeights w = vcm_path_weights(s, is, mode, aspect, kPi * 0.05 * 0.05 * 1024, v);
+      double sum = 0;
+      for (double x : w.join) {
+        EXPECT_GE(x, 0);
+        sum += x;
+      }
+      for (int j = 0; j < n; ++j) {
+        EXPECT_GE(w.merge[j], 0);
+        if (mode == VcmMode::bpt) EXPECT_EQ(w.merge[j], 0);
+        if (mode == VcmMode::vm && j > 0) EXPECT_EQ(w.join[j], 0);
+        sum += w.merge[j];
+      }
+      ASSERT_NEAR(sum, 1.0, 1e-5) << "path " << k << ", " << n << " vertices, mode " << static_cast<int>(mode);
+    }
+  }
+  EXPECT_GT(tested, 300);
+  EXPECT_GT(with_delta, 20);
+  EXPECT_GT(long_paths, 50);
 }
 
 }  // namespace

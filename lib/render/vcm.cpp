@@ -482,6 +482,32 @@ VcmLightPassStats vcm_light_pass_stats(const Scene& s, const RenderSettings& rs)
   return st;
 }
 
+VcmStrategyWeights vcm_path_weights(const Scene& s, const IntegratorSettings& settings, VcmMode mode, float aspect,
+                                    double eta, const std::vector<Vertex>& v) {
+  const int n = static_cast<int>(v.size());
+  const PathContext pc{s, settings, aspect};
+  const Mis mis{mode != VcmMode::vm, mode != VcmMode::bpt, eta};
+  // The camera subpath of a split: the path's tail reversed, its densities swapped to the camera's convention.
+  std::vector<Vertex> cam(v.rbegin(), v.rend());
+  for (Vertex& x : cam) std::swap(x.pdf_fwd, x.pdf_rev);
+  VcmStrategyWeights w{std::vector<double>(n, 0), std::vector<double>(n, 0)};
+  Chain ch;
+  for (int si = 0; si < n; ++si) {
+    const int t = n - si;
+    const bool valid = si == 0 ? v[0].light >= 0 : mis.connect && !v[si - 1].delta && !v[si].delta && n > 2;
+    if (!valid) continue;
+    build_chain(pc, v.data(), si, cam.data(), t, si == 1 ? v[0] : cam[0], ch);
+    w.join[si] = mis_weight_vcm(ch, mis, si, false);
+  }
+  for (int j = 1; mis.merge && j + 1 < n; ++j) {
+    if (v[j].delta) continue;
+    build_chain(pc, v.data(), j, cam.data(), n - j, v[0], ch);
+    ch.fwd[j] = v[j].pdf_fwd;
+    w.merge[j] = mis_weight_vcm(ch, mis, j, true);
+  }
+  return w;
+}
+
 std::unique_ptr<Integrator> make_vcm(const IntegratorSettings& settings, VcmMode mode) {
   if (!(settings.vcm_radius >= 0) || !std::isfinite(settings.vcm_radius))
     throw std::invalid_argument("--vcm-radius: expected a non-negative number (0: from the scene), got " +

@@ -16,6 +16,7 @@
 #include <memory>
 
 #include "integrator.h"
+#include "path_vertex.h"
 
 namespace nkr {
 
@@ -39,6 +40,17 @@ struct VcmLightPassStats {
   size_t total_bytes() const { return static_cast<size_t>(vertices) * vertex_bytes + grid_bytes; }
 };
 VcmLightPassStats vcm_light_pass_stats(const Scene& s, const RenderSettings& rs);
+
+// For tests: the weights the integrator gives each strategy that can sample the full path v[0] (on a light)
+// ... v[n − 1] (the camera), whose vertices carry pdf_fwd (sampled from the light's side) and pdf_rev (from
+// the camera's): join[s] for s light vertices (0 ≤ s < n; 0 where the mode or a delta end rules it out, and
+// for s = 1 when n = 2), merge[j] for a merge at v[j] (0 < j < n − 1; 0 where ruled out). Each is computed
+// from that strategy's own split of the path into a light and a camera subpath, as the integrator splits it.
+struct VcmStrategyWeights {
+  std::vector<double> join, merge;
+};
+VcmStrategyWeights vcm_path_weights(const Scene& s, const IntegratorSettings& settings, VcmMode mode, float aspect,
+                                    double eta, const std::vector<Vertex>& v);
 
 // Throws std::invalid_argument naming --vcm-radius or --vcm-alpha for a negative or non-finite radius or an
 // alpha outside (0, 1].
