@@ -1,7 +1,7 @@
 // A uniform grid of cell size `cell` hashed into a table of as many buckets as points (Teschner et al. 2003's
 // spatial hashing, as SmallVCM's HashGrid): the points are sorted into buckets by a counting sort, so a query
-// visits the buckets of the 27 cells around it (cell = the search radius), and the order it finds points in
-// is fixed by the build order alone, whatever thread builds or queries it.
+// visits the buckets of the cells its ball overlaps (8 when cell = 2 r, as vcm builds it), and the order it finds
+// points in is fixed by the build order alone, whatever thread builds or queries it.
 #pragma once
 #include <cmath>
 #include <cstdint>

@@ -342,7 +342,9 @@ long long light_pass(const Pass& p, const RenderSettings& rs, int it, int thread
         if (!path[j].delta)
           lp.merge_v.push_back(&path[j]), lp.merge_j.push_back(static_cast<uint16_t>(j)), points.push_back(path[j].p);
     }
-  if (p.mis.merge) lp.grid.build(points, p.radius);
+  // Cells of twice the radius: a query visits 2 × 2 × 2 of them, not 3 × 3 × 3 (SmallVCM's choice; one
+  // 128 × 96 × 8 render of smallpt_quad_light, one thread: 5.6 s against 6.4 s with cells of the radius).
+  if (p.mis.merge) lp.grid.build(points, 2 * p.radius);
   return cpu;
 }
 
