@@ -37,7 +37,7 @@ SampleLayout light_pass_layout() {
 }
 
 // Which strategies a mode weighs and uses, and the merges' density factor η = π r² N_light (Georgiev et al.
-// 2012, eq. 12: a merge at x_j has density p_conn(s = j) · p→(x_j) · π r², N_light of them per camera path).
+// 2012: a merge at x_j has density p_conn(s = j) · p→(x_j) · π r², N_light of them per camera path).
 struct Mis {
   bool connect, merge;
   double eta;

@@ -5,7 +5,7 @@
 // (every BDPT strategy: s = 0, next-event estimation s = 1, inner joins) and merges with the stored vertices
 // within radius r_i of each non-delta vertex (a photon-density estimate with a constant kernel). All of them
 // are weighed by the power heuristic over VCM's extended path space: a merge at vertex x_j counts as a
-// strategy of density p_conn(s = j) · p→(x_j) · π r² · N_light (the paper's eq. 11-12 with n_VM = N_light),
+// strategy of density p_conn(s = j) · p→(x_j) · π r² · N_light (the paper's n_VM = N_light),
 // so the recursive partial weights of the technical report are the same sums; here they are summed along
 // the path's stored forward and reverse area densities (path_vertex.h). The radius shrinks per iteration,
 // r_i = r_1 · i^((α − 1)/2) (Knaus & Zwicker 2011), so the merges' bias vanishes as iterations grow.
