@@ -89,6 +89,7 @@ target_include_directories(nkrender_core PUBLIC lib/render lib/templates)
 target_link_libraries(nkrender_core PUBLIC nkcore nk_multiscatter nk_tool_support nk_util)
 target_sources(nkrender_core PRIVATE lib/render/mesh_generators.cpp)
 target_sources(nkrender_core PRIVATE lib/render/bdpt.cpp)
+target_sources(nkrender_core PRIVATE lib/render/vcm.cpp lib/render/hash_grid.cpp)
 target_sources(nkrender_core PRIVATE lib/render/pixel_integrator.cpp lib/render/path_tracer.cpp lib/render/path_vertex.cpp)
 
 # nkc report and nkc film-report: the program nkc runs for them (they need the renderer; nkc does not link it).
@@ -133,6 +134,7 @@ if(PROJECT_IS_TOP_LEVEL)
   # Benchmarks: `cmake --build build --target bench` builds them; scripts/bench.sh runs them.
   find_package(benchmark REQUIRED)
   add_executable(nk_bench EXCLUDE_FROM_ALL bench/nk_bench.cpp)
+  target_sources(nk_bench PRIVATE bench/vcm_bench.cpp)
   target_link_libraries(nk_bench PRIVATE nkrender_lib nk_outputs benchmark::benchmark)
   target_compile_definitions(nk_bench PRIVATE NKC_EXE="$<TARGET_FILE:nkc>" NKRENDER_EXE="$<TARGET_FILE:nkrender>")
   add_dependencies(nk_bench nkc nkrender)
