@@ -79,7 +79,8 @@ endif()
 add_library(nkrender_core STATIC
   lib/render/shapes.cpp lib/render/bvh.cpp lib/render/obj_mesh.cpp lib/render/scene.cpp lib/render/scene_file.cpp
   lib/render/metal_library.cpp lib/render/bsdf.cpp lib/render/integrator.cpp lib/render/renderer.cpp lib/render/sampler.cpp
-  lib/render/environment.cpp lib/render/environment_generators.cpp lib/render/cheap_fresnel.cpp)
+  lib/render/environment.cpp lib/render/environment_generators.cpp lib/render/cheap_fresnel.cpp
+  lib/render/spectral.cpp)
 target_include_directories(nkrender_core PUBLIC lib/render lib/templates)
 target_link_libraries(nkrender_core PUBLIC nkcore nk_multiscatter nk_tool_support nk_util)
 target_sources(nkrender_core PRIVATE lib/render/mesh_generators.cpp)

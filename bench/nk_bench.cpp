@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <filesystem>
 #include <string>
 #include <thread>
 
@@ -17,6 +18,10 @@
 #include "outputs.h"
 #include "rough_tables.h"
 #include "renderer.h"
+#include "environment_generators.h"
+#include "image_io.h"
+#include "scene_file.h"
+#include "spectral.h"
 
 namespace {
 
@@ -140,6 +145,34 @@ void BM_RenderDefaultScene(benchmark::State& state) {
   state.counters["paths_per_s"] = benchmark::Counter(static_cast<double>(paths), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_RenderDefaultScene)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+
+// The cost of spectral transport (issue #23): time per camera path of scenes/rings_and_coins.json at 96 × 54,
+// 8 spp, one thread, path tracing, in RGB and in spectral transport (goal: spectral ≤ 1.3× RGB). The studio
+// environment is written where the scene expects it, as tests/rings_and_coins_test.cpp does.
+void BM_TransportRingsAndCoins(benchmark::State& state, bool spectral) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "nk_bench_rings";
+  fs::create_directories(dir / "scenes"), fs::create_directories(dir / "out/env");
+  fs::copy_file(std::string(NKC_SOURCE_DIR) + "/scenes/rings_and_coins.json", dir / "scenes/rings_and_coins.json",
+                fs::copy_options::overwrite_existing);
+  const nk::WavelengthGrid grid;
+  const nkr::LatLongImage studio = nkr::make_studio(nkr::StudioSettings{}, nkr::analytic_observer(grid), grid);
+  nk::write_exr_rgb((dir / "out/env/studio.exr").string(), Imf::Header(studio.width, studio.height), studio.rgb);
+  nkr::Scene scene = nkr::load_scene_file((dir / "scenes/rings_and_coins.json").string(), nkr::compiled_metals());
+  if (spectral) nkr::enable_spectral_transport(scene, "");
+  nkr::RenderSettings rs;
+  rs.width = 96, rs.height = 54, rs.spp = 8, rs.threads = 1;
+  double cpu = 0;
+  long long paths = 0;
+  for (auto _ : state) {
+    nkr::RenderStats stats;
+    benchmark::DoNotOptimize(nkr::render(scene, rs, stats).rgb.data());
+    cpu += stats.cpu_seconds, paths += stats.paths;
+  }
+  state.counters["ns_per_path"] = cpu / static_cast<double>(paths) * 1e9;
+}
+BENCHMARK_CAPTURE(BM_TransportRingsAndCoins, rgb, false)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK_CAPTURE(BM_TransportRingsAndCoins, spectral, true)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
 // One 2D sample as the renderer draws it: a pixel's 64 samples, each taking 8 2D dimensions (pixel, lens,
 // light and BSDF for three bounces), all structured, so per-pixel set-up is counted, spread over its

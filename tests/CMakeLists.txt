@@ -16,7 +16,7 @@ add_dependencies(nkc_tests nkc nkrender nkenv nksampling nkreport example_lookup
 # Every test is bounded: the slowest take a few seconds in Release, a few times that under ASan + UBSan.
 gtest_discover_tests(nkc_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
 
-add_executable(nkrender_tests render_test.cpp sampler_test.cpp fuzz_regression_test.cpp rough_render_test.cpp film_render_test.cpp environment_test.cpp cheap_fresnel_test.cpp)
+add_executable(nkrender_tests render_test.cpp spectral_test.cpp sampler_test.cpp fuzz_regression_test.cpp rough_render_test.cpp film_render_test.cpp environment_test.cpp cheap_fresnel_test.cpp)
 target_sources(nkrender_tests PRIVATE mesh_test.cpp hardening_test.cpp)
 target_link_libraries(nkrender_tests PRIVATE nkrender_lib nk_microfacet GTest::gtest_main)
 target_compile_definitions(nkrender_tests PRIVATE TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

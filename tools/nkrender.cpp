@@ -12,6 +12,7 @@
 #include "renderer.h"
 #include "sampler_comparison.h"
 #include "scene_file.h"
+#include "spectral.h"
 
 namespace {
 
@@ -25,6 +26,7 @@ struct RenderOptions {
   std::string randomise = nkr::capitulum_randomisation_name(nkr::SamplerOptions{}.capitulum);
   std::string fresnel = nkr::to_string(nkr::FresnelMode::lut);
   std::string multiscatter = nkr::to_string(nkr::MetalLibrary{}.multiscatter);
+  std::string transport = nkr::transport_names().name(nkr::Transport::rgb);
   bool quiet = false;
 };
 
@@ -63,9 +65,15 @@ void add_render_options(CLI::App& app, RenderOptions& o) {
                  "(Heitz 2016, ground truth)")
       ->capture_default_str()
       ->check(one_of(nkr::multiscatter_names()));
+  app.add_option(
+         "--transport", o.transport,
+         "light transport: rgb (the LUTs' RGB, multiplied per bounce) or spectral (4 hero wavelengths per path: "
+         "conductors from their n, k, albedos and emitters uplifted; the reference)")
+      ->capture_default_str()
+      ->check(one_of(nkr::transport_names()));
   app.add_option("--materials", o.manifest,
                  "load metals from an nkc manifest.json (and its EXR) instead of the compiled-in LUTs");
-  app.add_option("--data-dir", o.data_dir, "dataset root for --fresnel spectral");
+  app.add_option("--data-dir", o.data_dir, "dataset root for --fresnel spectral and --transport spectral");
   app.add_flag("-q,--quiet", o.quiet, "no progress bar");
 }
 
@@ -74,8 +82,10 @@ int run_render(RenderOptions o) {
   o.rs.integrator.name = o.integrator;
   nkr::MetalLibrary metals = nkr::make_metals(o.manifest, nkr::fresnel_mode_names().parse(o.fresnel),
                                               nkr::multiscatter_names().parse(o.multiscatter), o.data_dir);
-  const nkr::Scene scene = o.scene_file.empty() ? nkr::default_scene(std::move(metals))
-                                                : nkr::load_scene_file(o.scene_file, std::move(metals));
+  nkr::Scene scene = o.scene_file.empty() ? nkr::default_scene(std::move(metals))
+                                          : nkr::load_scene_file(o.scene_file, std::move(metals));
+  if (nkr::transport_names().parse(o.transport) == nkr::Transport::spectral)
+    nkr::enable_spectral_transport(scene, o.data_dir);
   nkr::RenderStats stats;
   nkr::Progress bar("");
   std::function<void(int, int)> progress;

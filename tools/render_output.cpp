@@ -11,7 +11,8 @@
 #include "sampler.h"
 
 RenderRecord render_record(const nkr::Scene& scene, const nkr::RenderSettings& rs) {
-  return {rs, scene.metals.fresnel_mode, scene.metals.multiscatter, scene.metals.color_space()};
+  return {rs, scene.metals.fresnel_mode, scene.metals.multiscatter, scene.metals.color_space(),
+          scene.spectral != nullptr};
 }
 
 Imf::Header render_header(int width, int height, const RenderRecord& r) {
@@ -26,6 +27,7 @@ Imf::Header render_header(int width, int height, const RenderRecord& r) {
   h.insert("nkrender_fresnel", Imf::StringAttribute(nkr::to_string(r.fresnel)));
   h.insert("nkrender_multiscatter", Imf::StringAttribute(nkr::to_string(r.multiscatter)));
   h.insert("nkrender_seed", Imf::StringAttribute(std::to_string(r.settings.seed)));
+  if (r.spectral) h.insert("nkrender_transport", Imf::StringAttribute("spectral"));
   return h;
 }
 

@@ -14,6 +14,7 @@ struct RenderRecord {
   nkr::FresnelMode fresnel = nkr::FresnelMode::lut;
   nkr::Multiscatter multiscatter = nkr::Multiscatter::tables;
   std::string color_space = "srgb";  // the metals' linear space, the render's
+  bool spectral = false;             // spectral transport (recorded only then: RGB renders stay byte-identical)
 };
 
 // The record of a render of `scene` with `rs` (its metals say the Fresnel mode, scattering and colour space).

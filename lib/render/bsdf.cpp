@@ -6,6 +6,7 @@
 #include "microfacet.h"
 #include "pcg.h"
 #include "random_walk.h"
+#include "spectral.h"
 #include "warp.h"
 
 namespace nkr {
@@ -35,6 +36,13 @@ struct RoughConductor {
   float albedo(float mu) const {
     return nklut::bilinear(lib.albedo.e, 1, 0, lib.albedo.mu_count, lib.albedo.r_count, mu, r);
   }
+  // F_ms: the compiled table's colour, or per wavelength from F_avg(λ) in spectral transport.
+  Color ms_colour() const {
+    if (const PathSpectrum* p = path_spectrum()) return p->transport->fms(m.metal, e_avg, *p);
+    const float* f_ms = lib.luts[m.metal].rough->f_ms;
+    const int n = lib.albedo.r_count;
+    return {nklut::lerp_r(f_ms, 3, 0, n, r), nklut::lerp_r(f_ms, 3, 1, n, r), nklut::lerp_r(f_ms, 3, 2, n, r)};
+  }
   float p_single() const { return ms ? std::clamp(e_o, 0.05f, 1.0f) : 1.0f; }  // lobe choice ∝ each lobe's white albedo
 
   // f cos θi, and the density of sample() for wi.
@@ -46,10 +54,7 @@ struct RoughConductor {
     const Color single = lib.fresnel(m.metal, oh, m.film_nm) * (g.d(h) * g.g2(wo, wi) / (4 * wo.z));
     pdf = p_single() * g.pdf_reflect(wo, h);
     if (!ms) return single;
-    const float* f_ms = lib.luts[m.metal].rough->f_ms;
-    const int n = lib.albedo.r_count;
-    const Color colour{nklut::lerp_r(f_ms, 3, 0, n, r), nklut::lerp_r(f_ms, 3, 1, n, r),
-                       nklut::lerp_r(f_ms, 3, 2, n, r)};
+    const Color colour = ms_colour();
     const float lobe = (1 - e_o) * (1 - albedo(wi.z)) / (kPi * (1 - e_avg));  // Kulla & Conty 2017, the white lobe
     pdf += (1 - p_single()) * cosine_hemisphere_pdf(wi.z);
     return single + colour * (lobe * wi.z);
@@ -68,7 +73,9 @@ bool sample_random_walk(const Material& m, const MetalLibrary& lib, V3 wo, P2 u,
   const Walk walk = random_walk(wo, m.roughness, [&] { return rng.uniform(); });
   if (!walk.escaped) return false;
   Color weight;
-  if (lib.spectral) {
+  if (const PathSpectrum* p = path_spectrum()) {
+    weight = p->transport->walk(m.metal, walk.cos_h.data(), walk.bounces, m.film_nm, *p);
+  } else if (lib.spectral) {
     const auto v = lib.exact[m.metal].walk_rgb(walk.cos_h.data(), walk.bounces, m.film_nm);
     weight = {static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2])};
   } else {

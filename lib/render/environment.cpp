@@ -118,8 +118,10 @@ V3 EnvironmentMap::to_image(V3 d) const {
 }
 
 Color EnvironmentMap::texel(int i, int j) const {
-  const float* p = &rgb_[(static_cast<size_t>(j) * width_ + i) * 3];
-  return Color{p[0], p[1], p[2]} * intensity_;
+  const size_t k = static_cast<size_t>(j) * width_ + i;
+  const float* p = &rgb_[k * 3];
+  const PathSpectrum* s = path_spectrum();
+  return (s && !spectra_.empty() ? s->lanes(spectra_[k]) : Color{p[0], p[1], p[2]}) * intensity_;
 }
 
 namespace {

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "color.h"
+#include "lanes.h"
 #include "sampler.h"
 #include "vecmath.h"
 
@@ -69,12 +70,20 @@ class EnvironmentMap {
   // before rotation).
   static P2 direction_to_uv(V3 d);
   static V3 uv_to_direction(P2 uv);
+  // Spectral transport: a spectrum per texel, made by `emitter` from its RGB (lanes.h).
+  template <typename Emitter>
+  void fit_spectra(Emitter&& emitter) {
+    spectra_.resize(static_cast<size_t>(width_) * height_);
+    for (size_t k = 0; k < spectra_.size(); ++k)
+      spectra_[k] = emitter(Color{rgb_[k * 3], rgb_[k * 3 + 1], rgb_[k * 3 + 2]});
+  }
   int width() const { return width_; }
   int height() const { return height_; }
 
  private:
   int width_, height_;
   std::vector<float> rgb_;
+  std::vector<RgbSpectrum> spectra_;  // empty in RGB transport
   float cos_rot_, sin_rot_, intensity_;
   Distribution2D distribution_;
   V3 to_image(V3 d) const;  // world → the image's frame: R_y(−rotation)

@@ -3,6 +3,7 @@
 #include <string>
 
 #include "color.h"
+#include "lanes.h"
 #include "nk_lut.h"
 #include "vecmath.h"
 
@@ -29,6 +30,8 @@ struct Material {
     const float t = std::clamp(dot(p - film_from, axis) / dot(axis, axis), 0.0f, 1.0f);
     return film_nm + t * (film_nm_to - film_nm);
   }
+  // Spectral transport: the spectra of albedo and emission (enable_spectral_transport fits them).
+  RgbSpectrum albedo_spectrum, emission_spectrum;
   bool emits() const { return nonzero(emission); }
 };
 

@@ -8,6 +8,7 @@
 #include "enum_names.h"
 #include "nk_lut.h"
 #include "color.h"
+#include "lanes.h"
 #include "spectral_fresnel.h"
 #include "vecmath.h"
 
@@ -52,6 +53,7 @@ struct MetalLibrary {
 
   // Reflectance at cos θ; under a film film_nm thick if the metal is coated and film_nm ≥ 0.
   Color fresnel(int metal, float cos_theta, float film_nm = -1) const {
+    if (const PathSpectrum* p = path_spectrum()) return lane_fresnel(*p, metal, cos_theta, film_nm);
     const bool film = film_nm >= 0 && luts[metal].film;
     if (spectral) {
       const auto v = film ? exact[metal].film_rgb(cos_theta, film_nm) : exact[metal].rgb(cos_theta);

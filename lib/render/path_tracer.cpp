@@ -48,7 +48,7 @@ Color PathTracer::li(const Scene& s, const RenderSettings&, const Ray& camera_ra
         const float w = specular ? 1 : power_heuristic(bsdf_pdf, environment_pdf(s, ray.d));
         l += beta * s.environment_map->eval(ray.d) * w;
       } else {
-        l += beta * s.environment;  // uniform: found by BSDF sampling only
+        l += beta * environment_radiance(s);  // uniform: found by BSDF sampling only
       }
       break;
     }

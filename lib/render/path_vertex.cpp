@@ -134,7 +134,7 @@ int walk(const PathContext& c, Ray ray, Sampler& sampler, Color beta, float pdf_
             last.type == Vertex::kCamera || last.delta ? 1 : power_heuristic(pdf_dir, environment_pdf(s, ray.d));
         escaped += beta * s.environment_map->eval(ray.d) * w;
       } else {
-        escaped += beta * s.environment;
+        escaped += beta * environment_radiance(s);
       }
       break;
     }
@@ -221,7 +221,7 @@ int light_subpath(const PathContext& c, Sampler& sampler, Vertex* path) {
   const int count = static_cast<int>(s.lights.size()), l = std::min(count - 1, static_cast<int>(u_pick * count));
   Vertex& v = path[0];
   v = Vertex{};
-  v.type = Vertex::kLight, v.light = l, v.le = s.lights[l].emission;
+  v.type = Vertex::kLight, v.light = l, v.le = emitted(s.lights[l]);
   sample_light_point(s, l, u_pos, v.p, v.ng);
   v.ns = v.ng;
   v.pdf_fwd = pdf_light_origin(s, l);

@@ -4,6 +4,8 @@
 #include <ctime>
 #include <thread>
 
+#include "spectral.h"
+
 namespace nkr {
 namespace {
 
@@ -24,6 +26,21 @@ struct Tiles {
   Tiles(int width, int height) : x((width + kTile - 1) / kTile), y((height + kTile - 1) / kTile), count(x * y) {}
 };
 
+// Spectral transport's estimate: the path's wavelengths from Dim::wavelength, set as the thread's current
+// ones while li runs (lanes.h), then its lanes and those of the splats it made turned into RGB.
+Color spectral_li(const SpectralTransport& t, const Ray& ray, Sampler& sampler, const CameraRayEstimator& li,
+                  std::vector<Splat>& splats) {
+  const PathSpectrum p = t.path(sampler.get1d(Dim::wavelength));
+  const size_t first = splats.size();
+  Color l;
+  {
+    const PathSpectrumScope scope(&p);
+    l = li(ray, sampler, splats);
+  }
+  for (size_t k = first; k < splats.size(); ++k) splats[k].l = t.to_rgb(splats[k].l, p);
+  return t.to_rgb(l, p);
+}
+
 // Renders tile t into img and its splats; false if cancelled part way (the tile is then not counted done).
 bool render_tile(const Scene& scene, const RenderSettings& rs, const Tiles& tiles, int t, Sampler& sampler,
                  const std::atomic<bool>* cancel, const CameraRayEstimator& li, Image& img,
@@ -38,7 +55,7 @@ bool render_tile(const Scene& scene, const RenderSettings& rs, const Tiles& tile
         sampler.start(x, y, i, rs.spp);
         const P2 pixel = sampler.get2d(Dim::pixel), lens = sampler.get2d(Dim::lens);
         const Ray ray = scene.camera.ray((x + pixel.x) / rs.width, (y + pixel.y) / rs.height, aspect, lens);
-        sum += li(ray, sampler, splats);
+        sum += scene.spectral ? spectral_li(*scene.spectral, ray, sampler, li, splats) : li(ray, sampler, splats);
       }
       float* p = &img.rgb[(static_cast<size_t>(y) * rs.width + x) * 3];
       p[0] = sum.r / rs.spp, p[1] = sum.g / rs.spp, p[2] = sum.b / rs.spp;
@@ -56,9 +73,12 @@ Image render_tiles(const Scene& scene, const RenderSettings& rs, const SampleLay
   const auto start = std::chrono::steady_clock::now();
   SplatFilm splat_film(rs.width, rs.height);
   std::atomic<long long> cpu_ns{0};
+  const bool spectral = scene.spectral != nullptr;
+  const SampleLayout used = spectral ? with_wavelength(layout) : layout;
   auto worker = [&] {
-    auto sampler = make_sampler(rs.sampler, rs.seed, rs.sampler_options);
-    sampler->set_layout(layout);
+    auto sampler =
+        make_sampler(rs.sampler, rs.seed, spectral ? with_wavelength(rs.sampler_options) : rs.sampler_options);
+    sampler->set_layout(used);
     const CpuClock cpu;  // this thread's CPU time: unlike wall time, not inflated by other processes' load
     for (int t; (t = next.fetch_add(1)) < tiles.count;) {
       if (cancel && cancel->load()) break;

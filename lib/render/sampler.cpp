@@ -404,6 +404,19 @@ const SampleLayout& SampleLayout::path_tracer() {
   return layout;
 }
 
+SampleLayout with_wavelength(SampleLayout l) {
+  for (size_t d = 0; d < kDimCount; ++d)
+    if (shape_of(static_cast<Dim>(d)) == Shape::none && l.slots[d].offset < SampleLayout::kUnstructured)
+      ++l.slots[d].offset;
+  l[Dim::wavelength] = {0, 0};
+  return l;
+}
+
+SamplerOptions with_wavelength(SamplerOptions o) {
+  if (o.structured_1d < ~0u) ++o.structured_1d;
+  return o;
+}
+
 const std::vector<std::string>& sampler_names() {
   static const std::vector<std::string> names{"random", "stratified", "sobol",
                                               "halton", "capitulum",  "capitulum-sobol"};

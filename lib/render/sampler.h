@@ -14,9 +14,9 @@
 // 2002) so that dimensions are not correlated with each other. This holds for any N and any depth. 1D
 // dimensions are jittered-stratified and padded the same way. Past the first few dimensions
 // (SamplerOptions::structured_*), numbers come from independent PCG32 numbers in the order they are drawn:
-// measured on the built-in box and scratched_metals.json (docs/studies/samplers.md), structuring the second and third bounces
-// too lowered the RMSE by 3% at most, for 5-10% more render time. next1 and next2 draw untagged dimensions
-// 0, 1, 2, ... in turn (for studies of the point sets).
+// measured on the built-in box and scratched_metals.json (docs/studies/samplers.md), structuring the second and third
+// bounces too lowered the RMSE by 3% at most, for 5-10% more render time. next1 and next2 draw untagged dimensions 0,
+// 1, 2, ... in turn (for studies of the point sets).
 #pragma once
 #include <array>
 #include <cstdint>
@@ -45,6 +45,7 @@ enum class Dim : uint8_t {
   light_bsdf_pick,
   light_roulette,
   lens_point,  // 2D, disk: light tracing's point on the lens
+  wavelength,  // 1D: spectral transport's hero wavelength (drawn only there)
   count
 };
 constexpr size_t kDimCount = static_cast<size_t>(Dim::count);
@@ -167,6 +168,12 @@ struct SamplerOptions {
   // above it each point is computed per call. Same distribution either way; 0 forces the per-call path.
   uint32_t max_table = 1u << 16;
 };
+
+// A layout for spectral transport: Dim::wavelength first among the 1D dimensions, every other structured 1D
+// dimension one later (the sampler then structures one 1D dimension more: with_wavelength(options)), so
+// that RGB transport's layouts, and its images, stay as they are.
+SampleLayout with_wavelength(SampleLayout layout);
+SamplerOptions with_wavelength(SamplerOptions options);
 
 // The samplers by name: random, stratified, sobol, halton, capitulum, capitulum-sobol (square dimensions from
 // Sobol, disk and hemisphere ones from the capitulum; untagged ones, next2, alternately: even ones square, as

@@ -76,7 +76,7 @@ bool sample_light(const Scene& s, V3 x, float u_pick, P2 u, LightSample& out) {
     const V3 wi = d / dist;
     const float cos_l = -dot(q.n, wi);  // quads emit on the side their normal faces
     if (cos_l <= 0) return false;
-    out.wi = wi, out.dist = dist, out.le = light.emission, out.pdf = dist2 / (cos_l * q.area * n);
+    out.wi = wi, out.dist = dist, out.le = emitted(light), out.pdf = dist2 / (cos_l * q.area * n);
     out.p = x + wi * dist, out.n = q.n;
     return true;
   }
@@ -92,7 +92,7 @@ bool sample_light(const Scene& s, V3 x, float u_pick, P2 u, LightSample& out) {
     dist = h.t;
   else
     dist = dot(sp.c - x, wi);  // grazing the silhouette: take the tangent point
-  out.wi = wi, out.dist = dist, out.le = light.emission, out.pdf = 1 / (2 * kPi * (1 - cos_max) * n);
+  out.wi = wi, out.dist = dist, out.le = emitted(light), out.pdf = 1 / (2 * kPi * (1 - cos_max) * n);
   out.p = x + wi * dist, out.n = normalize(out.p - sp.c);
   return out.pdf > 0 && std::isfinite(out.pdf);
 }

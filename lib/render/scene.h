@@ -17,7 +17,10 @@ struct Light {
   enum Kind { quad, sphere } kind;
   int shape;  // index into Scene::quads or Scene::spheres
   Color emission;
+  RgbSpectrum spectrum{};  // the emission's spectrum (spectral transport)
 };
+// A light's emission as the current path carries it (lanes.h).
+inline Color emitted(const Light& l) { return carried(l.emission, l.spectrum); }
 
 struct Scene {
   Camera camera;
@@ -30,6 +33,9 @@ struct Scene {
   // A lat-long image instead: sampled by next-event estimation as one more light after `lights`.
   std::shared_ptr<const EnvironmentMap> environment_map;
   MetalLibrary metals;
+  // Spectral transport (spectral.h), when enable_spectral_transport made it; null: RGB transport.
+  std::shared_ptr<const SpectralTransport> spectral;
+  RgbSpectrum environment_spectrum;  // the uniform environment's
 
   // Registers every emissive quad and sphere as a light for next-event estimation.
   void collect_lights();
@@ -40,6 +46,9 @@ struct Scene {
     return static_cast<int>(lights.size()) + (environment_map && environment_map->emits() ? 1 : 0);
   }
 };
+
+// The uniform environment's radiance as the current path carries it.
+inline Color environment_radiance(const Scene& s) { return carried(s.environment, s.environment_spectrum); }
 
 // A light sample seen from a point x: which light was picked and with what probability, the point on it,
 // direction, distance, radiance and solid-angle density. Integrators read the choice from here, never from

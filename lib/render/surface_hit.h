@@ -24,6 +24,7 @@ inline SurfaceHit resolve_hit(const Scene& s, const Hit& h, V3 wo) {
   if (r.m.type == MaterialType::conductor && r.m.scratches > 0)
     r.ns = scratched_normal(h.ns, h.dpdu, h.p, r.m.scratches);
   if (dot(r.ns, wo) <= 0) r.ns = h.n;
+  r.m.albedo = carried(r.m.albedo, r.m.albedo_spectrum), r.m.emission = carried(r.m.emission, r.m.emission_spectrum);
   r.emitting = r.m.emits() && (h.front || h.light < 0 || s.lights[h.light].kind == Light::sphere);
   return r;
 }

@@ -1,0 +1,68 @@
+// What a colour is in the current path's lanes (color.h). In spectral transport every camera path carries
+// four wavelengths (spectral.h); the few places that make a colour from scene data (a hit's albedo and
+// emission, a light, the environment, a conductor's Fresnel) ask `path_spectrum()` for them. It is a
+// per-thread context that the tile loop (pixel_integrator.cpp) sets for each pixel sample, so integrators
+// keep multiplying Colors without passing wavelengths through every call; null in RGB transport, where
+// those places return their RGB value unchanged.
+#pragma once
+#include <array>
+#include <cmath>
+
+#include "color.h"
+
+namespace nkr {
+
+class SpectralTransport;
+
+// A spectrum made from an RGB triple (Jakob & Hanika 2019's sigmoid polynomial):
+// s(λ) = scale · sigmoid(c0 x² + c1 x + c2) [· illuminant(λ) for emitters], x = (λ − 360 nm) / 470 nm.
+struct RgbSpectrum {
+  float c0 = 0, c1 = 0, c2 = 0, scale = 0;
+  bool emitter = false;  // times the illuminant: RGB (1, 1, 1) emits the illuminant (pbrt-v4's RGBIlluminantSpectrum)
+};
+
+// Jakob & Hanika 2019, eq. 3: a sigmoid bounded in (0, 1) without exp; ±∞ (the greys 0 and 1) at its limits.
+inline float sigmoid(float t) { return std::isinf(t) ? (t > 0 ? 1.0f : 0.0f) : 0.5f + t / (2 * std::sqrt(1 + t * t)); }
+
+// A path's four wavelengths and what each lane needs at it, computed once per path (SpectralTransport::path).
+struct PathSpectrum {
+  const SpectralTransport* transport = nullptr;
+  std::array<float, 4> nm{}, pdf{};              // the wavelengths and their sampling densities (per nm)
+  std::array<float, 4> x{};                      // (λ − 360) / 470: the sigmoid polynomial's argument
+  std::array<float, 4> illuminant{};             // the illuminant's relative power
+  std::array<std::array<float, 3>, 4> to_rgb{};  // a lane's contribution to the film's RGB per unit radiance
+
+  float value(const RgbSpectrum& s, int i) const {
+    const float v = s.scale * sigmoid((s.c0 * x[i] + s.c1) * x[i] + s.c2);
+    return s.emitter ? v * illuminant[i] : v;
+  }
+  Color lanes(const RgbSpectrum& s) const { return {value(s, 0), value(s, 1), value(s, 2), value(s, 3)}; }
+};
+
+// The current thread's path, or null (RGB transport).
+extern thread_local const PathSpectrum* g_path_spectrum;
+inline const PathSpectrum* path_spectrum() { return g_path_spectrum; }
+
+// Sets the current path for a scope (the tile loop's pixel sample); restores the previous one after.
+class PathSpectrumScope {
+ public:
+  explicit PathSpectrumScope(const PathSpectrum* p) : previous_(g_path_spectrum) { g_path_spectrum = p; }
+  ~PathSpectrumScope() { g_path_spectrum = previous_; }
+  PathSpectrumScope(const PathSpectrumScope&) = delete;
+  PathSpectrumScope& operator=(const PathSpectrumScope&) = delete;
+
+ private:
+  const PathSpectrum* previous_;
+};
+
+// Conductor `metal`'s reflectance at the path's wavelengths (SpectralTransport::fresnel).
+Color lane_fresnel(const PathSpectrum& p, int metal, float cos_theta, float film_nm);
+
+// A colour from scene data as the current path carries it: `rgb` in RGB transport, its spectrum `s` at the
+// path's wavelengths in spectral transport.
+inline Color carried(Color rgb, const RgbSpectrum& s) {
+  const PathSpectrum* p = path_spectrum();
+  return p ? p->lanes(s) : rgb;
+}
+
+}  // namespace nkr
