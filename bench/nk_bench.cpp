@@ -172,7 +172,10 @@ void BM_TransportRingsAndCoins(benchmark::State& state, bool spectral) {
   state.counters["ns_per_path"] = cpu / static_cast<double>(paths) * 1e9;
 }
 BENCHMARK_CAPTURE(BM_TransportRingsAndCoins, rgb, false)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
-BENCHMARK_CAPTURE(BM_TransportRingsAndCoins, spectral, true)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK_CAPTURE(BM_TransportRingsAndCoins, spectral, true)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
 
 // One 2D sample as the renderer draws it: a pixel's 64 samples, each taking 8 2D dimensions (pixel, lens,
 // light and BSDF for three bounces), all structured, so per-pixel set-up is counted, spread over its

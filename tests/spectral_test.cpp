@@ -154,6 +154,27 @@ TEST(Spectral, SmoothGoldSphereMatchesRgbTransportAtEveryPixel) {
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(mean(s1, c, 0, n), mean(a1, c, 0, n), 0.01);
 }
 
+// Where the image is linear in F, RGB transport with the LUT (or with the exact integral per walk) is the
+// spectral integral too: single-scattering GGX, the Kulla-Conty lobe (nkc's F_ms is per wavelength, then
+// integrated) and the random walk against --fresnel spectral's per-wavelength product. A rough gold sphere
+// under a white sky then renders the same in both transports, which tests each per-lane term.
+TEST(Spectral, RoughGoldMatchesRgbTransportWhereTransportIsLinearInF) {
+  REQUIRE_DATA();
+  const std::string json = R"({"camera": {"position": [0, 0, 40], "look_at": [0, 0, 0], "fov": 3.2},
+    "environment": [1, 1, 1],
+    "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": {"metal": "gold", "roughness": 0.5}}]})";
+  for (Multiscatter ms : {Multiscatter::none, Multiscatter::tables, Multiscatter::random_walk}) {
+    const FresnelMode f = ms == Multiscatter::random_walk ? FresnelMode::spectral : FresnelMode::lut;
+    const Scene rgb = load_scene_text("t.json", json, make_metals("", f, ms, nk::test::data_root()));
+    Scene spec = load_scene_text("t.json", json, make_metals("", FresnelMode::lut, ms, nk::test::data_root()));
+    enable_spectral_transport(spec, nk::test::data_root());
+    const int n = 16;
+    const Image a = render_scene(rgb, settings(n, 64, "path", 1)), b = render_scene(spec, settings(n, 256, "path", 2));
+    for (int c = 0; c < 3; ++c)
+      EXPECT_NEAR(mean(b, c, 4, 12), mean(a, c, 4, 12), 0.01) << to_string(ms) << " channel " << c;
+  }
+}
+
 // Two smooth gold mirrors at 45°: the camera sees the first, which shows the second, which shows the sky.
 const char* kPeriscope = R"({"camera": {"position": [0, 0, 10], "look_at": [0, 0, 0], "fov": 2},
   "environment": [1, 1, 1],
