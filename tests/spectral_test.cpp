@@ -5,9 +5,11 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "ciede2000.h"
+#include "environment_generators.h"
 #include "renderer.h"
 #include "scene_file.h"
 #include "spectral.h"
@@ -103,6 +105,25 @@ TEST(Spectral, EveryShippedAlbedoRoundTripsUnderTheIlluminant) {
   const PathSpectrum p = t.path(0.3f);
   const Color white = p.lanes(t.emitter({1, 1, 1}));
   for (int i = 0; i < 4; ++i) EXPECT_NEAR(white[i], p.illuminant[i], 1e-6 * p.illuminant[i]);
+}
+
+TEST(Spectral, StudioEnvironmentTexelsRoundTripAsEmitters) {
+  REQUIRE_DATA();
+  // nkenv's studio (blackbody soft boxes, its defaults): every distinct texel's emitter spectrum has the
+  // texel's colour, within 1e-3 of its brightest channel.
+  const SpectralTransport t(compiled_metals(), nk::test::data_root());
+  const nk::WavelengthGrid grid;
+  const LatLongImage studio = make_studio(StudioSettings{}, analytic_observer(grid), grid);
+  std::map<std::array<float, 3>, int> texels;
+  for (size_t k = 0; k + 2 < studio.rgb.size(); k += 3) texels[{studio.rgb[k], studio.rgb[k + 1], studio.rgb[k + 2]}]++;
+  ASSERT_GT(texels.size(), 10u);
+  double worst = 0;
+  for (const auto& [rgb, count] : texels) {
+    const Color e{rgb[0], rgb[1], rgb[2]}, back = t.rgb_of(t.emitter(e));
+    const float m = std::max({e.r, e.g, e.b});
+    for (int c = 0; c < 3; ++c) worst = std::max<double>(worst, std::abs(back[c] - e[c]) / std::max(m, 1e-6f));
+  }
+  EXPECT_LT(worst, 1e-3) << texels.size() << " distinct texels";
 }
 
 TEST(Spectral, WhiteFurnaceIsOneInBothTransports) {
