@@ -102,8 +102,10 @@ int run_render(RenderOptions o) {
     return 130;
   }
   write_render(out, img, record);
-  std::printf("nkrender: %dx%d, %d spp, %s sampler, %s Fresnel, %.2f s, %.2f M paths/s -> %s.exr, %s.png\n", o.rs.width,
-              o.rs.height, o.rs.spp, o.rs.sampler.c_str(), o.fresnel.c_str(), stats.seconds,
+  // Spectral transport takes conductors from their n, k: --fresnel does not apply to them there.
+  const std::string fresnel = scene.spectral ? "spectral transport" : o.fresnel + " Fresnel";
+  std::printf("nkrender: %dx%d, %d spp, %s sampler, %s, %.2f s, %.2f M paths/s -> %s.exr, %s.png\n", o.rs.width,
+              o.rs.height, o.rs.spp, o.rs.sampler.c_str(), fresnel.c_str(), stats.seconds,
               stats.paths / stats.seconds / 1e6, out.c_str(), out.c_str());
   return 0;
 }

@@ -80,6 +80,7 @@ class SpectralTransport {
 
 // --transport spectral for a loaded scene: makes the scene's SpectralTransport and fits a spectrum to every
 // albedo and emission it has (materials, lights, the uniform environment and each environment-map texel).
+// Call it on the finished scene (after collect_lights): a light or material added later has no spectrum.
 void enable_spectral_transport(Scene& s, const std::string& data_dir);
 
 }  // namespace nkr
