@@ -1,5 +1,7 @@
 // Spectral transport (spectral.h): the uplift's round trip, furnaces, one bounce equal to RGB transport, the
 // two-bounce periscope against its closed form, a diffuse plane, every integrator on one image, determinism.
+#include <ImfHeader.h>
+#include <ImfStringAttribute.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,6 +12,7 @@
 
 #include "ciede2000.h"
 #include "environment_generators.h"
+#include "render_output.h"
 #include "renderer.h"
 #include "scene_file.h"
 #include "spectral.h"
@@ -281,6 +284,15 @@ TEST(Spectral, EveryIntegratorConvergesToTheSameImage) {
   enable_spectral_transport(s, nk::test::data_root());
   expect_same_image(s, 32, 64, 16, "bdpt");
   expect_same_image(s, 32, 64, 32, "path+light");
+}
+
+TEST(Spectral, TheEXRRecordsSpectralTransportAndRgbRendersStayAsTheyWere) {
+  RenderRecord r;
+  EXPECT_EQ(render_header(4, 4, r).findTypedAttribute<Imf::StringAttribute>("nkrender_transport"), nullptr);
+  r.spectral = true;
+  const auto* a = render_header(4, 4, r).findTypedAttribute<Imf::StringAttribute>("nkrender_transport");
+  ASSERT_NE(a, nullptr);
+  EXPECT_EQ(a->value(), "spectral");
 }
 
 }  // namespace
