@@ -5,8 +5,13 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <string>
+
+#include "parallel.h"
 
 namespace nk {
 namespace {
@@ -21,10 +26,7 @@ static_assert(kAlbedoNodes == kRays * kRadial, "node count");
 using V3 = ggx::Vec3<double>;
 
 // Gauss-Legendre nodes and weights on [0, 1], by Newton on the three-term recurrence (Numerical Recipes §4.6).
-struct GaussLegendre {
-  std::vector<double> x, w;
-};
-GaussLegendre gauss_legendre(int n) {
+GaussLegendre make_gauss_legendre(int n) {
   GaussLegendre g{std::vector<double>(n), std::vector<double>(n)};
   for (int i = 0; i < n; ++i) {
     double z = std::cos(kPi * (i + 0.75) / (n + 0.5)), dp = 1;
@@ -45,12 +47,27 @@ GaussLegendre gauss_legendre(int n) {
   return g;
 }
 
+}  // namespace
+
+// Built once per order (each costs order² Newton steps of an order-long recurrence) and kept for the process.
+const GaussLegendre& gauss_legendre(int n) {
+  if (n < 1) throw std::invalid_argument("gauss_legendre: order must be >= 1");
+  static std::mutex m;
+  static std::map<int, std::unique_ptr<const GaussLegendre>> rules;
+  const std::lock_guard<std::mutex> lock(m);
+  auto& r = rules[n];
+  if (!r) r = std::make_unique<const GaussLegendre>(make_gauss_legendre(n));
+  return *r;
+}
+
+namespace {
+
 // The radial rule on [0, 1] with ρ = 1 − (1 − t)³: it crowds the points towards ρ_cut, where at small μ
 // the weight G2/G1 rises from 0 to ~1 in a layer of width ~μ/α.
 struct RadialRule {
   std::vector<double> rho, w;
   RadialRule() {
-    const GaussLegendre g = gauss_legendre(kRadial);
+    const GaussLegendre& g = gauss_legendre(kRadial);
     for (int j = 0; j < kRadial; ++j) {
       const double u = 1 - g.x[j];
       rho.push_back(1 - u * u * u);
@@ -106,6 +123,13 @@ void for_each_cell(int mu_count, int r_count, Visit visit) {
       visit(ggx_albedo_quadrature(double(j) / (mu_count - 1), double(i) / (r_count - 1)));
 }
 
+// Σ_j weight[j] of the cell's quadrature, in node order: ggx_albedo's sum, bit for bit.
+double weight_sum(const AlbedoQuadrature& q) {
+  double sum = 0;
+  for (double w : q.weight) sum += w;
+  return sum;
+}
+
 // Appends one cell's E_F for three channels, from one F call per node.
 void append_rgb(std::array<std::vector<double>, 3>& out, const AlbedoQuadrature& q,
                 const std::function<std::array<double, 3>(double)>& F) {
@@ -153,19 +177,11 @@ double integrate(const AlbedoQuadrature& q, const std::function<double(double)>&
   return sum;
 }
 
-double ggx_albedo(double mu, double r) {
-  const AlbedoQuadrature q = ggx_albedo_quadrature(mu, r);
-  double sum = 0;
-  for (double w : q.weight) sum += w;
-  return sum;
-}
+double ggx_albedo(double mu, double r) { return weight_sum(ggx_albedo_quadrature(mu, r)); }
 
 double hemispherical_average(const std::function<double(double)>& f, int order) {
   if (order < 1) throw std::invalid_argument("hemispherical_average: order must be >= 1");
-  const GaussLegendre g = gauss_legendre(order);
-  double sum = 0;
-  for (int i = 0; i < order; ++i) sum += g.w[i] * f(g.x[i]) * g.x[i];
-  return 2 * sum;
+  return hemispherical_average_of(f, order);
 }
 
 double kulla_conty_lobe(double e_o, double e_i, double e_avg) {
@@ -183,11 +199,13 @@ double kulla_conty_pdf(double mu_i) { return std::max(0.0, mu_i) / kPi; }
 
 double turquin_factor(double f0, double e) { return 1 + f0 * (1 - e) / e; }
 
-AlbedoGrid make_albedo_grid(int mu_count, int r_count) {
+AlbedoGrid make_albedo_grid(int mu_count, int r_count, int threads) {
   check_grid(mu_count, r_count);
-  AlbedoGrid g{mu_count, r_count, {}};
-  g.cells.reserve(size_t(mu_count) * r_count);
-  for_each_cell(mu_count, r_count, [&](const AlbedoQuadrature& q) { g.cells.push_back(q); });
+  AlbedoGrid g{mu_count, r_count, std::vector<AlbedoQuadrature>(size_t(mu_count) * r_count)};
+  // Each cell is its own computation written by index: the grid does not depend on the thread count.
+  parallel_for(g.cells.size(), threads, [&](size_t c) {
+    g.cells[c] = ggx_albedo_quadrature(double(c % mu_count) / (mu_count - 1), double(c / mu_count) / (r_count - 1));
+  });
   return g;
 }
 
@@ -222,12 +240,22 @@ std::array<std::vector<double>, 3> tabulate_rgb(int mu_count, int r_count,
 }
 
 AlbedoTable make_albedo_table(int mu_count, int r_count) {
+  return make_albedo_table(make_albedo_grid(mu_count, r_count, 1), 1);
+}
+
+AlbedoTable make_albedo_table(const AlbedoGrid& grid, int threads) {
   AlbedoTable t;
-  t.mu_count = mu_count, t.r_count = r_count;
-  t.e = tabulate(mu_count, r_count, [](double) { return 1.0; });
-  for (int i = 0; i < r_count; ++i) {
-    const double r = double(i) / (r_count - 1);
-    t.e_avg.push_back(hemispherical_average([r](double mu) { return ggx_albedo(mu, r); }));
+  t.mu_count = grid.mu_count, t.r_count = grid.r_count;
+  for (const AlbedoQuadrature& q : grid.cells) t.e.push_back(weight_sum(q));  // Σ weight · 1, as tabulate sums it
+  // E_avg(r) at hemispherical_average's 64 nodes: each r is one sequential sum, and the 64 × r_count cells are
+  // built in parallel first (their E in index order, then the sum as hemispherical_average_of forms it).
+  const GaussLegendre& g = gauss_legendre(64);
+  std::vector<double> e(g.x.size() * grid.r_count);
+  parallel_for(e.size(), threads,
+               [&](size_t k) { e[k] = ggx_albedo(g.x[k % g.x.size()], double(k / g.x.size()) / (grid.r_count - 1)); });
+  for (int i = 0; i < grid.r_count; ++i) {
+    const double* ei = &e[size_t(i) * g.x.size()];
+    t.e_avg.push_back(hemispherical_average_of([&](double) { return *ei++; }, 64));
   }
   return t;
 }

@@ -43,9 +43,25 @@ double ggx_albedo(double mu, double r);
 
 // ---- Hemispherical averages --------------------------------------------------------------------------
 
+// Gauss-Legendre nodes x (descending from near 1) and weights w on [0, 1], of the given order (≥ 1): built once
+// per order and kept (thread-safe).
+struct GaussLegendre {
+  std::vector<double> x, w;
+};
+const GaussLegendre& gauss_legendre(int order);
+
 // 2 ∫₀¹ f(μ) μ dμ by Gauss-Legendre of the given order (exact for f a polynomial of degree 2·order − 2).
 // E_avg(r) = hemispherical_average(E(·, r)), F_avg = hemispherical_average(F).
 double hemispherical_average(const std::function<double(double mu)>& f, int order = 64);
+
+// The same sum without a std::function: f is called once per node, in node order.
+template <class F>
+double hemispherical_average_of(const F& f, int order = 64) {
+  const GaussLegendre& g = gauss_legendre(order);
+  double sum = 0;
+  for (int i = 0; i < order; ++i) sum += g.w[i] * f(g.x[i]) * g.x[i];
+  return 2 * sum;
+}
 
 // ---- Multiple-scattering compensation ----------------------------------------------------------------
 
@@ -93,7 +109,11 @@ struct AlbedoGrid {
   int mu_count = 0, r_count = 0;
   std::vector<AlbedoQuadrature> cells;  // cells[i * mu_count + j] at (μ_j, r_i)
 };
-AlbedoGrid make_albedo_grid(int mu_count = 32, int r_count = 32);
+AlbedoGrid make_albedo_grid(int mu_count = 32, int r_count = 32, int threads = 1);  // threads 0: all cores
+
+// The F = 1 table from a grid's quadratures (E is their weight sums) and E_avg from its own 64 × r_count cells,
+// built on `threads` workers; the same values as make_albedo_table(grid.mu_count, grid.r_count), bit for bit.
+AlbedoTable make_albedo_table(const AlbedoGrid& grid, int threads);
 std::vector<double> tabulate(const AlbedoGrid& grid, const std::function<double(double cos_h)>& F);
 std::array<std::vector<double>, 3> tabulate_rgb(const AlbedoGrid& grid,
                                                 const std::function<std::array<double, 3>(double cos_h)>& F);

@@ -6,3 +6,6 @@ add_library(nkcore STATIC
   spectral_fresnel.cpp rough_tables.cpp film_tables.cpp ${PROJECT_SOURCE_DIR}/lib/film/film_lut.cpp)
 target_include_directories(nkcore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/lib/templates)
 target_link_libraries(nkcore PUBLIC nk_util nk_datasets nk_color nk_optics nk_microfacet nk_film OpenEXR::OpenEXR)
+# No errno from the math functions: std::sqrt is then a plain instruction and the Fresnel loops over angles and
+# wavelengths (lut.cpp, rough_tables.cpp) vectorise; IEEE sqrt is exact, so no value changes.
+target_compile_options(nkcore PRIVATE -fno-math-errno)

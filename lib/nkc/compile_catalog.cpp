@@ -102,8 +102,8 @@ CompileResult compile_catalog(const CompileSettings& s, const std::function<void
   CompileResult r{s, load_colorimetry(s.cie_catalog, roots, s.grid, s.illuminant, color_space(s.space)), {}, {}, {}, {},
                   {}};
   r.recipe.observer = r.colorimetry.observer.name;
-  r.albedo = albedo_tables(s);
-  const AlbedoGrid grid = make_albedo_grid(s.rough_mu, s.rough_r);  // the quadrature nodes, shared by every metal
+  const AlbedoGrid grid = make_albedo_grid(s.rough_mu, s.rough_r, s.threads);  // the nodes, shared by every metal
+  r.albedo = albedo_tables(grid, s.threads);
   // Materials are compiled in parallel, one per worker (each LUT on one thread), then gathered in
   // catalog order: the outputs are the same whatever the number of workers.
   const size_t n = catalog.materials.size();

@@ -28,8 +28,10 @@ struct RoughTables {
 // The LUT at cos θ by linear interpolation in double (the index maths of nklut::lookup).
 Vec3 lut_at(const std::vector<Vec3>& lut, AngleParam p, double cos_theta);
 
-// E and E_avg on the recipe's grid, from the exact quadrature.
+// E and E_avg on the recipe's grid, from the exact quadrature; the second from a grid already built (its
+// weight sums), E_avg's cells on `threads` workers. Both give the same values, bit for bit.
 AlbedoTables albedo_tables(const Recipe& r);
+AlbedoTables albedo_tables(const AlbedoGrid& grid, int threads);
 
 // One metal's tables. E_F sums the LUT over the quadrature nodes (the geometry does not depend on the
 // wavelength, so this is the per-wavelength integral up to the LUT's interpolation, < 1e-4); F_avg and

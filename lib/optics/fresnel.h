@@ -27,17 +27,21 @@ struct FresnelMedium {
   double eta2_re, eta2_im;  // η²
   FresnelMedium(double n, double k, double n0) : eta2_re((n * n - k * k) / (n0 * n0)), eta2_im(2 * n * k / (n0 * n0)) {}
 
-  double reflectance(double cos_i) const {
+  double reflectance(double cos_i) const { return reflectance(eta2_re, eta2_im, cos_i); }
+
+  // The formula itself, without branches (selects instead), so that loops over angles or wavelengths calling it
+  // vectorise; every caller gets the same operations in the same order, so the same bits.
+  static double reflectance(double eta2_re, double eta2_im, double cos_i) {
     const double c2 = cos_i * cos_i, sin2 = 1 - c2;
     const double t0 = eta2_re - sin2;
     const double a2b2 = std::sqrt(t0 * t0 + eta2_im * eta2_im);
-    const double a = std::sqrt(std::max(0.0, 0.5 * (a2b2 + t0)));
+    const double h = 0.5 * (a2b2 + t0);
+    const double a = std::sqrt(0.0 < h ? h : 0.0);  // std::max(0.0, h), NaN included
     const double t1 = a2b2 + c2, t2 = 2 * a * cos_i;
-    if (t1 + t2 == 0) return 1;  // η = 1 at grazing incidence: the limit of R as θ → 90° is 1
     const double rs = (t1 - t2) / (t1 + t2);
     const double t3 = c2 * a2b2 + sin2 * sin2, t4 = t2 * sin2;
     const double rp = rs * (t3 - t4) / (t3 + t4);
-    return 0.5 * (rs + rp);
+    return t1 + t2 == 0 ? 1.0 : 0.5 * (rs + rp);  // η = 1 at grazing incidence: the limit of R as θ → 90° is 1
   }
 };
 
