@@ -58,6 +58,27 @@ void BM_CompileCatalog(benchmark::State& state) {
 }
 BENCHMARK(BM_CompileCatalog)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The shipped catalog end to end as `nkc compile` runs it (bare + rough + film tables, every writer), on 1 and 2
+// threads (issue #21's goal: under 0.25 s wall on 2 cores), with the CPU milliseconds of every stage as counters
+// (cpu_parse, cpu_lut, cpu_film_search, cpu_write_csv_tables, ...; `nkc compile --verbose` prints the same).
+void BM_CompileCatalogEndToEnd(benchmark::State& state) {
+  nk::CompileSettings s = settings();
+  s.threads = static_cast<int>(state.range(0));
+  s.out_dir = "/tmp/nk_bench_end_to_end";
+  nk::StageTimes sum;
+  for (auto _ : state) {
+    const nk::CompileResult r = nk::compile_catalog(s);
+    sum.add(r.times);
+    sum.add(nk::write_outputs(r, s));
+  }
+  for (const auto& [name, sec] : sum.stages) {
+    std::string key = "cpu_" + name;
+    for (char& c : key) c = c == ' ' ? '_' : c;
+    state.counters[key] = benchmark::Counter(1e3 * sec, benchmark::Counter::kAvgIterations);
+  }
+}
+BENCHMARK(BM_CompileCatalogEndToEnd)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 // The rough-metal tables alone: the shared quadrature nodes (once per compile), then one metal's E_F, F_avg, F_ms.
 void BM_RoughNodes(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(nk::make_albedo_grid(32, 32).cells.data());
@@ -102,7 +123,7 @@ void BM_StageWrite(benchmark::State& state) {
   nk::CompileSettings s = settings();
   const nk::CompileResult r = nk::compile_catalog(s);
   s.out_dir = "/tmp/nk_bench_out";
-  for (auto _ : state) nk::write_outputs(r, s);
+  for (auto _ : state) benchmark::DoNotOptimize(nk::write_outputs(r, s).stages.data());
 }
 BENCHMARK(BM_StageWrite)->Unit(benchmark::kMillisecond);
 

@@ -95,6 +95,82 @@ TEST(RoughTables, FavgAndFmsPerWavelength) {
               g.rough.f_avg[0] * g.rough.f_avg[0] * e_avg / (1 - g.rough.f_avg[0] * (1 - e_avg)), 1e-12);
 }
 
+// Gauss-Legendre nodes and weights on [0, 1], written here (Newton on the Legendre recurrence, long double)
+// apart from the library's cached rules.
+std::vector<std::pair<double, double>> test_gauss_legendre(int n) {
+  std::vector<std::pair<double, double>> rule;
+  for (int i = 0; i < n; ++i) {
+    long double z = std::cos(M_PI * (i + 0.75) / (n + 0.5)), dp = 1;
+    for (int it = 0; it < 100; ++it) {
+      long double p = 1, q = 0;
+      for (int j = 0; j < n; ++j) {
+        const long double next = ((2 * j + 1) * z * p - j * q) / (j + 1);
+        q = p, p = next;
+      }
+      dp = n * (z * p - q) / (z * z - 1);
+      z -= p / dp;
+      if (std::fabs(static_cast<double>(p / dp)) < 1e-18) break;
+    }
+    rule.push_back({static_cast<double>(0.5L * (1 - z)), static_cast<double>(1 / ((1 - z * z) * dp * dp))});
+  }
+  return rule;
+}
+
+template <class F>
+double test_average(const F& f, int n) {  // 2 ∫ f μ dμ
+  double s = 0;
+  for (const auto& [x, w] : test_gauss_legendre(n)) s += w * f(x) * x;
+  return 2 * s;
+}
+
+// The sums nkc now forms without std::function, with cached rules and vectorised loops (issue #21), against the
+// old ones computed here independently: F_avg and F_ms by a 200-node rule (F is smooth in μ: both rules are
+// converged far below 1e-9), E_avg by the 64-node rule the tables are defined with, E and E_F by the direct sums.
+TEST(RoughTables, FastSumsEqualTheOldValues) {
+  REQUIRE_DATA();
+  const Gold g;
+  std::vector<double> f_avg(g.media.size());
+  for (size_t l = 0; l < g.media.size(); ++l)
+    f_avg[l] = test_average([&](double mu) { return g.media[l].reflectance(mu); }, 200);
+  const Vec3 favg_rgb = g.rgb_of(f_avg);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(g.rough.f_avg[c], favg_rgb[c], 1e-9);
+  for (int i = 0; i < g.albedo.r_count; ++i) {
+    const double r = i / 31.0;
+    const double e_avg = test_average([r](double mu) { return ggx_albedo(mu, r); }, 64);
+    EXPECT_NEAR(g.albedo.e_avg[i], e_avg, 1e-12) << r;
+    std::vector<double> fms(f_avg.size());
+    for (size_t l = 0; l < f_avg.size(); ++l) fms[l] = f_avg[l] * f_avg[l] * e_avg / (1 - f_avg[l] * (1 - e_avg));
+    const Vec3 expected = g.rgb_of(fms);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(g.rough.f_ms[i][c], expected[c], 1e-9) << r;
+  }
+  for (int i : {0, 1, 15, 31})
+    for (int j : {0, 1, 16, 31}) {
+      const AlbedoQuadrature q = ggx_albedo_quadrature(j / 31.0, i / 31.0);
+      double e = 0;
+      Vec3 e_f{0, 0, 0};
+      for (size_t n = 0; n < q.weight.size(); ++n) {
+        const Vec3 f = lut_at(g.m.rgb, g.r.param, q.cos_h[n]);
+        e += q.weight[n];
+        for (int c = 0; c < 3; ++c) e_f[c] += q.weight[n] * f[c];
+      }
+      EXPECT_EQ(g.albedo.e[i * 32 + j], e) << i << " " << j;  // the same sum in the same order: the same bits
+      for (int c = 0; c < 3; ++c) EXPECT_NEAR(g.rough.e_f[i * 32 + j][c], e_f[c], 1e-12) << i << " " << j;
+    }
+}
+
+// The albedo grid and E_avg's cells are built in parallel: every thread count gives the same bits.
+TEST(RoughTables, AlbedoTablesDoNotDependOnThreads) {
+  const AlbedoGrid one = make_albedo_grid(5, 4, 1), two = make_albedo_grid(5, 4, 2);
+  ASSERT_EQ(one.cells.size(), two.cells.size());
+  for (size_t c = 0; c < one.cells.size(); ++c) {
+    EXPECT_EQ(one.cells[c].weight, two.cells[c].weight) << c;
+    EXPECT_EQ(one.cells[c].cos_h, two.cells[c].cos_h) << c;
+  }
+  const AlbedoTables a = albedo_tables(one, 1), b = albedo_tables(two, 3);
+  EXPECT_EQ(a.e, b.e);
+  EXPECT_EQ(a.e_avg, b.e_avg);
+}
+
 // Bilinear interpolation of the shipped 32 × 32 tables, at random points against the exact values. Linear
 // in μ cannot follow E's infinite slope at μ → 0 (lib/microfacet/README.md): 2e-3 holds from μ = 4/31 up.
 TEST(RoughTables, BilinearWithinTwoThousandths) {

@@ -23,7 +23,14 @@
 
 namespace {
 
-int run_compile(nk::CompileSettings s) {
+// The CPU seconds of every stage, summed over the materials and threads, and the process's CPU and wall time.
+void print_stages(const nk::StageTimes& t, double wall_s) {
+  for (const auto& [name, sec] : t.stages) std::fprintf(stderr, "nkc: cpu %-20s %8.1f ms\n", name.c_str(), 1e3 * sec);
+  std::fprintf(stderr, "nkc: cpu %-20s %8.1f ms (process %.1f ms, wall %.1f ms)\n", "stages", 1e3 * t.total(),
+               1e3 * nk::process_cpu_seconds(), 1e3 * wall_s);
+}
+
+int run_compile(nk::CompileSettings s, bool verbose) {
   s.catalog = nk::locate_default(s.catalog);
   s.cie_catalog = nk::locate_default(s.cie_catalog);
   nk::remove_stale_staging(s.out_dir);  // what a killed earlier run left, whether this one succeeds or not
@@ -38,8 +45,10 @@ int run_compile(nk::CompileSettings s) {
                  r.failures.size(), r.failures.size() + r.materials.size(), s.out_dir.c_str());
     return 1;
   }
-  nk::write_outputs(r, s);
+  nk::StageTimes times = r.times;
+  times.add(nk::write_outputs(r, s));
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  if (verbose) print_stages(times, ms / 1e3);
   std::printf("%-12s %-36s %-26s %-26s %s\n", "material", "dataset", "F0 (linear RGB)", "F82", "max|dR0|");
   for (const auto& m : r.materials)
     std::printf("%-12s %-36s %.3f %.3f %.3f        %.3f %.3f %.3f        %s\n", m.entry.name.c_str(),
@@ -86,6 +95,7 @@ struct CompileCommand {
   std::string param = nk::to_string(nk::Recipe{}.param), interp = nk::to_string(nk::Recipe{}.interpolation),
               extrap = nk::to_string(nk::Recipe{}.extrapolation);
   std::vector<int> rough_size{nk::Recipe{}.rough_mu, nk::Recipe{}.rough_r};
+  bool verbose = false;
 };
 
 CLI::App* add_compile_command(CLI::App& app, CompileCommand& c) {
@@ -141,6 +151,7 @@ CLI::App* add_compile_command(CLI::App& app, CompileCommand& c) {
   cmd->add_option("--threads", s.threads, "worker threads (0: all cores); outputs do not depend on it")
       ->capture_default_str()
       ->check(threads());
+  cmd->add_flag("--verbose", c.verbose, "also print the CPU time of every stage (parse, resample, LUT, ...) to stderr");
   return cmd;
 }
 
@@ -149,7 +160,7 @@ int run_compile_command(CompileCommand c) {
   c.s.param = nk::angle_param_from_string(c.param);
   c.s.interpolation = nk::interpolation_from_string(c.interp);
   c.s.extrapolation = nk::extrapolation_from_string(c.extrap);
-  return run_compile(c.s);
+  return run_compile(c.s, c.verbose);
 }
 
 struct InfoCommand {

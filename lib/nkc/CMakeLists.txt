@@ -6,6 +6,7 @@ add_library(nkcore STATIC
   spectral_fresnel.cpp rough_tables.cpp film_tables.cpp ${PROJECT_SOURCE_DIR}/lib/film/film_lut.cpp)
 target_include_directories(nkcore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/lib/templates)
 target_link_libraries(nkcore PUBLIC nk_util nk_datasets nk_color nk_optics nk_microfacet nk_film OpenEXR::OpenEXR)
-# No errno from the math functions: std::sqrt is then a plain instruction and the Fresnel loops over angles and
-# wavelengths (lut.cpp, rough_tables.cpp) vectorise; IEEE sqrt is exact, so no value changes.
-target_compile_options(nkcore PRIVATE -fno-math-errno)
+# No errno from the math functions (std::sqrt is then one instruction) and no trapping floating point (the
+# selects of FresnelMedium::reflectance may then be if-converted): the Fresnel loops over angles and wavelengths
+# (lut.cpp, rough_tables.cpp) vectorise. Neither option changes a value (IEEE sqrt is exact; -fopt-info-vec).
+target_compile_options(nkcore PRIVATE -fno-math-errno -fno-trapping-math)

@@ -17,11 +17,13 @@ namespace {
 // Every part of one catalog entry, or an exception: the material exists only once all of them have.
 CompiledMaterial compile_entry(const CatalogEntry& e, const std::string& path, const std::string& film_path,
                                const Colorimetry& c, const Recipe& s, const AlbedoGrid& grid,
-                               const AlbedoTables& albedo) {
+                               const AlbedoTables& albedo, int threads) {
   MaterialLut lut = compile_material(e, path, c, s);
   std::optional<FilmTables> film;
-  if (e.film) film = compile_film(*e.film, film_path, lut.nk, c, s);
+  if (e.film) film = compile_film(*e.film, film_path, lut.nk, c, s, lut.times, threads);
+  StageTimer t(lut.times, "rough");
   RoughTables rough = compile_rough(media_on_grid(lut.nk, s.ambient_ior), lut.rgb, s, c, grid, albedo);
+  t.stop();
   return CompiledMaterial(std::move(lut), std::move(rough), std::move(film));
 }
 
@@ -78,10 +80,15 @@ MaterialLut compile_material(const CatalogEntry& e, const std::string& path, con
                              int threads) {
   MaterialLut m;
   m.entry = e;
+  StageTimer parse(m.times, "parse");
   m.table = load_dataset(path);
   m.sha256 = sha256_file(path);
+  parse.stop();
+  StageTimer res(m.times, "resample");
   m.nk = resample(m.table, s.grid, s.interpolation, s.extrapolation);  // an error names the file as found
   relabel_dataset(m.table, path, e.dataset);
+  res.stop();
+  StageTimer lut(m.times, "lut");
   const auto media = media_on_grid(m.nk, s.ambient_ior);
   m.rgb = compile_lut(media, c, s.param, s.angles, threads);
   m.f0 = spectral_rgb(media, c, 1.0);
@@ -89,6 +96,8 @@ MaterialLut compile_material(const CatalogEntry& e, const std::string& path, con
   // 1e-6 of slack keeps the rounding of white at grazing incidence (1 ± 1e-16) from counting as out of gamut.
   for (const Vec3& v : m.rgb)
     for (double x : v) m.negative += x<-1e-6, m.above_one += x> 1 + 1e-6;
+  lut.stop();
+  StageTimer check(m.times, "validate");  // R(0) against the file's column, the cheap models' fits
   m.r0 = validate_r0(m.table, s.grid);
   m.models = evaluate_cheap_models(media, m.nk, c, s.grid, s.ambient_ior);
   return m;
@@ -96,25 +105,36 @@ MaterialLut compile_material(const CatalogEntry& e, const std::string& path, con
 
 CompileResult compile_catalog(const CompileSettings& s, const std::function<void(const std::string&)>& progress) {
   validate(s);
+  const double setup = thread_cpu_seconds();
   const auto roots = data_search_path(s.data_dir);
   const Catalog catalog = load_catalog(s.catalog);
   check_size(catalog, s);
-  CompileResult r{s, load_colorimetry(s.cie_catalog, roots, s.grid, s.illuminant, color_space(s.space)), {}, {}, {}, {},
-                  {}};
+  CompileResult r{
+      s, load_colorimetry(s.cie_catalog, roots, s.grid, s.illuminant, color_space(s.space)), {}, {}, {}, {}, {}, {}};
   r.recipe.observer = r.colorimetry.observer.name;
+  r.times.add("parse", thread_cpu_seconds() - setup);  // the catalog and the colorimetry tables
+  StageTimer nodes(r.times, "rough nodes");
   const AlbedoGrid grid = make_albedo_grid(s.rough_mu, s.rough_r, s.threads);  // the nodes, shared by every metal
   r.albedo = albedo_tables(grid, s.threads);
+  nodes.stop();
   // Materials are compiled in parallel, one per worker (each LUT on one thread), then gathered in
-  // catalog order: the outputs are the same whatever the number of workers.
+  // catalog order: the outputs are the same whatever the number of workers. The coated ones, many times the
+  // work of a bare one, are handed out first and their film search has workers of its own, so that no core
+  // idles at the end waiting for one film.
   const size_t n = catalog.materials.size();
+  std::vector<size_t> order;
+  for (int coated = 1; coated >= 0; --coated)
+    for (size_t i = 0; i < n; ++i)
+      if (catalog.materials[i].film.has_value() == (coated == 1)) order.push_back(i);
   std::vector<std::optional<CompiledMaterial>> done(n);
   std::vector<std::string> errors(n), paths(n), film_paths(n);
-  parallel_for(n, s.threads, [&](size_t i) {
+  parallel_for(n, s.threads, [&](size_t k) {
+    const size_t i = order[k];
     const CatalogEntry& e = catalog.materials[i];
     try {
       paths[i] = resolve_catalog_file(s.catalog, e.dataset, roots);
       if (e.film) film_paths[i] = resolve_catalog_file(s.catalog, e.film->dataset, roots);
-      done[i].emplace(compile_entry(e, paths[i], film_paths[i], r.colorimetry, r.recipe, grid, r.albedo));
+      done[i].emplace(compile_entry(e, paths[i], film_paths[i], r.colorimetry, r.recipe, grid, r.albedo, s.threads));
     } catch (const std::exception& ex) {
       errors[i] = e.name + ": " + ex.what();
     }
@@ -132,6 +152,7 @@ CompileResult compile_catalog(const CompileSettings& s, const std::function<void
     }
     if (progress) progress(done[i]->entry.name);
     add_warnings(*done[i], r.warnings);
+    r.times.add(done[i]->times);
     r.materials.push_back(std::move(*done[i]));
   }
   return r;

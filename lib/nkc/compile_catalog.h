@@ -13,6 +13,7 @@
 #include "nk_table.h"
 #include "r0_validation.h"
 #include "rough_tables.h"
+#include "stage_times.h"
 
 namespace nk {
 
@@ -35,6 +36,7 @@ struct MaterialLut {
   int negative = 0, above_one = 0;  // LUT components below 0 or above 1 (beyond 1e-6): out of the space's gamut
   R0Validation r0;
   CheapModels models;  // Schlick, F82-tint and RGB-reduced n, k, and their ΔE00 against the exact values
+  StageTimes times;    // CPU seconds per stage (parse, resample, lut, ...), this material's alone
 };
 
 // A material the outputs can be written from: its LUT, its rough tables and, when its entry is coated, its
@@ -54,6 +56,7 @@ struct CompileResult {
   std::vector<std::string> failures;        // one message per failed material
   std::vector<std::string> warnings;
   std::vector<std::string> inputs;  // every file the compile read: catalogs, colorimetry tables, datasets
+  StageTimes times;                 // CPU seconds per stage, summed over the materials (nkc compile --verbose)
 };
 
 // One material's LUT from its dataset (exposed for the renderer's spectral mode and for tests).

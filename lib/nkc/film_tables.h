@@ -8,6 +8,7 @@
 #include "film_lut.h"
 #include "nk_table.h"
 #include "recipe.h"
+#include "stage_times.h"
 
 namespace nk {
 
@@ -25,7 +26,10 @@ struct FilmTables {
 
 // The film of `f`, read from `path` (found for f.dataset, which the outputs name it by), over `substrate`.
 // Throws naming the file for a dataset that cannot be read or resampled.
+// `times` gets the CPU of "film parse" (the film's dataset read and resampled) and "film search" (the entry-count
+// search, whose last grid is the table), which runs on `threads` workers (0: all cores; the table does not depend
+// on it).
 FilmTables compile_film(const FilmSpec& f, const std::string& path, const Resampled& substrate, const Colorimetry& c,
-                        const Recipe& s);
+                        const Recipe& s, StageTimes& times, int threads = 1);
 
 }  // namespace nk

@@ -26,8 +26,11 @@ Vec3 spectral_rgb(const std::vector<FresnelMedium>& media, const Colorimetry& c,
   return v;
 }
 
-void spectral_rgb_block(const std::vector<FresnelMedium>& media, const Colorimetry& c, const double* cos_theta,
-                        int count, Vec3* out) {
+// Built twice, for AVX2 (4 doubles a vector) and the baseline (SSE2, 2), the one the CPU runs chosen at load time.
+// AVX2 without FMA: no multiply-add is contracted, so both give the same bits.
+__attribute__((target_clones("avx2", "default"))) void spectral_rgb_block(const std::vector<FresnelMedium>& media,
+                                                                          const Colorimetry& c, const double* cos_theta,
+                                                                          int count, Vec3* out) {
   const double* wx = c.weights.x.data();
   const double* wy = c.weights.y.data();
   const double* wz = c.weights.z.data();

@@ -30,14 +30,14 @@ std::string cpp_header(const CompiledMaterial& m, const Recipe& s) {
        ") at " + std::to_string(s.angles) + " angles, " + to_string(s.param) + ", normal to grazing.\n";
   h += "#pragma once\n#include \"nk_lut.h\"\n\nnamespace nklut {\nnamespace data {\ninline constexpr float " + id +
        "_rgb[" + std::to_string(s.angles) + " * 3] = {\n";
-  for (const Vec3& v : m.rgb) h += "    " + floats(v) + ",\n";
+  for (const Vec3& v : m.rgb) h += "    ", append_floats(h, v), h += ",\n";
   h += "};\n";
   // The rough-metal tables (axes: GgxAlbedo in nk_lut.h, the values in ggx_albedo.h's table order).
   h += "inline constexpr float " + id + "_e_f[" + std::to_string(m.rough.e_f.size()) + " * 3] = {\n";
-  for (const Vec3& v : m.rough.e_f) h += "    " + floats(v) + ",\n";
+  for (const Vec3& v : m.rough.e_f) h += "    ", append_floats(h, v), h += ",\n";
   h += "};\ninline constexpr float " + id + "_f_avg[3] = {" + floats(m.rough.f_avg) + "};\n";
   h += "inline constexpr float " + id + "_f_ms[" + std::to_string(m.rough.f_ms.size()) + " * 3] = {\n";
-  for (const Vec3& v : m.rough.f_ms) h += "    " + floats(v) + ",\n";
+  for (const Vec3& v : m.rough.f_ms) h += "    ", append_floats(h, v), h += ",\n";
   h += "};\n}  // namespace data\n\n";
   if (m.film) {
     const FilmTables& f = *m.film;
@@ -46,7 +46,7 @@ std::string cpp_header(const CompiledMaterial& m, const Recipe& s) {
          std::to_string(f.axes.mu_count) + " angles (FilmLut in nk_lut.h); bilinear within CIEDE2000 " +
          num("%.3f", f.error.worst) + " of the exact integral\n";
     h += "inline constexpr float " + id + "_film_rgb[" + std::to_string(f.rgb.size()) + " * 3] = {\n";
-    for (const Vec3& v : f.rgb) h += "    " + floats(v) + ",\n";
+    for (const Vec3& v : f.rgb) h += "    ", append_floats(h, v), h += ",\n";
     h += "};\n}  // namespace data\n";
     h += "inline constexpr FilmLut " + id + "_film{" + std::to_string(f.axes.mu_count) + ", " +
          std::to_string(f.axes.d_count) + ", " + num("%.17g", f.axes.d_min_nm) + ", " + num("%.17g", f.axes.d_max_nm) +

@@ -14,9 +14,8 @@ std::string lut_csv(const CompiledMaterial& m, const Recipe& s) {
   for (int i = 0; i < s.angles; ++i) {
     const double c = lut_cos_theta(s.param, i, s.angles);
     const Vec3& v = m.rgb[i];
-    out += num("%.10g", std::acos(c) * 180 / M_PI) + "," + num("%.10g", c) + "," +
-           num("%.9g", static_cast<float>(v[0])) + "," + num("%.9g", static_cast<float>(v[1])) + "," +
-           num("%.9g", static_cast<float>(v[2])) + "\n";
+    append_num(out, "%.10g", std::acos(c) * 180 / M_PI), out += ',', append_num(out, "%.10g", c), out += ',';
+    append_floats(out, v, ","), out += '\n';
   }
   return out;
 }
@@ -28,8 +27,9 @@ std::string rough_csv(const CompiledMaterial& m, const CompileResult& r) {
     for (int j = 0; j < a.mu_count; ++j) {
       const double rr = static_cast<double>(i) / (a.r_count - 1), mu = static_cast<double>(j) / (a.mu_count - 1);
       const Vec3& v = m.rough.e_f[i * a.mu_count + j];
-      out += num("%.10g", rr) + "," + num("%.10g", rr * rr) + "," + num("%.10g", mu) + "," +
-             num("%.9g", static_cast<float>(a.e[i * a.mu_count + j])) + "," + floats(v, ",") + "\n";
+      for (double x : {rr, rr * rr, mu}) append_num(out, "%.10g", x), out += ',';
+      append_num(out, "%.9g", static_cast<float>(a.e[i * a.mu_count + j])), out += ',';
+      append_floats(out, v, ","), out += '\n';
     }
   return out;
 }
@@ -40,8 +40,8 @@ std::string film_csv(const CompiledMaterial& m) {
   for (int j = 0; j < f.axes.d_count; ++j)
     for (int i = 0; i < f.axes.mu_count; ++i) {
       const double mu = film_axis_mu(f.axes, i);
-      out += num("%.10g", film_axis_d(f.axes, j)) + "," + num("%.10g", std::acos(mu) * 180 / M_PI) + "," +
-             num("%.10g", mu) + "," + floats(f.rgb[static_cast<size_t>(j) * f.axes.mu_count + i], ",") + "\n";
+      for (double x : {film_axis_d(f.axes, j), std::acos(mu) * 180 / M_PI, mu}) append_num(out, "%.10g", x), out += ',';
+      append_floats(out, f.rgb[static_cast<size_t>(j) * f.axes.mu_count + i], ","), out += '\n';
     }
   return out;
 }

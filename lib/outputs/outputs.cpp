@@ -54,15 +54,21 @@ std::string depfile_text(const std::string& target, const std::vector<std::strin
   return text + "\n";
 }
 
-void write_outputs(const CompileResult& r, const CompileSettings& s) {
+StageTimes write_outputs(const CompileResult& r, const CompileSettings& s) {
   if (!r.failures.empty()) throw std::logic_error("write_outputs: the compile has failures; nothing is written");
   if (r.materials.empty()) throw std::runtime_error(s.out_dir + ": no materials to write");
+  StageTimes times;
   StagedWrites files(s.out_dir);
-  for (const Output& o : output_table()) o.write(files, s.out_dir, r);
+  for (const Output& o : output_table()) {
+    StageTimer t(times, "write " + o.name);
+    o.write(files, s.out_dir, r);
+  }
+  StageTimer t(times, "write commit");
   files.commit();
   // The depfile lives elsewhere (the build folder): written after the outputs it describes.
   const std::string manifest = (std::filesystem::path(s.out_dir) / "manifest.json").string();
   if (!s.depfile.empty()) write_text_atomically(s.depfile, depfile_text(manifest, r.inputs));
+  return times;
 }
 
 }  // namespace nk

@@ -26,8 +26,9 @@ const std::vector<Output>& output_table();
 bool register_output(const Output& o);
 
 // Writes every output into s.out_dir, all or none; then, if asked, the depfile (s.depfile). Throws
-// std::logic_error for a result with failures: a failed compile writes nothing.
-void write_outputs(const CompileResult& r, const CompileSettings& s);
+// std::logic_error for a result with failures: a failed compile writes nothing. Returns the CPU seconds of each
+// writer ("write <name>") and of the commit to disk ("write commit").
+StageTimes write_outputs(const CompileResult& r, const CompileSettings& s);
 
 // A Make/Ninja dependency file: `target` depends on every input (paths with spaces escaped).
 std::string depfile_text(const std::string& target, const std::vector<std::string>& inputs);
