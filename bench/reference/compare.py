@@ -12,8 +12,8 @@ import time
 
 def timed(cmd):
     t0 = time.perf_counter()
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
-    return time.perf_counter() - t0
+    r = subprocess.run(cmd, check=True, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+    return time.perf_counter() - t0, r.stdout
 
 
 def main(argv):
@@ -23,8 +23,10 @@ def main(argv):
     runs = int(argv[5]) if len(argv) == 6 else 5
     here = os.path.dirname(os.path.abspath(__file__))
     with tempfile.TemporaryDirectory() as out:
-        fast = min(timed([nkc, "compile", "--catalog", catalog, "--out", out + "/nkc"]) for _ in range(runs))
-        slow = timed([sys.executable, here + "/nkc_reference.py", catalog, data, out + "/py", "--check", out + "/nkc"])
+        fast = min(timed([nkc, "compile", "--catalog", catalog, "--out", out + "/nkc"])[0] for _ in range(runs))
+        slow, check = timed([sys.executable, here + "/nkc_reference.py", catalog, data, out + "/py", "--check",
+                             out + "/nkc"])
+    print(check.strip())
     print("compare: nkc %.3f s (best of %d), Python reference %.2f s: nkc is %.0fx faster (goal: at least 50x)" %
           (fast, runs, slow, slow / fast))
 
