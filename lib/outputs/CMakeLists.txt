@@ -8,7 +8,8 @@ target_link_libraries(nk_outputs PUBLIC nkcore nk_gpu nk_tool_support)
 
 # The table as it stands, and an output registered by a test-only file (extra_output_test.cpp) written with
 # the others.
-add_executable(outputs_tests outputs_table_test.cpp extra_output_test.cpp staged_folder_test.cpp gltf_test.cpp)
+add_executable(outputs_tests outputs_table_test.cpp extra_output_test.cpp staged_folder_test.cpp gltf_test.cpp
+                            text_support_test.cpp)
 target_include_directories(outputs_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(outputs_tests PRIVATE nk_outputs GTest::gtest_main)
 gtest_discover_tests(outputs_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)

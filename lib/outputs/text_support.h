@@ -3,7 +3,6 @@
 #pragma once
 #include <charconv>
 #include <cstdio>
-#include <cstdlib>
 #include <string>
 
 #include "colorimetry.h"
@@ -18,9 +17,8 @@ inline void append_num(std::string& out, const char* format, double v) {
   const char* f = format;
   int precision = 6;  // printf's default
   if (f[0] == '%' && f[1] == '.') {
-    char* end = nullptr;
-    precision = static_cast<int>(std::strtol(f + 2, &end, 10));
-    f = end;
+    precision = 0;
+    for (f += 2; *f >= '0' && *f <= '9'; ++f) precision = 10 * precision + (*f - '0');
   } else if (f[0] == '%') {
     ++f;
   }
