@@ -63,6 +63,7 @@ if(NKC_REGENERATE AND EXISTS "${NKC_DATA_DIR}/cie")
            ${PROJECT_SOURCE_DIR}/generated/nk_ggx_albedo.h ${PROJECT_SOURCE_DIR}/generated/metals_rough.exr
     COMMAND nkc compile --catalog ${PROJECT_SOURCE_DIR}/nk_data/catalog.json --cie ${PROJECT_SOURCE_DIR}/cie/catalog.json
             --data-dir ${NKC_DATA_DIR} --out ${PROJECT_SOURCE_DIR}/generated --depfile ${PROJECT_BINARY_DIR}/generated.d
+            --cache ${PROJECT_BINARY_DIR}/generated.nkc-cache  # per material: a touched dataset recompiles one metal
     # nkc names every file it read (catalogs, colorimetry tables, datasets) in the depfile.
     DEPFILE ${PROJECT_BINARY_DIR}/generated.d
     DEPENDS nkc ${PROJECT_SOURCE_DIR}/nk_data/catalog.json ${PROJECT_SOURCE_DIR}/cie/catalog.json

@@ -3,7 +3,8 @@
 # it with the Makefile and the Ninja generators, and check that
 #   - the program's gold F0 (nklut::lookup at cos theta = 1 through the installed nk_lut.h) is generated/manifest.json's f0;
 #   - a second build with nothing touched does not rerun nkc;
-#   - touching a dataset the catalog names, or a CIE table, reruns it (and only once).
+#   - touching a dataset the catalog names, or a CIE table, reruns it (and only once);
+#   - nkc's cache recomputes nothing for a touched but unchanged dataset, and gold alone when au.nk is edited.
 # The datasets and CIE tables are copied into the temporary folder, so they can be touched without touching
 # the shared data. Exit 77 (a skip) when a generator or the data is missing.
 # Usage: consumer_test.sh <nkc build dir> <nkc source dir> <data root>
@@ -25,6 +26,7 @@ done
 mkdir -p "$tmp/data/nk/freesnell"
 cp -r "$data/cie" "$tmp/data/"
 cp "$data/nk/freesnell/au.nk" "$data/nk/freesnell/cu.nk" "$tmp/data/nk/freesnell/"
+chmod u+w "$tmp/data/nk/freesnell/au.nk"
 
 expected=$(python3 -c 'import json,sys; m=json.load(open(sys.argv[1])); print(*next(x["f0"] for x in m["materials"] if x["name"]=="gold"))' "$src/generated/manifest.json")
 
@@ -46,10 +48,21 @@ sys.exit(0 if len(got) == 3 and all(abs(a - b) <= 1e-6 for a, b in zip(got, want
 PY
   grep -rqs -- "$tmp/prefix/bin/nkc" "$b" || fail "$gen: the build does not run the installed nkc"
   ran_nkc "$b" "$tmp/2.log" && fail "$gen: a build with nothing changed reran nkc"
+  cache="$b/consumer_luts.nkc-cache"  # nkc's per-material cache; an entry rewritten is a new inode (rename)
+  entries() { stat -c %i "$cache/gold.material" "$cache/copper.material" | tr '\n' ' '; }
+  first=$(entries) || fail "$gen: no cache entries in $cache"
   sleep 1.1  # a coarse-timestamp file system must see the touch as newer (make compares mtimes)
   touch "$tmp/data/nk/freesnell/au.nk"
   ran_nkc "$b" "$tmp/3.log" || fail "$gen: touching au.nk did not rerun nkc"
   ran_nkc "$b" "$tmp/4.log" && fail "$gen: nkc reran after the rebuild with nothing changed"
+  [ "$(entries)" = "$first" ] || fail "$gen: touching au.nk (same bytes) recomputed a material"
+  sleep 1.1
+  sed -i '1s/$/ /' "$tmp/data/nk/freesnell/au.nk"  # new bytes in gold's dataset: gold alone is recomputed
+  ran_nkc "$b" "$tmp/4b.log" || fail "$gen: editing au.nk did not rerun nkc"
+  read -r gold0 copper0 <<< "$first"
+  read -r gold1 copper1 <<< "$(entries)"
+  [ "$gold1" != "$gold0" ] && [ "$copper1" = "$copper0" ] ||
+    fail "$gen: editing au.nk did not recompute gold alone (inodes gold $gold0 -> $gold1, copper $copper0 -> $copper1)"
   sleep 1.1
   touch "$tmp/data/cie/cie_d65_1nm.csv"
   ran_nkc "$b" "$tmp/5.log" || fail "$gen: touching the D65 table did not rerun nkc"

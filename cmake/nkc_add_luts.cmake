@@ -6,7 +6,8 @@
 # <binary dir>/<target>_luts), adds OUTPUT_DIR to <target>'s include path (#include "metals.h") and makes <target>
 # depend on it. The compile reruns exactly when one of its inputs changes: the catalog, a dataset it names, the
 # colorimetry catalog or one of its tables (nkc writes a Make/Ninja depfile naming every file it read), or nkc
-# itself. DATA_DIR is the data root the catalog's datasets and the colorimetry tables are found in (nkc --data-dir;
+# itself; only the materials whose inputs changed are recomputed (nkc's cache, <target>_luts.nkc-cache in the binary
+# dir). DATA_DIR is the data root the catalog's datasets and the colorimetry tables are found in (nkc --data-dir;
 # without it, $NKC_DATA_DIR at build time). CIE defaults to the colorimetry catalog installed with nkc.
 # Works with the Makefile and Ninja generators (DEPFILE needs CMake >= 3.20).
 function(nkc_add_luts target)
@@ -33,8 +34,10 @@ function(nkc_add_luts target)
   endif()
   cmake_path(ABSOLUTE_PATH NKC_CIE BASE_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}" NORMALIZE OUTPUT_VARIABLE cie)
   set(depfile "${CMAKE_CURRENT_BINARY_DIR}/${target}_luts.d")
+  # nkc's per-material cache, in the build tree: touching one dataset recompiles one material.
+  set(cache "${CMAKE_CURRENT_BINARY_DIR}/${target}_luts.nkc-cache")
 
-  set(args compile --catalog "${catalog}" --cie "${cie}" --out "${out}" --depfile "${depfile}")
+  set(args compile --catalog "${catalog}" --cie "${cie}" --out "${out}" --depfile "${depfile}" --cache "${cache}")
   if(NKC_DATA_DIR)
     cmake_path(ABSOLUTE_PATH NKC_DATA_DIR BASE_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}" NORMALIZE OUTPUT_VARIABLE data_dir)
     list(APPEND args --data-dir "${data_dir}")

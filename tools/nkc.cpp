@@ -23,13 +23,35 @@
 
 namespace {
 
-int run_compile(nk::CompileSettings s) {
+// The cache's default place: beside the output folder, never in it (the folder is staged and swapped whole).
+std::string default_cache_dir(const std::string& out_dir) {
+  std::filesystem::path out = std::filesystem::absolute(out_dir).lexically_normal();
+  if (!out.has_filename()) out = out.parent_path();  // "out/" is "out"
+  return out.string() + ".nkc-cache";
+}
+
+// What the compile took from the cache: per material with --verbose, and why a cache asked for was not used.
+void report_cache(const nk::CompileResult& r, const nk::CompileSettings& s, bool verbose) {
+  if (!r.cache.disabled.empty())
+    std::fprintf(stderr, "nkc: warning: %s; compiling without the cache\n", r.cache.disabled.c_str());
+  if (!verbose) return;
+  for (size_t i = 0; i < r.materials.size(); ++i)
+    std::fprintf(stderr, "nkc: %s %s\n", r.cache.cached[i] ? "cached" : "compiled", r.materials[i].entry.name.c_str());
+  for (const auto& n : r.cache.notes) std::fprintf(stderr, "nkc: cache: %s\n", n.c_str());
+  const size_t n = r.materials.size(), computed = static_cast<size_t>(r.cache.computed);
+  std::fprintf(stderr, "nkc: %zu cached, %zu compiled (cache: %s)\n", n - computed, computed,
+               s.cache_dir.empty()        ? "none"
+               : r.cache.disabled.empty() ? s.cache_dir.c_str()
+                                          : "unusable");
+}
+
+int run_compile(nk::CompileSettings s, bool verbose) {
   s.catalog = nk::locate_default(s.catalog);
   s.cie_catalog = nk::locate_default(s.cie_catalog);
   nk::remove_stale_staging(s.out_dir);  // what a killed earlier run left, whether this one succeeds or not
   const auto start = std::chrono::steady_clock::now();
-  const nk::CompileResult r =
-      nk::compile_catalog(s, [](const std::string& name) { std::fprintf(stderr, "nkc: compiled %s\n", name.c_str()); });
+  const nk::CompileResult r = nk::compile_catalog(s);
+  report_cache(r, s, verbose);
   for (const auto& w : r.warnings) std::fprintf(stderr, "nkc: warning: %s\n", w.c_str());
   if (!r.failures.empty()) {
     for (const auto& f : r.failures) std::fprintf(stderr, "nkc: error: %s\n", f.c_str());
@@ -86,6 +108,7 @@ struct CompileCommand {
   std::string param = nk::to_string(nk::Recipe{}.param), interp = nk::to_string(nk::Recipe{}.interpolation),
               extrap = nk::to_string(nk::Recipe{}.extrapolation);
   std::vector<int> rough_size{nk::Recipe{}.rough_mu, nk::Recipe{}.rough_r};
+  bool no_cache = false, verbose = false;
 };
 
 CLI::App* add_compile_command(CLI::App& app, CompileCommand& c) {
@@ -141,6 +164,11 @@ CLI::App* add_compile_command(CLI::App& app, CompileCommand& c) {
   cmd->add_option("--threads", s.threads, "worker threads (0: all cores); outputs do not depend on it")
       ->capture_default_str()
       ->check(threads());
+  auto* cache = cmd->add_option("--cache", s.cache_dir,
+                                "per-material cache folder: unchanged materials are read, not computed (default: "
+                                "<out>.nkc-cache beside the output folder)");
+  cmd->add_flag("--no-cache", c.no_cache, "compute every material; read and write no cache")->excludes(cache);
+  cmd->add_flag("--verbose", c.verbose, "say per material whether it was cached or compiled, and why");
   return cmd;
 }
 
@@ -149,7 +177,11 @@ int run_compile_command(CompileCommand c) {
   c.s.param = nk::angle_param_from_string(c.param);
   c.s.interpolation = nk::interpolation_from_string(c.interp);
   c.s.extrapolation = nk::extrapolation_from_string(c.extrap);
-  return run_compile(c.s);
+  if (c.no_cache)
+    c.s.cache_dir.clear();
+  else if (c.s.cache_dir.empty())
+    c.s.cache_dir = default_cache_dir(c.s.out_dir);
+  return run_compile(c.s, c.verbose);
 }
 
 struct InfoCommand {

@@ -1,11 +1,13 @@
 #include "compile_catalog.h"
 
 #include <cmath>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
 
 #include "data_path.h"
 #include "dataset.h"
+#include "material_cache.h"
 #include "parallel.h"
 #include "sha256.h"
 #include "text_format.h"
@@ -99,22 +101,43 @@ CompileResult compile_catalog(const CompileSettings& s, const std::function<void
   const auto roots = data_search_path(s.data_dir);
   const Catalog catalog = load_catalog(s.catalog);
   check_size(catalog, s);
-  CompileResult r{s, load_colorimetry(s.cie_catalog, roots, s.grid, s.illuminant, color_space(s.space)), {}, {}, {}, {},
-                  {}};
+  CompileResult r{
+      s, load_colorimetry(s.cie_catalog, roots, s.grid, s.illuminant, color_space(s.space)), {}, {}, {}, {}, {}, {}};
   r.recipe.observer = r.colorimetry.observer.name;
-  r.albedo = albedo_tables(s);
-  const AlbedoGrid grid = make_albedo_grid(s.rough_mu, s.rough_r);  // the quadrature nodes, shared by every metal
+  // The cache (material_cache.h), if asked for and usable: what it holds costs no numerical work.
+  const std::optional<MaterialCache> cache = open_cache_if(s.cache_dir, r.recipe, r.colorimetry, r.cache.disabled);
+  const auto albedo = [&] { return albedo_tables(s); };
+  std::string albedo_note;
+  r.albedo = cache ? cached_albedo(*cache, albedo, albedo_note) : albedo();
+  if (!albedo_note.empty()) r.cache.notes.push_back(albedo_note);
+  // The quadrature nodes shared by every metal, made by the first material the cache does not hold.
+  std::once_flag grid_once;
+  AlbedoGrid grid;
+  auto shared_grid = [&]() -> const AlbedoGrid& {
+    std::call_once(grid_once, [&] { grid = make_albedo_grid(s.rough_mu, s.rough_r); });
+    return grid;
+  };
   // Materials are compiled in parallel, one per worker (each LUT on one thread), then gathered in
   // catalog order: the outputs are the same whatever the number of workers.
   const size_t n = catalog.materials.size();
   std::vector<std::optional<CompiledMaterial>> done(n);
-  std::vector<std::string> errors(n), paths(n), film_paths(n);
+  std::vector<std::string> errors(n), paths(n), film_paths(n), notes(n);
+  std::vector<char> hits(n, 0);  // not vector<bool>: workers write neighbouring items
   parallel_for(n, s.threads, [&](size_t i) {
     const CatalogEntry& e = catalog.materials[i];
     try {
       paths[i] = resolve_catalog_file(s.catalog, e.dataset, roots);
       if (e.film) film_paths[i] = resolve_catalog_file(s.catalog, e.film->dataset, roots);
-      done[i].emplace(compile_entry(e, paths[i], film_paths[i], r.colorimetry, r.recipe, grid, r.albedo));
+      auto compile = [&] {
+        return compile_entry(e, paths[i], film_paths[i], r.colorimetry, r.recipe, shared_grid(), r.albedo);
+      };
+      if (cache) {
+        bool hit = false;
+        done[i].emplace(cached_material(*cache, e, {paths[i], film_paths[i]}, compile, hit, notes[i]));
+        hits[i] = hit;
+      } else {
+        done[i].emplace(compile());
+      }
     } catch (const std::exception& ex) {
       errors[i] = e.name + ": " + ex.what();
     }
@@ -131,6 +154,9 @@ CompileResult compile_catalog(const CompileSettings& s, const std::function<void
       continue;
     }
     if (progress) progress(done[i]->entry.name);
+    r.cache.cached.push_back(hits[i]);
+    r.cache.computed += !hits[i];
+    if (!notes[i].empty()) r.cache.notes.push_back(catalog.materials[i].name + ": " + notes[i]);
     add_warnings(*done[i], r.warnings);
     r.materials.push_back(std::move(*done[i]));
   }

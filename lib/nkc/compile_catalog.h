@@ -20,8 +20,9 @@ namespace nk {
 struct CompileSettings : Recipe {
   std::string data_dir;  // --data-dir; empty: the rest of the search path
   std::string out_dir = "generated";
-  int threads = 0;      // 0: all cores
-  std::string depfile;  // --depfile: also write a Make/Ninja dependency file for the manifest
+  int threads = 0;        // 0: all cores
+  std::string depfile;    // --depfile: also write a Make/Ninja dependency file for the manifest
+  std::string cache_dir;  // --cache: the per-material cache (material_cache.h); empty: none
 };
 
 // A metal's LUT and what is computed from its spectrum alone (compile_material).
@@ -46,6 +47,14 @@ struct CompiledMaterial : MaterialLut {
   CompiledMaterial(MaterialLut lut, RoughTables rough, std::optional<FilmTables> film);
 };
 
+// What a compile took from its cache (CompileSettings::cache_dir) and why it computed the rest.
+struct CacheReport {
+  std::vector<bool> cached;        // per material, in catalog order: read from the cache, not computed
+  int computed = 0;                // materials computed by this compile (all of them without a cache)
+  std::vector<std::string> notes;  // entries ignored (corrupt, of another key or format) or not stored, and why
+  std::string disabled;            // why a cache that was asked for is not used (a folder it cannot write)
+};
+
 struct CompileResult {
   Recipe recipe;  // as followed: the observer is the one the colorimetry catalog named
   Colorimetry colorimetry;
@@ -54,6 +63,7 @@ struct CompileResult {
   std::vector<std::string> failures;        // one message per failed material
   std::vector<std::string> warnings;
   std::vector<std::string> inputs;  // every file the compile read: catalogs, colorimetry tables, datasets
+  CacheReport cache;                // never written into the outputs (they are the same with or without it)
 };
 
 // One material's LUT from its dataset (exposed for the renderer's spectral mode and for tests).
