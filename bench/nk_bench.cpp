@@ -58,6 +58,23 @@ void BM_CompileCatalog(benchmark::State& state) {
 }
 BENCHMARK(BM_CompileCatalog)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The whole catalog again with every material in the cache (material_cache.h): reading and checking the
+// entries, no numerical work. The cache is filled before the timing.
+void BM_CompileCatalogCached(benchmark::State& state) {
+  nk::CompileSettings s = settings();
+  s.cache_dir = "/tmp/nk_bench_cache/api.nkc-cache";
+  s.threads = static_cast<int>(state.range(0));
+  nk::compile_catalog(s);  // fills the cache
+  int computed = 0;
+  for (auto _ : state) {
+    const nk::CompileResult r = nk::compile_catalog(s);
+    computed += r.cache.computed;
+    benchmark::DoNotOptimize(r.materials.data());
+  }
+  if (computed != 0) state.SkipWithError("the cache did not hold every material");
+}
+BENCHMARK(BM_CompileCatalogCached)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 // The rough-metal tables alone: the shared quadrature nodes (once per compile), then one metal's E_F, F_avg, F_ms.
 void BM_RoughNodes(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(nk::make_albedo_grid(32, 32).cells.data());
@@ -227,6 +244,39 @@ void BM_PeakMemory(benchmark::State& state, std::vector<std::string> argv) {
   }
   state.counters["peak_rss_MiB"] = peak_mib;
 }
+// `nkc compile` of the shipped catalog, unchanged since the last run (issue #21: under 50 ms end to end):
+// process start to exit, every material from the cache, the outputs checked against the cache's stamp and kept.
+// cpu_ms is the child's user + system time (the wall time on a shared machine also counts the others).
+void BM_NkcUnchangedCatalog(benchmark::State& state) {
+  const std::vector<std::string> argv{NKC_EXE,     "compile",
+                                      "--catalog", NKC_SOURCE_DIR "/nk_data/catalog.json",
+                                      "--cie",     NKC_SOURCE_DIR "/cie/catalog.json",
+                                      "--out",     "/tmp/nk_bench_cache/out"};
+  auto run = [&](rusage& ru) {
+    const pid_t pid = fork();
+    if (pid == 0) {
+      std::vector<char*> args;
+      for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+      args.push_back(nullptr);
+      if (!freopen("/dev/null", "w", stdout) || !freopen("/dev/null", "w", stderr)) _exit(126);
+      execv(args[0], args.data());
+      _exit(127);
+    }
+    int status = 0;
+    wait4(pid, &status, 0, &ru);
+    return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  };
+  rusage ru{};
+  if (!run(ru)) state.SkipWithError("nkc failed");  // fills the cache and the outputs
+  double cpu = 0;
+  for (auto _ : state) {
+    if (!run(ru)) state.SkipWithError("nkc failed");
+    cpu += ru.ru_utime.tv_sec + ru.ru_stime.tv_sec + 1e-6 * (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+  }
+  state.counters["cpu_ms"] = 1e3 * cpu / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_NkcUnchangedCatalog)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 BENCHMARK_CAPTURE(BM_PeakMemory, nkc_catalog,
                   {NKC_EXE, "compile", "--catalog", NKC_SOURCE_DIR "/nk_data/catalog.json", "--cie",
                    NKC_SOURCE_DIR "/cie/catalog.json", "--out", "/tmp/nk_bench_mem"})

@@ -17,6 +17,7 @@
 #include "outputs.h"
 #include "data_path.h"
 #include "dataset.h"
+#include "material_cache.h"
 #include "input_error.h"
 #include "recipe.h"
 #include "reports/compensation_report.h"
@@ -45,6 +46,24 @@ void report_cache(const nk::CompileResult& r, const nk::CompileSettings& s, bool
                                           : "unusable");
 }
 
+// The outputs, unless every material came from the cache and the folder still holds, byte for byte, what the
+// same compile wrote there last time (material_cache.h, the outputs stamp): then they are only touched.
+void write_or_keep_outputs(const nk::CompileResult& r, const nk::CompileSettings& s, bool verbose) {
+  if (nk::outputs_current(s.cache_dir, r.cache.compile_key, s.out_dir, s.threads)) {
+    if (!s.depfile.empty())
+      nk::write_text_atomically(
+          s.depfile, nk::depfile_text((std::filesystem::path(s.out_dir) / "manifest.json").string(), r.inputs));
+    if (verbose) std::fprintf(stderr, "nkc: %s/ already holds these outputs: kept\n", s.out_dir.c_str());
+    return;
+  }
+  nk::write_outputs(r, s);
+  try {
+    nk::stamp_outputs(s.cache_dir, r.cache.compile_key, s.out_dir);
+  } catch (const std::exception& e) {
+    if (verbose) std::fprintf(stderr, "nkc: cache: outputs not stamped: %s\n", e.what());
+  }
+}
+
 int run_compile(nk::CompileSettings s, bool verbose) {
   s.catalog = nk::locate_default(s.catalog);
   s.cie_catalog = nk::locate_default(s.cie_catalog);
@@ -60,7 +79,7 @@ int run_compile(nk::CompileSettings s, bool verbose) {
                  r.failures.size(), r.failures.size() + r.materials.size(), s.out_dir.c_str());
     return 1;
   }
-  nk::write_outputs(r, s);
+  write_or_keep_outputs(r, s, verbose);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   std::printf("%-12s %-36s %-26s %-26s %s\n", "material", "dataset", "F0 (linear RGB)", "F82", "max|dR0|");
   for (const auto& m : r.materials)

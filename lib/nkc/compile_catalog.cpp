@@ -1,5 +1,6 @@
 #include "compile_catalog.h"
 
+#include <algorithm>
 #include <cmath>
 #include <mutex>
 #include <optional>
@@ -121,8 +122,8 @@ CompileResult compile_catalog(const CompileSettings& s, const std::function<void
   // catalog order: the outputs are the same whatever the number of workers.
   const size_t n = catalog.materials.size();
   std::vector<std::optional<CompiledMaterial>> done(n);
-  std::vector<std::string> errors(n), paths(n), film_paths(n), notes(n);
-  std::vector<char> hits(n, 0);  // not vector<bool>: workers write neighbouring items
+  std::vector<std::string> errors(n), paths(n), film_paths(n);
+  std::vector<CacheOutcome> outcomes(n);
   parallel_for(n, s.threads, [&](size_t i) {
     const CatalogEntry& e = catalog.materials[i];
     try {
@@ -131,13 +132,10 @@ CompileResult compile_catalog(const CompileSettings& s, const std::function<void
       auto compile = [&] {
         return compile_entry(e, paths[i], film_paths[i], r.colorimetry, r.recipe, shared_grid(), r.albedo);
       };
-      if (cache) {
-        bool hit = false;
-        done[i].emplace(cached_material(*cache, e, {paths[i], film_paths[i]}, compile, hit, notes[i]));
-        hits[i] = hit;
-      } else {
+      if (cache)
+        done[i].emplace(cached_material(*cache, e, {paths[i], film_paths[i]}, compile, outcomes[i]));
+      else
         done[i].emplace(compile());
-      }
     } catch (const std::exception& ex) {
       errors[i] = e.name + ": " + ex.what();
     }
@@ -154,12 +152,17 @@ CompileResult compile_catalog(const CompileSettings& s, const std::function<void
       continue;
     }
     if (progress) progress(done[i]->entry.name);
-    r.cache.cached.push_back(hits[i]);
-    r.cache.computed += !hits[i];
-    if (!notes[i].empty()) r.cache.notes.push_back(catalog.materials[i].name + ": " + notes[i]);
+    const CacheOutcome& o = outcomes[i];
+    r.cache.cached.push_back(o.cached);
+    r.cache.computed += !o.cached;
+    if (!o.note.empty()) r.cache.notes.push_back(catalog.materials[i].name + ": " + o.note);
     add_warnings(*done[i], r.warnings);
     r.materials.push_back(std::move(*done[i]));
   }
+  std::vector<std::string> keys;
+  for (const CacheOutcome& o : outcomes) keys.push_back(o.key);
+  if (cache && r.failures.empty() && std::count(keys.begin(), keys.end(), "") == 0)
+    r.cache.compile_key = compile_key(*cache, keys);
   return r;
 }
 

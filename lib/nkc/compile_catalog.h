@@ -53,6 +53,7 @@ struct CacheReport {
   int computed = 0;                // materials computed by this compile (all of them without a cache)
   std::vector<std::string> notes;  // entries ignored (corrupt, of another key or format) or not stored, and why
   std::string disabled;            // why a cache that was asked for is not used (a folder it cannot write)
+  std::string compile_key;         // every material's key (material_cache.h); empty without a cache or on failure
 };
 
 struct CompileResult {

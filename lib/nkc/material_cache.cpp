@@ -1,17 +1,22 @@
 #include "material_cache.h"
 
+#include <fcntl.h>
 #include <link.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <type_traits>
 
 #include "atomic_file.h"
+#include "parallel.h"
 #include "sha256.h"
 
 namespace nk {
@@ -211,29 +216,27 @@ std::string entry_text(const std::string& key, const std::string& payload) {
 // The payload of the entry at `path` if it is whole and has `key`; nullopt if there is none; throws saying
 // what is wrong with one that is there.
 std::optional<std::string> read_entry(const std::string& path, const std::string& key) {
-  FILE* f = std::fopen(path.c_str(), "rb");
+  const std::unique_ptr<FILE, int (*)(FILE*)> f(std::fopen(path.c_str(), "rb"), std::fclose);
   if (!f) return std::nullopt;
-  std::string bytes;
-  char buf[1 << 16];
-  for (size_t got; (got = std::fread(buf, 1, sizeof buf, f)) > 0;) bytes.append(buf, got);
-  const bool failed = std::ferror(f);
-  std::fclose(f);
-  if (failed) throw std::runtime_error("unreadable");
-  if (bytes.size() < kHeaderSize) throw std::runtime_error("truncated header");
-  if (bytes.compare(0, sizeof kMagic, kMagic, sizeof kMagic) != 0) throw std::runtime_error("not a cache entry");
-  Reader r{bytes.data() + sizeof kMagic, bytes.data() + bytes.size()};
+  char header[kHeaderSize];
+  struct stat st {};
+  if (::fstat(fileno(f.get()), &st) != 0) throw std::runtime_error("unreadable");
+  if (std::fread(header, 1, kHeaderSize, f.get()) != kHeaderSize) throw std::runtime_error("truncated header");
+  if (std::memcmp(header, kMagic, sizeof kMagic) != 0) throw std::runtime_error("not a cache entry");
+  Reader r{header + sizeof kMagic, header + kHeaderSize};
   uint32_t format = 0;
   uint64_t size = 0;
   r.io(format);
   if (format != kCacheFormat)
     throw std::runtime_error("format " + std::to_string(format) + ", not " + std::to_string(kCacheFormat));
-  if (bytes.compare(r.at - bytes.data(), kHashSize, key) != 0) throw std::runtime_error("another key");
+  if (key.compare(0, kHashSize, r.at, kHashSize) != 0) throw std::runtime_error("another key");
   r.at += kHashSize;
   r.io(size);
   const std::string sum(r.at, kHashSize);
-  r.at += kHashSize;
-  if (size != static_cast<uint64_t>(r.end - r.at)) throw std::runtime_error("truncated or extended payload");
-  std::string payload(r.at, r.end);
+  if (size != static_cast<uint64_t>(st.st_size) - kHeaderSize)
+    throw std::runtime_error("truncated or extended payload");
+  std::string payload(size, '\0');  // read in place: the payload is most of the file
+  if (std::fread(payload.data(), 1, size, f.get()) != size) throw std::runtime_error("truncated payload");
   if (sha256_text(payload) != sum) throw std::runtime_error("checksum mismatch");
   return payload;
 }
@@ -295,6 +298,61 @@ int find_build_id(dl_phdr_info* info, size_t, void* out) {
   return 1;  // only the main program counts
 }
 
+// A file as a key names it: its absolute path (the same from any working directory) and its bytes' SHA-256.
+std::string file_id(const std::string& path) {
+  return fs::absolute(path).lexically_normal().string() + " " + sha256_file(path);
+}
+
+// One output as the stamp records it: its bytes' SHA-256, and the file's size, times and inode when the stamp
+// was made. Any write to a file changes its ctime, which no program can set back: a file with the same size,
+// mtime, ctime and inode has not been written since, and needs no reading; any other is hashed.
+struct FileStamp {
+  std::string name, sha256;
+  int64_t size = 0, mtime_ns = 0, ctime_ns = 0;
+  uint64_t inode = 0;
+};
+template <class A, class T>
+Is<T, FileStamp> fields(A& a, T& x) {
+  a(x.name, x.sha256, x.size, x.mtime_ns, x.ctime_ns, x.inode);
+}
+using Listing = std::vector<FileStamp>;  // every regular file directly in the output folder, by name
+
+// The file's size, times and inode; false for anything but a regular file.
+bool stat_into(const std::string& path, FileStamp& f) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return false;
+  f.size = st.st_size, f.inode = st.st_ino;
+  f.mtime_ns = st.st_mtim.tv_sec * 1000000000LL + st.st_mtim.tv_nsec;
+  f.ctime_ns = st.st_ctim.tv_sec * 1000000000LL + st.st_ctim.tv_nsec;
+  return true;
+}
+
+bool unwritten_since(const FileStamp& now, const FileStamp& then) {
+  return now.size == then.size && now.mtime_ns == then.mtime_ns && now.ctime_ns == then.ctime_ns &&
+         now.inode == then.inode;
+}
+
+// Whether `now` (already stat'ed) holds the bytes `then` recorded: unwritten since, or hashed to the same.
+bool same_file(const std::string& path, const FileStamp& now, const FileStamp& then) {
+  if (unwritten_since(now, then)) return true;
+  return now.size == then.size && sha256_file(path) == then.sha256;
+}
+
+Listing listing_of(const std::string& dir) {
+  Listing out;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    FileStamp f{e.path().filename().string(), sha256_file(e.path().string())};
+    if (stat_into(e.path().string(), f)) out.push_back(f);
+  }
+  std::sort(out.begin(), out.end(), [](const FileStamp& a, const FileStamp& b) { return a.name < b.name; });
+  return out;
+}
+
+std::string stamp_path(const std::string& cache_dir) { return (fs::path(cache_dir) / "outputs.stamp").string(); }
+std::string stamp_key(const std::string& compile_key, const std::string& out_dir) {
+  return sha256_text("outputs of " + compile_key + " in " + fs::absolute(out_dir).lexically_normal().string());
+}
+
 }  // namespace
 
 const std::string& program_identity() {
@@ -312,10 +370,11 @@ MaterialCache open_cache(const std::string& dir, const Recipe& r, const Colorime
   if (!fs::is_directory(dir)) throw std::runtime_error(dir + ": cannot be the cache folder (not a folder)");
   if (::access(dir.c_str(), W_OK | X_OK) != 0)
     throw std::runtime_error(dir + ": cannot be the cache folder: " + std::strerror(errno));
+  remove_stale_staging(dir);  // the temporaries of entries a killed compile was writing
   MaterialCache cache{dir, "nkc material cache " + std::to_string(kCacheFormat) + "\n"};
   cache.shared_key += "program " + program_identity() + "\nbyte order " + std::to_string(__BYTE_ORDER__) + "\n";
   cache.shared_key += "recipe " + recipe_json(r, "/").dump() + "\n";
-  for (const std::string& f : c.files) cache.shared_key += "colorimetry " + f + " " + sha256_file(f) + "\n";
+  for (const std::string& f : c.files) cache.shared_key += "colorimetry " + file_id(f) + "\n";
   return cache;
 }
 
@@ -338,20 +397,60 @@ std::string albedo_entry_path(const MaterialCache& c) { return (fs::path(c.dir) 
 std::string material_key(const MaterialCache& c, const CatalogEntry& e, const std::vector<std::string>& files) {
   std::string key = c.shared_key + "entry " + bytes_of(e) + "\n";
   for (const std::string& f : files)
-    if (!f.empty()) key += "file " + f + " " + sha256_file(f) + "\n";
+    if (!f.empty()) key += "file " + file_id(f) + "\n";
   return sha256_text(key);
 }
 
 CompiledMaterial cached_material(const MaterialCache& c, const CatalogEntry& e, const std::vector<std::string>& files,
-                                 const std::function<CompiledMaterial()>& compile, bool& hit, std::string& note) {
-  std::string key;
+                                 const std::function<CompiledMaterial()>& compile, CacheOutcome& out) {
+  out = {};
   try {
-    key = material_key(c, e, files);
+    out.key = material_key(c, e, files);
   } catch (const std::exception&) {  // a dataset that cannot be read: the compile says so, in its own words
-    hit = false;
     return compile();
   }
-  return cached(entry_path(c, e.name), key, compile, material_from_bytes, material_bytes, hit, note);
+  return cached(entry_path(c, e.name), out.key, compile, material_from_bytes, material_bytes, out.cached, out.note);
+}
+
+std::string compile_key(const MaterialCache& c, const std::vector<std::string>& material_keys) {
+  std::string key = c.shared_key;
+  for (const std::string& k : material_keys) key += "material " + k + "\n";
+  return sha256_text(key);
+}
+
+bool outputs_current(const std::string& cache_dir, const std::string& compile_key, const std::string& out_dir,
+                     int threads) {
+  if (compile_key.empty()) return false;
+  try {
+    const std::string key = stamp_key(compile_key, out_dir);
+    const auto payload = read_entry(stamp_path(cache_dir), key);
+    if (!payload) return false;
+    Listing files = from_bytes<Listing>(*payload);
+    std::vector<char> same(files.size(), 0);  // not vector<bool>: workers write neighbouring items
+    parallel_for(files.size(), threads, [&](size_t i) {
+      const std::string path = (fs::path(out_dir) / files[i].name).string();
+      FileStamp now;
+      try {
+        same[i] = stat_into(path, now) && same_file(path, now, files[i]);
+      } catch (const std::exception&) {  // unreadable: not the same
+      }
+    });
+    if (files.empty() || std::count(same.begin(), same.end(), 0) > 0) return false;
+    // Touched as a write would (make and Ninja then see them newer than their inputs), and stamped again.
+    for (FileStamp& f : files) {
+      const std::string path = (fs::path(out_dir) / f.name).string();
+      if (::utimensat(AT_FDCWD, path.c_str(), nullptr, 0) != 0 || !stat_into(path, f)) return false;
+    }
+    write_entry(stamp_path(cache_dir), key, bytes_of(files));
+    return true;
+  } catch (const std::exception&) {
+    return false;  // a damaged stamp, an unreadable file, a stamp that cannot be rewritten: written again
+  }
+}
+
+void stamp_outputs(const std::string& cache_dir, const std::string& compile_key, const std::string& out_dir) {
+  if (compile_key.empty()) return;
+  write_entry(stamp_path(cache_dir), stamp_key(compile_key, out_dir), bytes_of(listing_of(out_dir)));
 }
 
 AlbedoTables cached_albedo(const MaterialCache& c, const std::function<AlbedoTables()>& compute, std::string& note) {

@@ -47,13 +47,33 @@ std::string albedo_entry_path(const MaterialCache&);
 // The key of one material: the shared key, its entry, and each file it reads (path and SHA-256).
 std::string material_key(const MaterialCache&, const CatalogEntry& e, const std::vector<std::string>& files);
 
+// What the cache did for one material: read it (cached) or not, its key, and why an existing entry was
+// ignored or a new one not stored (note).
+struct CacheOutcome {
+  bool cached = false;
+  std::string key, note;
+};
+
 // The material from the cache when its entry is whole and has its key; otherwise `compile()`, stored for the
-// next compile. `cached` says which; `note` says why an existing entry was ignored or a new one not stored.
+// next compile.
 CompiledMaterial cached_material(const MaterialCache&, const CatalogEntry& e, const std::vector<std::string>& files,
-                                 const std::function<CompiledMaterial()>& compile, bool& cached, std::string& note);
+                                 const std::function<CompiledMaterial()>& compile, CacheOutcome& outcome);
 
 // The same for the albedo tables of the recipe's rough grid.
 AlbedoTables cached_albedo(const MaterialCache&, const std::function<AlbedoTables()>& compute, std::string& note);
+
+// The key of a whole compile: the shared key and every material's, in catalog order (two compiles with the same
+// one have the same CompileResult).
+std::string compile_key(const MaterialCache&, const std::vector<std::string>& material_keys);
+
+// The outputs stamp: what a compile wrote into `out_dir` (every file directly in it, by SHA-256), recorded in the
+// cache under its compile key. A compile that read every material from the cache need not write its outputs
+// again when out_dir still holds, byte for byte, what the stamp of its compile key lists: outputs_current
+// checks that, and then touches the files (modified now, as a write would, so that make and Ninja see them
+// newer than their inputs). Both are false / do nothing for an empty key.
+bool outputs_current(const std::string& cache_dir, const std::string& compile_key, const std::string& out_dir,
+                     int threads = 0);  // files hashed on `threads` workers (0: all cores)
+void stamp_outputs(const std::string& cache_dir, const std::string& compile_key, const std::string& out_dir);
 
 // The payload format, exposed for the tests: a material as bytes and back (throws std::runtime_error for bytes
 // that are not a whole material).

@@ -209,6 +209,24 @@ TEST(MaterialCacheCli, VerboseSaysWhatWasCachedAndTheDefaultCacheIsBesideTheOutp
             std::string::npos)
       << log;
   EXPECT_NE(log.find("nkc: 4 cached, 0 compiled (cache: " + f.s.out_dir + ".nkc-cache)"), std::string::npos) << log;
+  EXPECT_NE(log.find("already holds these outputs: kept"), std::string::npos) << log;
+
+  // Outputs that are not what the stamp lists are written again: an edited file is restored, a deleted one too.
+  const std::string header = test::read_file(f.s.out_dir + "/gold.h");
+  test::write_file(f.s.out_dir, "gold.h", header + "// edited\n");
+  fs::remove(f.s.out_dir + "/metals.exr");
+  ASSERT_EQ(test::run_capturing(cmd, f.dir, log), 0) << log;
+  EXPECT_EQ(log.find("already holds these outputs"), std::string::npos) << log;
+  EXPECT_EQ(test::read_file(f.s.out_dir + "/gold.h"), header);
+  EXPECT_TRUE(fs::exists(f.s.out_dir + "/metals.exr"));
+  ASSERT_EQ(test::run_capturing(cmd, f.dir, log), 0) << log;
+  EXPECT_NE(log.find("already holds these outputs: kept"), std::string::npos) << log;
+
+  // The same files named relative to another working directory: the same keys.
+  const std::string relative = "cd " + f.dir.path + " && " + NKC_EXE + " compile --catalog catalog.json --cie " +
+                               f.s.cie_catalog + " --angles 16 --rough-size 4,4 --step 5 --out out --verbose";
+  ASSERT_EQ(test::run_capturing(relative, f.dir, log), 0) << log;
+  EXPECT_NE(log.find("nkc: 4 cached, 0 compiled"), std::string::npos) << log;
 
   test::write_file(f.dir, "not_a_folder", "x");
   ASSERT_EQ(test::run_capturing(cmd + " --cache " + (f.dir / "not_a_folder"), f.dir, log), 0) << log;
