@@ -67,7 +67,7 @@ PY
   touch "$tmp/data/cie/cie_d65_1nm.csv"
   ran_nkc "$b" "$tmp/5.log" || fail "$gen: touching the D65 table did not rerun nkc"
   ran_nkc "$b" "$tmp/6.log" && fail "$gen: nkc reran after the D65 rebuild with nothing changed"
-  printf 'consumer_test: %s: built against the install, F0 checks, reruns exactly on a dataset or CIE change (%.1f s)\n' \
+  printf 'consumer_test: %s: built against the install, F0 checks, reruns exactly on a dataset or CIE change, recomputes gold alone after au.nk is edited (%.1f s)\n' \
     "$gen" "$(awk "BEGIN { print $(date +%s.%N) - $start }")"
 done
 echo "consumer_test: passed"
