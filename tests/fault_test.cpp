@@ -12,6 +12,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <set>
 
 #include "test_support.h"
 
@@ -117,7 +118,12 @@ TEST_F(FullDisk, CompileLeavesThePreviousOutputsIntact) {
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.output.find("No space left on device"), std::string::npos) << r.output;
   EXPECT_EQ(snapshot(out), before);  // byte for byte, and no temporaries left behind
-  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator{}), 1);  // no staging folder beside it
+  // No staging folder beside it: only the folder and nkc's cache (lib/nkc/material_cache.h), with no temporaries.
+  std::set<std::string> beside;
+  for (const auto& e : fs::directory_iterator(dir_)) beside.insert(e.path().filename().string());
+  EXPECT_EQ(beside, (std::set<std::string>{"out", "out.nkc-cache"}));
+  for (const auto& e : fs::directory_iterator(out + ".nkc-cache"))
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
 }
 
 TEST_F(FullDisk, RenderLeavesThePreviousImageIntact) {

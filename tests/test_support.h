@@ -42,6 +42,7 @@ struct ScratchDir {
   ~ScratchDir() {
     std::error_code ec;
     std::filesystem::remove_all(path, ec);
+    std::filesystem::remove_all(path + ".nkc-cache", ec);  // nkc's cache beside a scratch folder used as --out
   }
   ScratchDir(const ScratchDir&) = delete;
   ScratchDir& operator=(const ScratchDir&) = delete;
