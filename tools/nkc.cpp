@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -29,6 +30,13 @@ std::string default_cache_dir(const std::string& out_dir) {
   std::filesystem::path out = std::filesystem::absolute(out_dir).lexically_normal();
   if (!out.has_filename()) out = out.parent_path();  // "out/" is "out"
   return out.string() + ".nkc-cache";
+}
+
+// Whether `path` is `folder` or lies under it (both as they would be once made).
+bool inside(const std::string& path, const std::string& folder) {
+  const auto p = std::filesystem::weakly_canonical(std::filesystem::absolute(path));
+  const auto f = std::filesystem::weakly_canonical(std::filesystem::absolute(folder));
+  return std::mismatch(f.begin(), f.end(), p.begin(), p.end()).first == f.end();
 }
 
 // What the compile took from the cache: per material with --verbose, and why a cache asked for was not used.
@@ -200,6 +208,9 @@ int run_compile_command(CompileCommand c) {
     c.s.cache_dir.clear();
   else if (c.s.cache_dir.empty())
     c.s.cache_dir = default_cache_dir(c.s.out_dir);
+  if (!c.s.cache_dir.empty() && inside(c.s.cache_dir, c.s.out_dir))
+    throw std::invalid_argument("--cache " + c.s.cache_dir + ": the cache cannot be in the output folder " +
+                                c.s.out_dir + " (the folder is staged and swapped whole): put it beside it");
   return run_compile(c.s, c.verbose);
 }
 

@@ -236,6 +236,9 @@ TEST(MaterialCacheCli, VerboseSaysWhatWasCachedAndTheDefaultCacheIsBesideTheOutp
       << log;
   EXPECT_NE(log.find("nkc: 0 cached, 4 compiled (cache: unusable)"), std::string::npos) << log;
   EXPECT_NE(test::run_capturing(cmd + " --no-cache --cache " + f.s.cache_dir, f.dir, log), 0);  // one or the other
+  EXPECT_EQ(test::run_capturing(cmd + " --cache " + f.s.out_dir + "/cache", f.dir, log), 1);
+  EXPECT_NE(log.find("the cache cannot be in the output folder"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(f.s.out_dir + "/cache"));
 }
 
 }  // namespace
