@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -17,6 +18,7 @@
 #include "outputs.h"
 #include "data_path.h"
 #include "dataset.h"
+#include "material_cache.h"
 #include "input_error.h"
 #include "recipe.h"
 #include "reports/compensation_report.h"
@@ -31,13 +33,61 @@ void print_stages(const nk::StageTimes& t, double wall_s) {
                1e3 * nk::process_cpu_seconds(), 1e3 * wall_s);
 }
 
+// The cache's default place: beside the output folder, never in it (the folder is staged and swapped whole).
+std::string default_cache_dir(const std::string& out_dir) {
+  std::filesystem::path out = std::filesystem::absolute(out_dir).lexically_normal();
+  if (!out.has_filename()) out = out.parent_path();  // "out/" is "out"
+  return out.string() + ".nkc-cache";
+}
+
+// Whether `path` is `folder` or lies under it (both as they would be once made).
+bool inside(const std::string& path, const std::string& folder) {
+  const auto p = std::filesystem::weakly_canonical(std::filesystem::absolute(path));
+  const auto f = std::filesystem::weakly_canonical(std::filesystem::absolute(folder));
+  return std::mismatch(f.begin(), f.end(), p.begin(), p.end()).first == f.end();
+}
+
+// What the compile took from the cache: per material with --verbose, and why a cache asked for was not used.
+void report_cache(const nk::CompileResult& r, const nk::CompileSettings& s, bool verbose) {
+  if (!r.cache.disabled.empty())
+    std::fprintf(stderr, "nkc: warning: %s; compiling without the cache\n", r.cache.disabled.c_str());
+  if (!verbose) return;
+  for (size_t i = 0; i < r.materials.size(); ++i)
+    std::fprintf(stderr, "nkc: %s %s\n", r.cache.cached[i] ? "cached" : "compiled", r.materials[i].entry.name.c_str());
+  for (const auto& n : r.cache.notes) std::fprintf(stderr, "nkc: cache: %s\n", n.c_str());
+  const size_t n = r.materials.size(), computed = static_cast<size_t>(r.cache.computed);
+  std::fprintf(stderr, "nkc: %zu cached, %zu compiled (cache: %s)\n", n - computed, computed,
+               s.cache_dir.empty()        ? "none"
+               : r.cache.disabled.empty() ? s.cache_dir.c_str()
+                                          : "unusable");
+}
+
+// The outputs, unless every material came from the cache and the folder still holds, byte for byte, what the
+// same compile wrote there last time (material_cache.h, the outputs stamp): then they are only touched.
+nk::StageTimes write_or_keep_outputs(const nk::CompileResult& r, const nk::CompileSettings& s, bool verbose) {
+  if (nk::outputs_current(s.cache_dir, r.cache.compile_key, s.out_dir, s.threads)) {
+    if (!s.depfile.empty())
+      nk::write_text_atomically(
+          s.depfile, nk::depfile_text((std::filesystem::path(s.out_dir) / "manifest.json").string(), r.inputs));
+    if (verbose) std::fprintf(stderr, "nkc: %s/ already holds these outputs: kept\n", s.out_dir.c_str());
+    return {};
+  }
+  nk::StageTimes times = nk::write_outputs(r, s);
+  try {
+    nk::stamp_outputs(s.cache_dir, r.cache.compile_key, s.out_dir);
+  } catch (const std::exception& e) {
+    if (verbose) std::fprintf(stderr, "nkc: cache: outputs not stamped: %s\n", e.what());
+  }
+  return times;
+}
+
 int run_compile(nk::CompileSettings s, bool verbose) {
   s.catalog = nk::locate_default(s.catalog);
   s.cie_catalog = nk::locate_default(s.cie_catalog);
   nk::remove_stale_staging(s.out_dir);  // what a killed earlier run left, whether this one succeeds or not
   const auto start = std::chrono::steady_clock::now();
-  const nk::CompileResult r =
-      nk::compile_catalog(s, [](const std::string& name) { std::fprintf(stderr, "nkc: compiled %s\n", name.c_str()); });
+  const nk::CompileResult r = nk::compile_catalog(s);
+  report_cache(r, s, verbose);
   for (const auto& w : r.warnings) std::fprintf(stderr, "nkc: warning: %s\n", w.c_str());
   if (!r.failures.empty()) {
     for (const auto& f : r.failures) std::fprintf(stderr, "nkc: error: %s\n", f.c_str());
@@ -47,7 +97,7 @@ int run_compile(nk::CompileSettings s, bool verbose) {
     return 1;
   }
   nk::StageTimes times = r.times;
-  times.add(nk::write_outputs(r, s));
+  times.add(write_or_keep_outputs(r, s, verbose));
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   if (verbose) print_stages(times, ms / 1e3);
   std::printf("%-12s %-36s %-26s %-26s %s\n", "material", "dataset", "F0 (linear RGB)", "F82", "max|dR0|");
@@ -96,7 +146,7 @@ struct CompileCommand {
   std::string param = nk::to_string(nk::Recipe{}.param), interp = nk::to_string(nk::Recipe{}.interpolation),
               extrap = nk::to_string(nk::Recipe{}.extrapolation);
   std::vector<int> rough_size{nk::Recipe{}.rough_mu, nk::Recipe{}.rough_r};
-  bool verbose = false;
+  bool no_cache = false, verbose = false;
 };
 
 CLI::App* add_compile_command(CLI::App& app, CompileCommand& c) {
@@ -152,7 +202,11 @@ CLI::App* add_compile_command(CLI::App& app, CompileCommand& c) {
   cmd->add_option("--threads", s.threads, "worker threads (0: all cores); outputs do not depend on it")
       ->capture_default_str()
       ->check(threads());
-  cmd->add_flag("--verbose", c.verbose, "also print the CPU time of every stage (parse, resample, LUT, ...) to stderr");
+  auto* cache = cmd->add_option("--cache", s.cache_dir,
+                                "per-material cache folder: unchanged materials are read, not computed (default: "
+                                "<out>.nkc-cache beside the output folder)");
+  cmd->add_flag("--no-cache", c.no_cache, "compute every material; read and write no cache")->excludes(cache);
+  cmd->add_flag("--verbose", c.verbose, "say per material whether it was cached or compiled, and the CPU time of every stage (parse, resample, LUT, ...), on stderr");
   return cmd;
 }
 
@@ -161,6 +215,13 @@ int run_compile_command(CompileCommand c) {
   c.s.param = nk::angle_param_from_string(c.param);
   c.s.interpolation = nk::interpolation_from_string(c.interp);
   c.s.extrapolation = nk::extrapolation_from_string(c.extrap);
+  if (c.no_cache)
+    c.s.cache_dir.clear();
+  else if (c.s.cache_dir.empty())
+    c.s.cache_dir = default_cache_dir(c.s.out_dir);
+  if (!c.s.cache_dir.empty() && inside(c.s.cache_dir, c.s.out_dir))
+    throw std::invalid_argument("--cache " + c.s.cache_dir + ": the cache cannot be in the output folder " +
+                                c.s.out_dir + " (the folder is staged and swapped whole): put it beside it");
   return run_compile(c.s, c.verbose);
 }
 

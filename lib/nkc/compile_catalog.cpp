@@ -1,11 +1,14 @@
 #include "compile_catalog.h"
 
+#include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
 
 #include "data_path.h"
 #include "dataset.h"
+#include "material_cache.h"
 #include "parallel.h"
 #include "sha256.h"
 #include "text_format.h"
@@ -113,10 +116,26 @@ CompileResult compile_catalog(const CompileSettings& s, const std::function<void
       s, load_colorimetry(s.cie_catalog, roots, s.grid, s.illuminant, color_space(s.space)), {}, {}, {}, {}, {}, {}};
   r.recipe.observer = r.colorimetry.observer.name;
   r.times.add("parse", thread_cpu_seconds() - setup);  // the catalog and the colorimetry tables
-  StageTimer nodes(r.times, "rough nodes");
-  const AlbedoGrid grid = make_albedo_grid(s.rough_mu, s.rough_r, s.threads);  // the nodes, shared by every metal
-  r.albedo = albedo_tables(grid, s.threads);
-  nodes.stop();
+  // The cache (material_cache.h), if asked for and usable: what it holds costs no numerical work.
+  const std::optional<MaterialCache> cache = open_cache_if(s.cache_dir, r.recipe, r.colorimetry, r.cache.disabled);
+  // The quadrature nodes shared by every metal, made only when the albedo tables or a material need them.
+  std::once_flag grid_once;
+  AlbedoGrid grid;
+  auto shared_grid = [&]() -> const AlbedoGrid& {
+    std::call_once(grid_once, [&] {
+      StageTimer nodes(r.times, "rough nodes");
+      grid = make_albedo_grid(s.rough_mu, s.rough_r, s.threads);
+    });
+    return grid;
+  };
+  const auto albedo = [&] {
+    const AlbedoGrid& g = shared_grid();
+    StageTimer t(r.times, "rough nodes");
+    return albedo_tables(g, s.threads);
+  };
+  std::string albedo_note;
+  r.albedo = cache ? cached_albedo(*cache, albedo, albedo_note) : albedo();
+  if (!albedo_note.empty()) r.cache.notes.push_back(albedo_note);
   // Materials are compiled in parallel, one per worker (each LUT on one thread), then gathered in
   // catalog order: the outputs are the same whatever the number of workers. The coated ones, many times the
   // work of a bare one, are handed out first and their film search has workers of its own, so that no core
@@ -128,13 +147,21 @@ CompileResult compile_catalog(const CompileSettings& s, const std::function<void
       if (catalog.materials[i].film.has_value() == (coated == 1)) order.push_back(i);
   std::vector<std::optional<CompiledMaterial>> done(n);
   std::vector<std::string> errors(n), paths(n), film_paths(n);
+  std::vector<CacheOutcome> outcomes(n);
   parallel_for(n, s.threads, [&](size_t k) {
     const size_t i = order[k];
     const CatalogEntry& e = catalog.materials[i];
     try {
       paths[i] = resolve_catalog_file(s.catalog, e.dataset, roots);
       if (e.film) film_paths[i] = resolve_catalog_file(s.catalog, e.film->dataset, roots);
-      done[i].emplace(compile_entry(e, paths[i], film_paths[i], r.colorimetry, r.recipe, grid, r.albedo, s.threads));
+      auto compile = [&] {
+        return compile_entry(e, paths[i], film_paths[i], r.colorimetry, r.recipe, shared_grid(), r.albedo,
+                             s.threads);
+      };
+      if (cache)
+        done[i].emplace(cached_material(*cache, e, {paths[i], film_paths[i]}, compile, outcomes[i]));
+      else
+        done[i].emplace(compile());
     } catch (const std::exception& ex) {
       errors[i] = e.name + ": " + ex.what();
     }
@@ -151,10 +178,18 @@ CompileResult compile_catalog(const CompileSettings& s, const std::function<void
       continue;
     }
     if (progress) progress(done[i]->entry.name);
+    const CacheOutcome& o = outcomes[i];
+    r.cache.cached.push_back(o.cached);
+    r.cache.computed += !o.cached;
+    if (!o.note.empty()) r.cache.notes.push_back(catalog.materials[i].name + ": " + o.note);
     add_warnings(*done[i], r.warnings);
     r.times.add(done[i]->times);
     r.materials.push_back(std::move(*done[i]));
   }
+  std::vector<std::string> keys;
+  for (const CacheOutcome& o : outcomes) keys.push_back(o.key);
+  if (cache && r.failures.empty() && std::count(keys.begin(), keys.end(), "") == 0)
+    r.cache.compile_key = compile_key(*cache, keys);
   return r;
 }
 
