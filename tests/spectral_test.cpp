@@ -239,7 +239,7 @@ TEST(Spectral, DeterministicForOneAndTwoThreads) {
   REQUIRE_DATA();
   Scene s = default_scene(compiled_metals());
   enable_spectral_transport(s, nk::test::data_root());
-  for (const std::string integrator : {"path", "bdpt"}) {
+  for (const std::string integrator : {"path", "bdpt", "vcm"}) {
     const Image a = render_scene(s, settings(20, 4, integrator, 7, 1)),
                 b = render_scene(s, settings(20, 4, integrator, 7, 2));
     EXPECT_EQ(a.rgb, b.rgb) << integrator;
@@ -284,6 +284,7 @@ TEST(Spectral, EveryIntegratorConvergesToTheSameImage) {
   enable_spectral_transport(s, nk::test::data_root());
   expect_same_image(s, 32, 64, 16, "bdpt");
   expect_same_image(s, 32, 64, 32, "path+light");
+  expect_same_image(s, 32, 64, 32, "vcm");  // one wavelength set per iteration (vcm.cpp): same limit
 }
 
 TEST(Spectral, TheEXRRecordsSpectralTransportAndRgbRendersStayAsTheyWere) {

@@ -13,6 +13,7 @@
 #include "hash_grid.h"
 #include "path_vertex.h"
 #include "pixel_integrator.h"
+#include "spectral.h"
 
 namespace nkr {
 namespace {
@@ -65,6 +66,10 @@ struct Pass {
   int width, height;
   float radius;
   const LightPaths* light = nullptr;
+  // Spectral transport: the iteration's wavelengths, shared by all its light and camera subpaths, so that a
+  // camera vertex merges only with light vertices that carry the same lanes. Null in RGB transport.
+  const PathSpectrum* spectrum = nullptr;
+  Color to_rgb(Color l) const { return spectrum ? spectrum->transport->to_rgb(l, *spectrum) : l; }
 };
 
 // The densities of one full path x_0 (on a light) ... x_{n−1} (the camera) as the strategies sample it: fwd
@@ -312,6 +317,7 @@ long long light_pass(const Pass& p, const RenderSettings& rs, int it, int thread
   const int max_n = p.pc.set.max_depth + 1;
   const long long cpu = for_each_tile(threads, tiles.count, cancel, tick, [&](int t, int wi) {
     Sampler& sampler = *w.light[wi];
+    const PathSpectrumScope scope(p.spectrum);  // per worker thread: the context is thread-local
     std::vector<Vertex>& v = lp.tiles[t];
     v.clear();
     std::vector<Splat> splats;
@@ -326,7 +332,8 @@ long long light_pass(const Pass& p, const RenderSettings& rs, int it, int thread
       if (!film) return;
       Splat splat;
       for (int si = 2; si <= n; ++si)
-        if (light_tracing(p, &v[base], si, sampler, splat) && nonzero(splat.l)) splats.push_back(splat);
+        if (light_tracing(p, &v[base], si, sampler, splat) && nonzero(splat.l))
+          splat.l = p.to_rgb(splat.l), splats.push_back(splat);
     });
     v.shrink_to_fit();
     if (film) film->submit(t, std::move(splats));
@@ -353,12 +360,13 @@ long long camera_pass(const Pass& p, const RenderSettings& rs, int it, int threa
   const Tiles tiles(rs.width, rs.height);
   return for_each_tile(threads, tiles.count, cancel, tick, [&](int t, int wi) {
     Sampler& sampler = *w.camera[wi];
+    const PathSpectrumScope scope(p.spectrum);
     tiles.for_each_pixel(t, rs.width, rs.height, [&](int x, int y) {
       sampler.start(x, y, it, rs.spp);
       const P2 pixel = sampler.get2d(Dim::pixel), lens = sampler.get2d(Dim::lens);
       const Ray ray = p.pc.s.camera.ray((x + pixel.x) / rs.width, (y + pixel.y) / rs.height, p.pc.aspect, lens);
       const uint32_t px = static_cast<uint32_t>(y * rs.width + x);
-      const Color l = camera_estimate(p, ray, sampler, px);
+      const Color l = p.to_rgb(camera_estimate(p, ray, sampler, px));
       double* d = &sum[px * 3];
       d[0] += l.r, d[1] += l.g, d[2] += l.b;
     });
@@ -426,7 +434,15 @@ Image Vcm::render(const Scene& scene, const RenderSettings& rs, RenderStats& sta
         if (progress) progress((2 * it + phase) * tiles + d, 2 * rs.spp * tiles);
       });
     };
-    const Pass p = make_pass(scene, rs, settings_, mode_, it, base_radius);
+    Pass p = make_pass(scene, rs, settings_, mode_, it, base_radius);
+    PathSpectrum spectrum;
+    if (scene.spectral) {
+      // One wavelength set per iteration, stratified over the iterations (the golden-ratio sequence, offset
+      // per seed), since merging needs every subpath of an iteration on the same lanes.
+      const double u = (it + 1) * 0.6180339887498949 + (rs.seed % 1000003) / 1000003.0;
+      spectrum = scene.spectral->path(static_cast<float>(u - std::floor(u)));
+      p.spectrum = &spectrum;
+    }
     SplatFilm film(rs.width, rs.height);
     cpu += light_pass(p, rs, it, threads, workers, lp, p.mis.connect ? &film : nullptr, cancel, tick(0));
     Pass q = p;
