@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <stdexcept>
 #include <string>
 
@@ -44,10 +45,111 @@ std::vector<Terms> column_terms(const FilmSpectrum& sp, const FilmAxes& axes, in
   return t;
 }
 
-Row exact_row(const std::vector<Terms>& columns, const Colorimetry& c, double d) {
-  Row row(columns.size());
-  for (size_t i = 0; i < columns.size(); ++i) row[i] = mul(c.xyz_to_rgb, xyz_sum(columns[i], c, d));
-  return row;
+// The d-independent terms of one column in separate arrays per component (structure of arrays), so that the
+// loops over wavelengths below vectorise; copied from the column's Terms once per block of rows.
+struct ColumnArrays {
+  enum { kR01sRe, kR01sIm, kR12sRe, kR12sIm, kRsRe, kRsIm, kR01pRe, kR01pIm, kR12pRe, kR12pIm, kRpRe, kRpIm, kCount };
+  std::vector<double> v[kCount];
+  std::vector<double> e_re, e_im, step_re, step_im, r;  // the phase factor, its step, R per wavelength
+  explicit ColumnArrays(const Terms& t) {
+    const size_t n = t.size();
+    for (std::vector<double>& a : v) a.resize(n);
+    e_re.resize(n), e_im.resize(n), step_re.resize(n), step_im.resize(n), r.resize(n);
+    for (size_t l = 0; l < n; ++l) {
+      const std::complex<double> c[6] = {t[l].r01s, t[l].r12s, t[l].r0112s, t[l].r01p, t[l].r12p, t[l].r0112p};
+      for (int k = 0; k < 6; ++k) v[2 * k][l] = c[k].real(), v[2 * k + 1][l] = c[k].imag();
+    }
+  }
+};
+
+// exp(i φ d) (thin_film.cpp's round_trip): Im φ ≥ 0, so it never grows with d.
+void phase_factor(const Terms& t, double d, double* re, double* im) {
+  for (size_t l = 0; l < t.size(); ++l) {
+    const double decay = std::exp(-t[l].phase_per_nm.imag() * d), angle = t[l].phase_per_nm.real() * d;
+    re[l] = decay * std::cos(angle), im[l] = decay * std::sin(angle);
+  }
+}
+
+// |r|² of the Airy sum r = (r01 + r12 e)/(1 + r01 r12 e), Born & Wolf §1.6.4, in real arithmetic: the same
+// operations as thin_film.cpp's airy_reflectance.
+inline double airy_r2(double ar, double ai, double br, double bi, double cr, double ci, double er, double ei) {
+  const double num_re = ar + br * er - bi * ei, num_im = ai + br * ei + bi * er;
+  const double den_re = 1 + cr * er - ci * ei, den_im = cr * ei + ci * er;
+  return (num_re * num_re + num_im * num_im) / (den_re * den_re + den_im * den_im);
+}
+
+// Unpolarised R(λ) = (|r_s|² + |r_p|²)/2 at n wavelengths, v the 12 component arrays of ColumnArrays, e the phase
+// factor: the loop the film search spends its time in (vectorised: raw restrict pointers, no vector in sight).
+void reflectances(const double* const* v, const double* __restrict er, const double* __restrict ei,
+                  double* __restrict r, size_t n) {
+  const double* __restrict s0 = v[0], * __restrict s1 = v[1], * __restrict s2 = v[2];
+  const double* __restrict s3 = v[3], * __restrict s4 = v[4], * __restrict s5 = v[5];
+  const double* __restrict p0 = v[6], * __restrict p1 = v[7], * __restrict p2 = v[8];
+  const double* __restrict p3 = v[9], * __restrict p4 = v[10], * __restrict p5 = v[11];
+  for (size_t l = 0; l < n; ++l)
+    r[l] = 0.5 * (airy_r2(s0[l], s1[l], s2[l], s3[l], s4[l], s5[l], er[l], ei[l]) +
+                  airy_r2(p0[l], p1[l], p2[l], p3[l], p4[l], p5[l], er[l], ei[l]));
+}
+
+void reflectances(ColumnArrays& a) {
+  const double* v[ColumnArrays::kCount];
+  for (int k = 0; k < ColumnArrays::kCount; ++k) v[k] = a.v[k].data();
+  reflectances(v, a.e_re.data(), a.e_im.data(), a.r.data(), a.r.size());
+}
+
+// e ← e · step: exp(i φ (d + Δd)) = exp(i φ d) exp(i φ Δd), one complex multiply instead of exp and sincos.
+void step_phase(ColumnArrays& a) {
+  const size_t n = a.r.size();
+  double* __restrict er = a.e_re.data();
+  double* __restrict ei = a.e_im.data();
+  const double* __restrict sr = a.step_re.data();
+  const double* __restrict si = a.step_im.data();
+  for (size_t l = 0; l < n; ++l) {
+    const double re = er[l] * sr[l] - ei[l] * si[l], im = er[l] * si[l] + ei[l] * sr[l];
+    er[l] = re, ei[l] = im;
+  }
+}
+
+Vec3 rgb_of(const ColumnArrays& a, const Colorimetry& c) {
+  const double* wx = c.weights.x.data();
+  const double* wy = c.weights.y.data();
+  const double* wz = c.weights.z.data();
+  double x = 0, y = 0, z = 0;
+  for (size_t l = 0; l < a.r.size(); ++l) x += a.r[l] * wx[l], y += a.r[l] * wy[l], z += a.r[l] * wz[l];
+  return mul(c.xyz_to_rgb, Vec3{x, y, z});
+}
+
+// Rows are evaluated in blocks along the uniform thickness axis: the phase factor exactly (exp, sincos) at a
+// block's first row, then stepped by one complex multiply per row. The rounding of the steps grows with
+// their number; blocks of 32 keep it near 1e-14 relative, and a block's values do not depend on the threads.
+constexpr size_t kBlock = 32;
+
+// Which rows and columns of a fine grid to fill: rows row_first + k row_stride (k < row_count), the same for
+// columns, all of fine axes `f`.
+struct Fill {
+  size_t row_first, row_stride, row_count;
+  size_t col_first, col_stride, col_count;
+};
+
+// rows[J][I] = the exact integral at (film_axis_mu(f, I), film_axis_d(f, J)) for the rows and columns of `w`;
+// each work item is one column and one block of rows.
+void fill_grid(std::vector<Row>& rows, const std::vector<Terms>& columns, const Colorimetry& c, const FilmAxes& f,
+               const Fill& w, int threads) {
+  const size_t blocks = (w.row_count + kBlock - 1) / kBlock;
+  const double dd = (f.d_max_nm - f.d_min_nm) / (f.d_count - 1) * static_cast<double>(w.row_stride);
+  parallel_for(blocks * w.col_count, threads, [&](size_t item) {
+    const size_t I = w.col_first + (item / blocks) * w.col_stride, b = item % blocks;
+    const Terms& t = columns[I];
+    ColumnArrays a(t);
+    const size_t k0 = b * kBlock, k1 = std::min(w.row_count, k0 + kBlock);
+    phase_factor(t, film_axis_d(f, static_cast<int>(w.row_first + k0 * w.row_stride)), a.e_re.data(), a.e_im.data());
+    phase_factor(t, dd, a.step_re.data(), a.step_im.data());
+    for (size_t k = k0; k < k1; ++k) {
+      if (k > k0) step_phase(a);
+      reflectances(a);
+      rows[w.row_first + k * w.row_stride][I] = rgb_of(a, c);
+    }
+  });
 }
 
 // Where interpolation errors peak: the table's grid with every cell halved in both directions. Its even rows
@@ -68,21 +170,20 @@ struct FineGrid {
 
 FineGrid make_fine(const FilmSpectrum& sp, const Colorimetry& c, const FilmAxes& axes, int threads) {
   const FilmAxes f = fine_axes(axes);
-  FineGrid g{axes, column_terms(sp, f, threads), std::vector<Row>(static_cast<size_t>(f.d_count))};
-  parallel_for(g.rows.size(), threads,
-               [&](size_t J) { g.rows[J] = exact_row(g.columns, c, film_axis_d(f, static_cast<int>(J))); });
+  const size_t rows = static_cast<size_t>(f.d_count), cols = static_cast<size_t>(f.mu_count);
+  FineGrid g{axes, column_terms(sp, f, threads), std::vector<Row>(rows, Row(cols))};
+  fill_grid(g.rows, g.columns, c, f, Fill{0, 1, rows, 0, 1, cols}, threads);
   return g;
 }
 
-// d_count n → 2n − 1: every old fine row is a new even one (same d, bit for bit); only the new odd rows are computed.
+// d_count n → 2n − 1: every old fine row is a new even one (same d); only the new odd rows are computed.
 void refine_thickness(FineGrid& g, const Colorimetry& c, int threads) {
   g.axes.d_count = 2 * g.axes.d_count - 1;
   const FilmAxes f = fine_axes(g.axes);
   std::vector<Row> rows(static_cast<size_t>(f.d_count));
   for (size_t J = 0; J < g.rows.size(); ++J) rows[2 * J] = std::move(g.rows[J]);
-  parallel_for(g.rows.size() - 1, threads, [&](size_t k) {
-    rows[2 * k + 1] = exact_row(g.columns, c, film_axis_d(f, static_cast<int>(2 * k + 1)));
-  });
+  for (size_t J = 1; J < rows.size(); J += 2) rows[J].resize(g.columns.size());
+  fill_grid(rows, g.columns, c, f, Fill{1, 2, g.rows.size() - 1, 0, 1, g.columns.size()}, threads);
   g.rows = std::move(rows);
 }
 
@@ -95,14 +196,14 @@ void refine_angle(FineGrid& g, const FilmSpectrum& sp, const Colorimetry& c, int
   parallel_for(g.columns.size() - 1, threads, [&](size_t k) {
     columns[2 * k + 1] = film_angle_terms(sp, film_axis_mu(f, static_cast<int>(2 * k + 1)));
   });
+  const size_t old_cols = g.columns.size();
   g.columns = std::move(columns);
-  parallel_for(g.rows.size(), threads, [&](size_t J) {
-    const double d = film_axis_d(f, static_cast<int>(J));
+  for (Row& old : g.rows) {
     Row row(g.columns.size());
-    for (size_t I = 0; I < row.size(); ++I)
-      row[I] = I % 2 == 0 ? g.rows[J][I / 2] : mul(c.xyz_to_rgb, xyz_sum(g.columns[I], c, d));
-    g.rows[J] = std::move(row);
-  });
+    for (size_t I = 0; I < old.size(); ++I) row[2 * I] = old[I];
+    old = std::move(row);
+  }
+  fill_grid(g.rows, g.columns, c, f, Fill{0, 1, g.rows.size(), 1, 2, old_cols - 1}, threads);
 }
 
 std::vector<Vec3> table_from_fine(const FineGrid& g) {
@@ -249,11 +350,12 @@ std::vector<Vec3> compile_film_lut(const FilmSpectrum& sp, const Colorimetry& c,
   validate(axes);
   check_lengths(sp, c);
   const std::vector<Terms> columns = column_terms(sp, axes, threads);
-  std::vector<Vec3> table(static_cast<size_t>(axes.mu_count) * axes.d_count);
-  parallel_for(static_cast<size_t>(axes.d_count), threads, [&](size_t j) {
-    const Row row = exact_row(columns, c, film_axis_d(axes, static_cast<int>(j)));
-    std::copy(row.begin(), row.end(), table.begin() + static_cast<std::ptrdiff_t>(j * axes.mu_count));
-  });
+  const size_t rows = static_cast<size_t>(axes.d_count), cols = static_cast<size_t>(axes.mu_count);
+  std::vector<Row> grid(rows, Row(cols));
+  fill_grid(grid, columns, c, axes, Fill{0, 1, rows, 0, 1, cols}, threads);
+  std::vector<Vec3> table;
+  table.reserve(rows * cols);
+  for (const Row& row : grid) table.insert(table.end(), row.begin(), row.end());
   return table;
 }
 

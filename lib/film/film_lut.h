@@ -41,14 +41,18 @@ double film_axis_d(const FilmAxes&, int j);
 FilmSpectrum film_spectrum(const Resampled& substrate, const Resampled& film, const WavelengthGrid& grid,
                            double ambient_ior);
 
-// The exact integral at one (μ, d): the renderer's spectral mode and the tests' reference. A table's
-// value at (film_axis_mu(i), film_axis_d(j)) is this function's value there, bit for bit.
+// The exact integral at one (μ, d), with an exp and a sincos per wavelength: the renderer's spectral mode and
+// the tests' reference. A table's value at (film_axis_mu(i), film_axis_d(j)) is this function's value there to
+// rounding (within 1e-12 of its largest channel; 4.4e-15 measured on the shipped films): the tables step the
+// film's phase along the thickness axis instead (compile_film_lut).
 Vec3 film_rgb(const FilmSpectrum&, const Colorimetry&, double mu, double d_nm);
 Vec3 film_xyz(const FilmSpectrum&, const Colorimetry&, double mu, double d_nm);  // before xyz_to_rgb
 
 // The 2D table (layout above). The d-independent Airy terms are computed once per (λ, μ) and shared by every
-// row; rows are split over `threads` workers (0: all cores) and each value is one sequential sum written by
-// index, so the table does not depend on the thread count. Throws std::invalid_argument for invalid axes or
+// row; along each column the phase factor exp(i φ d) is computed exactly every 32 rows and stepped by one
+// complex multiply, exp(i φ (d + Δd)) = exp(i φ d) exp(i φ Δd), in between. Work items are (column, block of
+// 32 rows) split over `threads` workers (0: all cores), each value one sequential sum written by index, so the
+// table does not depend on the thread count. Throws std::invalid_argument for invalid axes or
 // a spectrum whose length is not the colorimetry's.
 std::vector<Vec3> compile_film_lut(const FilmSpectrum&, const Colorimetry&, const FilmAxes&, int threads);
 
@@ -90,7 +94,7 @@ struct FilmThicknessChoice {
   FilmAxes axes;            // the given axes with the chosen d_count (and mu_count, if it grew)
   FilmLutError error;       // at those axes
   bool met = false;         // error.worst ≤ max_delta_e
-  std::vector<Vec3> table;  // compile_film_lut at those axes, bit for bit (the search computes it anyway)
+  std::vector<Vec3> table;  // compile_film_lut at those axes to rounding (its rows were stepped in nested grids)
 };
 FilmThicknessChoice film_thickness_count(const FilmSpectrum&, const Colorimetry&, FilmAxes axes, int threads,
                                          const FilmSearch& search = {});

@@ -50,6 +50,12 @@ double max_abs_diff(const Vec3& a, const Vec3& b) {
   return std::max({std::abs(a[0] - b[0]), std::abs(a[1] - b[1]), std::abs(a[2] - b[2])});
 }
 
+// max |a − b| over the channels, relative to b's largest channel: the tables step the film's phase along the
+// thickness axis (film_lut.cpp), so their values match the per-point film_rgb to rounding, not bit for bit.
+double max_rel_diff(const Vec3& a, const Vec3& b) {
+  return max_abs_diff(a, b) / std::max({std::abs(b[0]), std::abs(b[1]), std::abs(b[2])});
+}
+
 // The bare LUT's value (lut.h's own path: FresnelMedium, real arithmetic) at every column of `axes`, and the
 // largest difference from any row of `table`.
 double worst_against_bare(const std::vector<Vec3>& table, const FilmAxes& axes, const Resampled& substrate, double n0,
@@ -126,8 +132,10 @@ TEST(FilmLut, LosslessFilmOnSilverHasLuminanceAtMostOne) {
 }
 
 TEST(FilmLut, TableValuesAreTheExactIntegral) {
+  // 70 rows: two full blocks of 32 stepped rows and a partial one (film_lut.cpp's kBlock), against the
+  // independent per-point sum film_rgb (an exp and a sincos per wavelength).
   REQUIRE_DATA();
-  const FilmAxes axes{16, 20, 320, 11};
+  const FilmAxes axes{16, 20, 320, 70};
   const FilmSpectrum sp =
       film_spectrum(on_grid("nk/freesnell/ti.nk"), on_grid("nk/refractiveindex/TiO2-Sarkar.yml"), kGrid, 1.0);
   const std::vector<Vec3> t = compile_film_lut(sp, srgb_d65(), axes, 0);
@@ -135,14 +143,19 @@ TEST(FilmLut, TableValuesAreTheExactIntegral) {
   EXPECT_EQ(film_axis_mu(axes, axes.mu_count - 1), 0.0);
   EXPECT_EQ(film_axis_d(axes, 0), 20.0);
   EXPECT_EQ(film_axis_d(axes, axes.d_count - 1), 320.0);
+  double worst = 0;
   for (int j = 0; j < axes.d_count; ++j)
     for (int i = 0; i < axes.mu_count; ++i) {
       const double mu = film_axis_mu(axes, i), d = film_axis_d(axes, j);
       const Vec3 v = t[static_cast<size_t>(j) * axes.mu_count + i];
-      ASSERT_EQ(v, film_rgb(sp, srgb_d65(), mu, d)) << i << " " << j;
+      const double rel = max_rel_diff(v, film_rgb(sp, srgb_d65(), mu, d));
+      ASSERT_LT(rel, 1e-12) << i << " " << j;
+      worst = std::max(worst, rel);
       // Nodes interpolate to themselves, up to the rounding of the position (1 − sqrt(μ))(n − 1) = i ± 1 ulp.
       ASSERT_LT(max_abs_diff(v, film_lookup_bilinear(t, axes, mu, d)), 1e-14) << i << " " << j;
     }
+  EXPECT_GT(worst, 0);  // stepped, so not the per-point bits: the tolerance is what is tested
+  RecordProperty("max_rel_diff_film_rgb", sci(worst));
 }
 
 TEST(FilmLut, BilinearLookupReproducesBilinearFunctionsAndClamps) {
@@ -235,7 +248,8 @@ TEST(FilmLut, ChosenSizeHoldsDeltaE00AtRandomPoints) {
 }
 
 TEST(FilmLut, SearchTableIsTheCompiledTable) {
-  // The search builds its table from nested grids (both axes refined); it must be compile_film_lut's, bit for bit.
+  // The search builds its table from nested grids (both axes refined), each refinement's rows stepped from their
+  // own anchors: it must be compile_film_lut's table and the per-point film_rgb to rounding (1e-12 relative).
   REQUIRE_DATA();
   const Coarse& k = tantalum_5nm();
   FilmSearch search;
@@ -246,10 +260,18 @@ TEST(FilmLut, SearchTableIsTheCompiledTable) {
   EXPECT_GT(choice.axes.mu_count, 9);  // the angle axis did grow
   const std::vector<Vec3> t = compile_film_lut(k.sp, k.c, choice.axes, 0);
   ASSERT_EQ(t.size(), choice.table.size());
-  EXPECT_EQ(std::memcmp(t.data(), choice.table.data(), t.size() * sizeof(Vec3)), 0);
-  // And its error is film_lut_error's for that table (same points, same seed).
-  const FilmLutError e = film_lut_error(k.sp, k.c, choice.axes, t, 0, search.random_points, search.seed);
-  EXPECT_EQ(e.worst, choice.error.worst);
+  double worst = 0;
+  for (int j = 0; j < choice.axes.d_count; ++j)
+    for (int i = 0; i < choice.axes.mu_count; ++i) {
+      const size_t at = static_cast<size_t>(j) * choice.axes.mu_count + i;
+      const Vec3 exact = film_rgb(k.sp, k.c, film_axis_mu(choice.axes, i), film_axis_d(choice.axes, j));
+      worst = std::max({worst, max_rel_diff(choice.table[at], t[at]), max_rel_diff(choice.table[at], exact)});
+    }
+  EXPECT_LT(worst, 1e-12);
+  RecordProperty("max_rel_diff", sci(worst));
+  // And its error is film_lut_error's for that table (same points, same seed; ΔE of values equal to rounding).
+  const FilmLutError e = film_lut_error(k.sp, k.c, choice.axes, choice.table, 0, search.random_points, search.seed);
+  EXPECT_NEAR(e.worst, choice.error.worst, 1e-9);
   EXPECT_EQ(e.points, choice.error.points);
 }
 
