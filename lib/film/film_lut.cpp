@@ -79,9 +79,11 @@ inline double airy_r2(double ar, double ai, double br, double bi, double cr, dou
 }
 
 // Unpolarised R(λ) = (|r_s|² + |r_p|²)/2 at n wavelengths, v the 12 component arrays of ColumnArrays, e the phase
-// factor: the loop the film search spends its time in (vectorised: raw restrict pointers, no vector in sight).
-void reflectances(const double* const* v, const double* __restrict er, const double* __restrict ei,
-                  double* __restrict r, size_t n) {
+// factor: the loop the film search spends its time in (vectorised: raw restrict pointers). Built for AVX2 and
+// the baseline, as lut.cpp's kernel; without FMA no multiply-add is contracted, so both give the same bits.
+__attribute__((target_clones("avx2", "default"))) void reflectances(const double* const* v, const double* __restrict er,
+                                                                    const double* __restrict ei, double* __restrict r,
+                                                                    size_t n) {
   const double* __restrict s0 = v[0], * __restrict s1 = v[1], * __restrict s2 = v[2];
   const double* __restrict s3 = v[3], * __restrict s4 = v[4], * __restrict s5 = v[5];
   const double* __restrict p0 = v[6], * __restrict p1 = v[7], * __restrict p2 = v[8];
@@ -98,16 +100,17 @@ void reflectances(ColumnArrays& a) {
 }
 
 // e ← e · step: exp(i φ (d + Δd)) = exp(i φ d) exp(i φ Δd), one complex multiply instead of exp and sincos.
-void step_phase(ColumnArrays& a) {
-  const size_t n = a.r.size();
-  double* __restrict er = a.e_re.data();
-  double* __restrict ei = a.e_im.data();
-  const double* __restrict sr = a.step_re.data();
-  const double* __restrict si = a.step_im.data();
+__attribute__((target_clones("avx2", "default"))) void step_phase(double* __restrict er, double* __restrict ei,
+                                                                  const double* __restrict sr,
+                                                                  const double* __restrict si, size_t n) {
   for (size_t l = 0; l < n; ++l) {
     const double re = er[l] * sr[l] - ei[l] * si[l], im = er[l] * si[l] + ei[l] * sr[l];
     er[l] = re, ei[l] = im;
   }
+}
+
+void step_phase(ColumnArrays& a) {
+  step_phase(a.e_re.data(), a.e_im.data(), a.step_re.data(), a.step_im.data(), a.r.size());
 }
 
 Vec3 rgb_of(const ColumnArrays& a, const Colorimetry& c) {
@@ -132,20 +135,20 @@ struct Fill {
 };
 
 // rows[J][I] = the exact integral at (film_axis_mu(f, I), film_axis_d(f, J)) for the rows and columns of `w`;
-// each work item is one column and one block of rows.
+// each work item is one column (its phase step computed once).
 void fill_grid(std::vector<Row>& rows, const std::vector<Terms>& columns, const Colorimetry& c, const FilmAxes& f,
                const Fill& w, int threads) {
-  const size_t blocks = (w.row_count + kBlock - 1) / kBlock;
   const double dd = (f.d_max_nm - f.d_min_nm) / (f.d_count - 1) * static_cast<double>(w.row_stride);
-  parallel_for(blocks * w.col_count, threads, [&](size_t item) {
-    const size_t I = w.col_first + (item / blocks) * w.col_stride, b = item % blocks;
+  parallel_for(w.col_count, threads, [&](size_t item) {
+    const size_t I = w.col_first + item * w.col_stride;
     const Terms& t = columns[I];
     ColumnArrays a(t);
-    const size_t k0 = b * kBlock, k1 = std::min(w.row_count, k0 + kBlock);
-    phase_factor(t, film_axis_d(f, static_cast<int>(w.row_first + k0 * w.row_stride)), a.e_re.data(), a.e_im.data());
     phase_factor(t, dd, a.step_re.data(), a.step_im.data());
-    for (size_t k = k0; k < k1; ++k) {
-      if (k > k0) step_phase(a);
+    for (size_t k = 0; k < w.row_count; ++k) {
+      if (k % kBlock == 0)
+        phase_factor(t, film_axis_d(f, static_cast<int>(w.row_first + k * w.row_stride)), a.e_re.data(), a.e_im.data());
+      else
+        step_phase(a);
       reflectances(a);
       rows[w.row_first + k * w.row_stride][I] = rgb_of(a, c);
     }
