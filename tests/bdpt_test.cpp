@@ -324,27 +324,144 @@ TEST(Bdpt, ImageIsIdenticalWhateverTheThreadCount) {
   EXPECT_EQ(std::memcmp(a.rgb.data(), b.rgb.data(), a.rgb.size() * sizeof(float)), 0);
 }
 
-TEST(Bdpt, ConvergesToThePathTracerUnderAnEnvironmentMap) {
-  // A dim map with a bright band behind the camera (the image's left and right edges are +z), which lights
-  // the box through its open front and shows in its metals: the escaping camera paths (s = 0) and next-event
-  // estimation of the map (s = 1) are weighed against each other; BDPT must agree with the path tracer.
-  Scene s = default_scene(compiled_metals());
+// A dim map with a bright band behind the camera (the image's left and right edges are +z), which lights
+// the box through its open front and shows in its metals.
+std::shared_ptr<EnvironmentMap> banded_map() {
   const int w = 16, h = 8;
   std::vector<float> rgb(w * h * 3, 0.2f);
   for (int y = 2; y <= 4; ++y)
     for (int x : {0, 1, 14, 15})
       for (int c = 0; c < 3; ++c) rgb[(y * w + x) * 3 + c] = 20;
-  const Image without = render_scene(s, settings(32, 32, 32, true));
-  s.environment_map = std::make_shared<EnvironmentMap>(w, h, rgb);
-  expect_same_image(s, 32, 128, 32);
-  // The map matters: it brightens the image by far more than the noise.
-  const Image with = render_scene(s, settings(32, 32, 32, true));
-  EXPECT_GT(region_mean(with, 0, 0, 32, 32), 1.5 * region_mean(without, 0, 0, 32, 32));
-  // And the map alone, the lamp switched off: no light subpaths at all, next-event estimation still runs.
+  return std::make_shared<EnvironmentMap>(w, h, rgb);
+}
+
+void switch_off_lamps(Scene& s) {
   for (const Light& l : s.lights) s.materials[s.quads[l.shape].material].emission = {0, 0, 0};
-  for (Quad& q : s.quads) q.light = -1;
-  s.lights.clear();
-  expect_same_image(s, 32, 128, 32);
+  s.collect_lights();
+}
+
+TEST(Bdpt, ConvergesToThePathTracerUnderAnEnvironmentMap) {
+  // Every strategy now finds the map: camera paths escaping (s = 0), next-event estimation (s = 1), and light
+  // subpaths starting on it (s ≥ 2, t = 1), the lamp and the map chosen by power. BDPT and path+light must
+  // agree with the path tracer, with the lamp and without.
+  for (const std::string m : {"bdpt", "path+light"}) {
+    SCOPED_TRACE(m);
+    Scene s = default_scene(compiled_metals());
+    const Image without = render_scene(s, settings(32, 32, 32, m));
+    s.environment_map = banded_map();
+    expect_same_image(s, 32, 128, 32, m);
+    // The map matters: it brightens the image by far more than the noise.
+    const Image with = render_scene(s, settings(32, 32, 32, m));
+    EXPECT_GT(region_mean(with, 0, 0, 32, 32), 1.5 * region_mean(without, 0, 0, 32, 32));
+    switch_off_lamps(s);  // the map alone: every light subpath starts on it
+    ASSERT_TRUE(s.lights.empty());
+    expect_same_image(s, 32, 128, 32, m);
+  }
+}
+
+// The MIS weights of every strategy that can make a path sum to 1. Paths come from camera subpaths that end
+// on a light (an area light or the map), their densities recomputed from the vertices' positions (the walk's
+// own are from offset ray origins, a few 1e-4 apart); for each split (s, t) of such a path, the light subpath
+// is its end reversed, with the densities the light walk would have given it: swapped forward and reverse
+// ones, the light's origin density at x0 and its emission density at x1.
+double mis_sum(const PathContext& c, Vertex* cam, int n, std::vector<Vertex>& light) {
+  for (int k = 1; k < n; ++k) cam[k].pdf_fwd = pdf(c, cam[k - 1], k >= 2 ? &cam[k - 2] : nullptr, cam[k]);
+  for (int k = 0; k + 2 < n; ++k) cam[k].pdf_rev = pdf(c, cam[k + 1], &cam[k + 2], cam[k]);
+  double sum = 0;
+  for (int t = 1; t <= n; ++t) {
+    const int s = n - t;
+    if (s + t < 3 || (s == 1 && t == 1) || !c.uses(s, t)) continue;
+    light.assign(std::max(s, 1), Vertex{});
+    for (int k = 0; k < s; ++k) {
+      light[k] = cam[n - 1 - k];
+      std::swap(light[k].pdf_fwd, light[k].pdf_rev);
+    }
+    if (s > 0) {
+      light[0].type = Vertex::kLight, light[0].ns = light[0].ng, light[0].pdf_fwd = pdf_light_origin(c, light[0]);
+      if (s > 1) light[1].pdf_fwd = pdf_emit(c, light[0], light[1]);
+    }
+    // Strategies that cannot make this path (a delta vertex at the connection) have no weight to sum.
+    if (s >= 1 && t >= 2 && cam[t - 1].delta) continue;
+    if (s >= 2 && light[s - 1].delta) continue;
+    const Vertex& sampled = s == 1 ? light[0] : cam[0];
+    sum += mis_weight(c, light.data(), s, cam, t, sampled);
+  }
+  return sum;
+}
+
+TEST(Bdpt, MisWeightsOfAllStrategiesSumToOneWithAreaLightsAndAnEnvironmentMap) {
+  Scene box = default_scene(compiled_metals());
+  box.materials[box.spheres[1].material].roughness = 0.3f;  // a glossy metal besides the mirror-like gold
+  box.environment_map = banded_map();
+  Scene dark_box = box;
+  switch_off_lamps(dark_box);
+  Scene glass = load_scene_file(kScenes + "caustic.json", compiled_metals());  // delta vertices in the glass
+  glass.environment_map = banded_map();
+  for (const Scene* s : {&box, &dark_box, &glass})
+    for (Strategies strategies : {Strategies::all, Strategies::path_and_light}) {
+      IntegratorSettings is;
+      const PathContext c{*s, is, 1.0f, strategies};
+      auto sampler = make_sampler("random", 11);
+      std::vector<Vertex> cam(is.max_depth + 2), light;
+      int area = 0, env = 0;
+      for (int i = 0; i < 20000; ++i) {
+        sampler->start(i % 16, i / 16 % 16, i, 20000);
+        const Ray ray = s->camera.ray(sampler->next1(), sampler->next1(), 1.0f, sampler->next2());
+        Color escaped;
+        const int nc = camera_subpath(c, ray, *sampler, cam.data(), escaped);
+        for (int n = 3; n <= nc; ++n) {
+          const Vertex& end = cam[n - 1];
+          if (!nonzero(end.le) || end.light < 0) continue;
+          ASSERT_NEAR(mis_sum(c, cam.data(), n, light), 1.0, 1e-4)
+              << "path of " << n << " vertices, env " << end.infinite;
+          ++(end.infinite ? env : area);
+        }
+      }
+      EXPECT_GT(env, 100);
+      if (!s->lights.empty()) EXPECT_GT(area, 10);
+    }
+}
+
+// A glass sphere over a small diffuse floor under a map: a dim sky and a small bright sun, nothing else.
+Scene sun_caustic_scene() {
+  Scene s;
+  Material floor, glass;
+  floor.albedo = {0.8f, 0.8f, 0.8f};
+  glass.type = MaterialType::dielectric, glass.ior = 1.5f;
+  s.materials = {floor, glass};
+  s.quads.emplace_back(V3{-1.5f, 0, 1.5f}, V3{3, 0, 0}, V3{0, 0, -3}, 0);
+  s.spheres.push_back({{0, 1, 0}, 0.5f, 1});
+  s.camera.position = {0, 2.2f, 3.2f}, s.camera.look_at = {0, 0.3f, 0}, s.camera.vfov_deg = 28;
+  const int w = 64, h = 32;
+  std::vector<float> rgb(w * h * 3, 0.02f);
+  for (int y = 4; y <= 5; ++y)  // θ ≈ 25° from the zenith, towards −z: the caustic falls towards the camera
+    for (int x = 31; x <= 32; ++x)
+      for (int c = 0; c < 3; ++c) rgb[(y * w + x) * 3 + c] = 200;
+  s.environment_map = std::make_shared<EnvironmentMap>(w, h, rgb);
+  s.collect_lights();
+  return s;
+}
+
+TEST(Bdpt, CausticLitByTheMapAloneConvergesWithLessVarianceThanPathTracing) {
+  // Next-event estimation from the floor under the sphere is blocked by the glass; path tracing finds the
+  // sun through it only when a diffuse bounce happens to refract into the sun's two texels. BDPT's light
+  // subpaths start on the map (the sun drawn by its importance) and reach the floor through the glass (then
+  // light tracing, t = 1, which path+light keeps: here the two make the same image).
+  const Scene s = sun_caustic_scene();
+  const int w = 32, h = 32;
+  for (const std::string m : {"bdpt", "path+light"}) {
+    SCOPED_TRACE(m);
+    const Image p1 = render_scene(s, settings(w, h, 64, false, 1)), p2 = render_scene(s, settings(w, h, 64, false, 2));
+    const Image q1 = render_scene(s, settings(w, h, 64, m, 3)), q2 = render_scene(s, settings(w, h, 64, m, 4));
+    const int x0 = 8, y0 = 20, x1 = 24, y1 = 32;  // the caustic: the floor in front of the sphere
+    const double var_path = pixel_variance(p1, p2, x0, y0, x1, y1), var_bdpt = pixel_variance(q1, q2, x0, y0, x1, y1);
+    EXPECT_GT(var_path / var_bdpt, 15.0) << var_path << " " << var_bdpt;  // measured: 45 (seeds 1-4)
+    const double mp = (region_mean(p1, x0, y0, x1, y1) + region_mean(p2, x0, y0, x1, y1)) / 2;
+    const double mq = (region_mean(q1, x0, y0, x1, y1) + region_mean(q2, x0, y0, x1, y1)) / 2;
+    const double dp = region_mean(p1, x0, y0, x1, y1) - region_mean(p2, x0, y0, x1, y1);
+    const double dq = region_mean(q1, x0, y0, x1, y1) - region_mean(q2, x0, y0, x1, y1);
+    EXPECT_LT(std::abs(mp - mq), 4 * std::sqrt((dp * dp + dq * dq) / 4) + 1e-3) << mp << " " << mq;
+  }
 }
 
 }  // namespace

@@ -51,12 +51,15 @@ Color next_event(const PathContext& c, const Vertex* light, const Vertex* cam, i
   if (!sample_light(s, x, u_pick, u, ls)) return {};
   const Color contrib = pt.beta * bsdf_f(s, pt, ls.wi, false) * ls.le * (std::abs(dot(ls.wi, pt.ns)) / ls.pdf);
   if (!nonzero(contrib) || s.occluded({x, ls.wi}, ls.dist * (1 - 1e-4f))) return {};
-  if (ls.light < 0)  // the environment map: against s = 0 only (see walk)
-    return contrib * power_heuristic(ls.pdf, pdf_dir(c, pt, cam[t - 2], ls.wi));
   Vertex sampled;
-  sampled.type = Vertex::kLight, sampled.light = ls.light, sampled.le = ls.le, sampled.p = ls.p;
-  sampled.ng = sampled.ns = ls.n;
-  sampled.pdf_fwd = pdf_light_origin(s, ls.light);
+  sampled.type = Vertex::kLight, sampled.le = ls.le;
+  if (ls.light < 0) {  // the environment map, at infinity
+    sampled.infinite = true, sampled.light = c.emitters.env;
+    sampled.p = x + ls.wi, sampled.ng = sampled.ns = -ls.wi;
+  } else {
+    sampled.light = ls.light, sampled.p = ls.p, sampled.ng = sampled.ns = ls.n;
+  }
+  sampled.pdf_fwd = pdf_light_origin(c, sampled);
   return contrib * mis_weight(c, light, 1, cam, t, sampled);
 }
 
@@ -96,7 +99,7 @@ Color bdpt_radiance(const Scene& s, const Ray& ray, Sampler& sampler, const Inte
   Vertex *cam = cam_path.data(), *light = light_path.data();
   Color l{0, 0, 0};
   const int nc = camera_subpath(c, ray, sampler, cam, l);
-  if (record && nonzero(l)) record->push_back({0, nc + 1, l});  // the escaped environment
+  if (record && nonzero(l)) record->push_back({0, nc + 1, l});  // the escaped uniform environment
   const int nl = light_subpath(c, sampler, light);
   auto keep = [&](int si, int ti, Color v) {
     if (!finite(v) || !nonzero(v)) return false;
@@ -110,7 +113,8 @@ Color bdpt_radiance(const Scene& s, const Ray& ray, Sampler& sampler, const Inte
     for (int si = 0; si <= s_max; ++si) {
       const int depth = si + t - 2;
       if ((si == 1 && t == 1) || depth < 0 || depth > settings.max_depth || !c.uses(si, t)) continue;
-      if (t == 1) {  // si ≥ 2
+      if (cam[t - 1].infinite && si > 0) break;  // the environment vertex ends the path: only s = 0
+      if (t == 1) {                              // si ≥ 2
         Splat splat;
         if (light_tracing(c, light, si, cam, sampler, width, height, splat) && keep(si, 1, splat.l))
           splats.push_back(splat);

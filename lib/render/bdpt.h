@@ -5,11 +5,10 @@
 // importance sampling with the power heuristic. Same BSDFs (the multiscatter compensation lobe included),
 // lights and bounce limit as the path tracer, so both converge to the same image. Unlike pbrt-v3, the s = 1
 // weight uses next-event estimation's own density (the cone on spheres), not the light subpath's (uniform area).
-// Lights: area lights (quads, spheres) with every strategy; a uniform environment, found only by camera paths
-// (weight 1); an environment map, found by camera paths escaping (s = 0) and by next-event estimation (s = 1),
-// weighed against each other by the power heuristic as in the path tracer. Light subpaths never start on the
-// environment (pbrt's would, from a disk around the scene), so caustics lit by the environment alone are
-// still path-traced. The vertices, walks, densities and MIS weights are in path_vertex.h.
+// Lights: area lights (quads, spheres) and an environment map, with every strategy: light subpaths start on
+// a light chosen by power, the map's from a disk around the scene (pbrt-v3's infinite light), so caustics lit
+// by the map are traced from it; a uniform environment is found only by camera paths (weight 1). The
+// vertices, walks, densities and MIS weights are in path_vertex.h.
 #pragma once
 #include <memory>
 #include <vector>

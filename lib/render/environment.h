@@ -64,6 +64,9 @@ class EnvironmentMap {
   bool sample(P2 u, V3& wi, Color& le, float& pdf) const;
   float pdf(V3 d) const;  // the density sample() has for d, per unit solid angle
   bool emits() const { return distribution_.integral() > 0; }
+  // ∫ luminance(L(ω)) dω over the sphere: the map's power through a unit area perpendicular to any direction
+  // (∫∫ f du dv of the sampling weights, f ∝ luminance sin θ, times dω / (du dv sin θ) = 2π²).
+  double radiance_integral() const { return 2 * kPi * kPi * distribution_.integral() * intensity_; }
 
   // The mapping above, exposed for tests and for the generator (directions in the image's own frame,
   // before rotation).

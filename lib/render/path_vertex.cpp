@@ -1,5 +1,7 @@
 #include "path_vertex.h"
 
+#include <algorithm>
+
 #include "bsdf.h"
 #include "surface_hit.h"
 #include "warp.h"
@@ -29,11 +31,74 @@ V3 offset(const Vertex& v, V3 d) {
 
 }  // namespace
 
-// A light chosen uniformly, then a uniform point on it.
-float pdf_light_origin(const Scene& s, int l) { return 1 / (static_cast<float>(s.lights.size()) * light_area(s, l)); }
+namespace {
+
+// Luminance-weighted power of light l (see EmitterChoice).
+double light_power(const Scene& s, int l) { return luminance(s.lights[l].emission) * kPi * light_area(s, l); }
+
+// The scene's bounding sphere, from the box around its shapes (meshes by their BVH's root).
+void bounding_sphere(const Scene& s, V3& center, float& radius) {
+  V3 lo{1e30f, 1e30f, 1e30f}, hi = -lo;
+  auto add = [&](V3 p) {
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+  };
+  for (const Sphere& sp : s.spheres) add(sp.c - V3{sp.r, sp.r, sp.r}), add(sp.c + V3{sp.r, sp.r, sp.r});
+  for (const Quad& q : s.quads) add(q.p), add(q.p + q.u), add(q.p + q.v), add(q.p + q.u + q.v);
+  for (const Bvh& b : s.meshes)
+    if (!b.nodes.empty()) add(b.nodes[0].lo), add(b.nodes[0].hi);
+  if (!(lo.x <= hi.x)) lo = hi = V3{0, 0, 0};
+  center = (lo + hi) * 0.5f;
+  radius = std::max(1e-3f, 0.5f * length(hi - lo));
+}
+
+}  // namespace
+
+EmitterChoice EmitterChoice::of(const Scene& s) {
+  EmitterChoice e;
+  std::vector<double> power;
+  for (size_t l = 0; l < s.lights.size(); ++l) power.push_back(light_power(s, static_cast<int>(l)));
+  if (s.environment_map && s.environment_map->emits()) {
+    bounding_sphere(s, e.center, e.radius);
+    e.pdf_pos = 1 / (kPi * e.radius * e.radius);
+    e.env = static_cast<int>(power.size());
+    power.push_back(kPi * e.radius * e.radius * s.environment_map->radiance_integral());
+  }
+  double total = 0;
+  for (double& p : power) total += p = std::isfinite(p) && p > 0 ? p : 0;
+  for (size_t i = 0; i < power.size(); ++i) {  // no power at all (black emitters): uniform
+    const double p = total > 0 ? power[i] / total : 1.0 / power.size();
+    e.cdf.push_back(static_cast<float>((i > 0 ? e.cdf.back() : 0) + p));
+  }
+  if (!e.cdf.empty()) e.cdf.back() = 1;
+  return e;
+}
+
+int EmitterChoice::sample(float u, float& p) const {
+  const int n = static_cast<int>(cdf.size());
+  int l = static_cast<int>(std::upper_bound(cdf.begin(), cdf.end(), u) - cdf.begin());
+  l = std::min(l, n - 1);
+  while (l > 0 && prob(l) <= 0) --l;  // never a light of zero probability (u at a cdf step)
+  p = prob(l);
+  return l;
+}
+
+// The light's choice, then a uniform point on it; the environment: its choice, then its direction.
+float pdf_light_origin(const PathContext& c, const Vertex& x0) {
+  const float pick = c.emitters.prob(x0.light);
+  if (x0.infinite) return pick * c.s.environment_map->pdf(-x0.ng);
+  return pick / light_area(c.s, x0.light);
+}
+
+V3 direction(const Vertex& a, const Vertex& b) {
+  if (b.infinite) return -b.ng;
+  if (a.infinite) return a.ng;
+  return normalize(b.p - a.p);
+}
 
 // A solid-angle density at `from` towards `to` as a density per unit area at `to` (pbrt-v3's ConvertDensity).
 float to_area(float pdf, const Vertex& from, const Vertex& to) {
+  if (to.infinite) return pdf;
   const V3 d = to.p - from.p;
   const float d2 = dot(d, d);
   if (!(d2 > 0)) return 0;
@@ -41,11 +106,13 @@ float to_area(float pdf, const Vertex& from, const Vertex& to) {
   return pdf / d2;
 }
 
-// Emission leaves a light cosine-distributed about its normal (pdf cos θ / π).
-float pdf_emit(const Vertex& light, const Vertex& to) {
+// Emission leaves an area light cosine-distributed about its normal (pdf cos θ / π); the environment's light
+// subpaths start uniformly on a disk of radius R perpendicular to its direction (pbrt-v3's PdfLight).
+float pdf_emit(const PathContext& c, const Vertex& light, const Vertex& to) {
+  if (light.infinite) return c.emitters.pdf_pos * (to.type == Vertex::kCamera ? 1 : std::abs(dot(to.ng, light.ng)));
   const V3 d = normalize(to.p - light.p);
-  const float c = dot(light.ng, d);
-  return c > 0 ? to_area(c / kPi, light, to) : 0;
+  const float cos = dot(light.ng, d);
+  return cos > 0 ? to_area(cos / kPi, light, to) : 0;
 }
 
 // The BSDF f (no cosine) at surface vertex v for scattering between v.wo and wi (unit, world).
@@ -70,18 +137,18 @@ float pdf_dir(const PathContext& c, const Vertex& v, const Vertex& prev, V3 wn) 
   if (v.delta || dot(wn, v.ng) <= 0) return 0;
   if (v.m.type == MaterialType::diffuse) {  // cos θ / π, as eval_bsdf has it, without the frame
     const float cos = dot(wn, v.ns);
-    return cos > 0 && dot(prev.p - v.p, v.ns) > 0 ? cos / kPi : 0;
+    return cos > 0 && dot(direction(v, prev), v.ns) > 0 ? cos / kPi : 0;
   }
   const Frame frame(v.ns);
   float p = 0;
-  eval_bsdf(v.m, c.s.metals, frame.to_local(normalize(prev.p - v.p)), frame.to_local(wn), p);
+  eval_bsdf(v.m, c.s.metals, frame.to_local(direction(v, prev)), frame.to_local(wn), p);
   return p;
 }
 
 // Density per unit area at `next` with which vertex v (reached from `prev`) samples next (pbrt-v3's Vertex::Pdf).
 float pdf(const PathContext& c, const Vertex& v, const Vertex* prev, const Vertex& next) {
-  if (v.type == Vertex::kLight) return pdf_emit(v, next);
-  const V3 wn = normalize(next.p - v.p);
+  if (v.type == Vertex::kLight) return pdf_emit(c, v, next);
+  const V3 wn = direction(v, next);
   const float p = v.type == Vertex::kCamera ? c.s.camera.pdf_dir(wn, c.aspect) : pdf_dir(c, v, *prev, wn);
   return to_area(p, v, next);
 }
@@ -115,9 +182,9 @@ constexpr WalkDims kCameraWalk{Dim::bsdf_dir, Dim::bsdf_pick, Dim::roulette};
 constexpr WalkDims kLightWalk{Dim::light_bsdf_dir, Dim::light_bsdf_pick, Dim::light_roulette};
 
 // Extends a subpath from path[n − 1] along `ray` (pbrt-v3's RandomWalk): beta is its throughput, pdf_dir the
-// solid-angle density of ray's direction. Returns the vertex count. Camera paths also collect the environment
-// they escape to: a uniform one with weight 1 (only they find it), a map weighed against next-event estimation
-// of it (light subpaths do not start on the environment, so s = 0 and s = 1 are its only strategies).
+// solid-angle density of ray's direction. Returns the vertex count. A camera path escaping to an emitting map
+// ends on an environment vertex (its radiance weighed by mis_weight like any light's); the uniform environment
+// goes to `escaped` with weight 1 (only camera paths find it).
 int walk(const PathContext& c, Ray ray, Sampler& sampler, Color beta, float pdf_dir, bool importance, Vertex* path,
          int n, int max_n, Color& escaped) {
   const Scene& s = c.s;
@@ -128,12 +195,13 @@ int walk(const PathContext& c, Ray ray, Sampler& sampler, Color beta, float pdf_
     Hit h;
     if (!s.intersect(ray, 1e30f, h)) {
       if (importance) break;
-      if (s.environment_map) {
-        const Vertex& last = path[n - 1];
-        const float w =
-            last.type == Vertex::kCamera || last.delta ? 1 : power_heuristic(pdf_dir, environment_pdf(s, ray.d));
-        escaped += beta * s.environment_map->eval(ray.d) * w;
-      } else {
+      if (c.emitters.env >= 0) {
+        Vertex& v = path[n++];
+        v = Vertex{};
+        v.type = Vertex::kLight, v.infinite = true, v.light = c.emitters.env;
+        v.p = ray.o + ray.d, v.ng = v.ns = -ray.d, v.beta = beta, v.le = s.environment_map->eval(ray.d);
+        v.pdf_fwd = pdf_dir;  // per unit solid angle (to_area)
+      } else if (!s.environment_map) {
         escaped += beta * s.environment;
       }
       break;
@@ -213,18 +281,48 @@ int camera_subpath(const PathContext& c, const Ray& ray, Sampler& sampler, Verte
   return walk(c, ray, sampler, {1, 1, 1}, c.s.camera.pdf_dir(ray.d, c.aspect), false, path, 1, max_n, escaped);
 }
 
+namespace {
+
+// A light subpath from the environment map (pbrt-v3's InfiniteAreaLight::Sample_Le): a direction wi (towards
+// the sky) from the map's distribution, u_dir, then an origin uniform on the disk of the scene's bounding
+// radius perpendicular to it, u_disk, the ray leaving along −wi from one radius out.
+int environment_subpath(const PathContext& c, Sampler& sampler, float pick, P2 u_dir, P2 u_disk, Vertex* path) {
+  const EmitterChoice& e = c.emitters;
+  V3 wi;
+  Color le;
+  float pdf_dir;
+  if (!c.s.environment_map->sample(u_dir, wi, le, pdf_dir)) return 0;
+  const P2 d = square_to_disk(u_disk);
+  Vertex& v = path[0];
+  v = Vertex{};
+  v.type = Vertex::kLight, v.infinite = true, v.light = e.env, v.le = le;
+  v.p = e.center + Frame(wi).to_world(V3{d.x, d.y, 1} * e.radius), v.ng = v.ns = -wi;
+  v.pdf_fwd = pick * pdf_dir;  // per unit solid angle
+  v.beta = le / v.pdf_fwd;
+  // Le cos θ / (p_pick p_pos p_dir): the disk is perpendicular to the ray, cos θ = 1.
+  const Color beta = le / (pick * e.pdf_pos * pdf_dir);
+  Color unused;
+  const int n = walk(c, {v.p, v.ng}, sampler, beta, pdf_dir, true, path, 1, c.set.max_depth + 1, unused);
+  if (n > 1) path[1].pdf_fwd = pdf_emit(c, path[0], path[1]);  // per unit area of the disk, projected
+  return n;
+}
+
+}  // namespace
+
 int light_subpath(const PathContext& c, Sampler& sampler, Vertex* path) {
   const Scene& s = c.s;
   const float u_pick = sampler.get1d(Dim::emit_pick);
   const P2 u_pos = sampler.get2d(Dim::emit_point), u_dir = sampler.get2d(Dim::emit_dir);
-  if (s.lights.empty()) return 0;
-  const int count = static_cast<int>(s.lights.size()), l = std::min(count - 1, static_cast<int>(u_pick * count));
+  if (c.emitters.cdf.empty()) return 0;
+  float pick;
+  const int l = c.emitters.sample(u_pick, pick);
+  if (l == c.emitters.env) return environment_subpath(c, sampler, pick, u_pos, u_dir, path);
   Vertex& v = path[0];
   v = Vertex{};
   v.type = Vertex::kLight, v.light = l, v.le = s.lights[l].emission;
   sample_light_point(s, l, u_pos, v.p, v.ng);
   v.ns = v.ng;
-  v.pdf_fwd = pdf_light_origin(s, l);
+  v.pdf_fwd = pdf_light_origin(c, v);
   const V3 local = square_to_cosine_hemisphere(u_dir);
   if (!(local.z > 0)) return 1;
   const V3 d = Frame(v.ng).to_world(local);
@@ -239,6 +337,7 @@ int light_subpath(const PathContext& c, Sampler& sampler, Vertex* path) {
 // Density per unit area at light vertex x0 of next-event estimation from x1 (sample_light: uniform by area on
 // quads, uniform in the subtended cone on spheres).
 float pdf_nee(const Scene& s, const Vertex& x0, const Vertex& x1) {
+  if (x0.infinite) return environment_pdf(s, -x0.ng);
   const V3 x = x1.p + x1.ng * kRayEpsilon, d = x0.p - x;
   const float d2 = dot(d, d), dist = std::sqrt(d2);
   if (!(dist > 0)) return 0;
@@ -255,15 +354,17 @@ float mis_weight(const PathContext& c, const Vertex* light, int s, const Vertex*
   const Vertex* qs_minus = s > 1 ? &light[s - 2] : nullptr;
   const Vertex* pt_minus = t > 1 ? &cam[t - 2] : nullptr;
   // The reverse densities the connection gives the four vertices around it.
-  const float pt_rev = s > 0 ? pdf(c, *qs, qs_minus, *pt) : pdf_light_origin(c.s, pt->light);
-  const float pt_minus_rev = !pt_minus ? 0 : s > 0 ? pdf(c, *pt, qs, *pt_minus) : pdf_emit(*pt, *pt_minus);
+  const float pt_rev = s > 0 ? pdf(c, *qs, qs_minus, *pt) : pdf_light_origin(c, *pt);
+  const float pt_minus_rev = !pt_minus ? 0 : s > 0 ? pdf(c, *pt, qs, *pt_minus) : pdf_emit(c, *pt, *pt_minus);
   const float qs_rev = qs ? pdf(c, *pt, pt_minus, *qs) : 0;
   const float qs_minus_rev = qs_minus ? pdf(c, *qs, pt, *qs_minus) : 0;
-  // The chain gives the light vertex x0 the density a light subpath starts with (uniform by area); strategy
-  // s = 1 draws it by next-event estimation instead, k times as densely (k = 1 on quads, more on spheres).
+  // The chain gives the light vertex x0 the density a light subpath starts with (chosen by power, then
+  // uniform by area, or the map's direction); strategy s = 1 draws it by next-event estimation instead (chosen
+  // uniformly; the cone on spheres), k times as densely.
   const Vertex& x0 = s == 0 ? *pt : s == 1 ? sampled : light[0];
   const Vertex* x1 = s == 0 ? pt_minus : s == 1 ? pt : &light[1];
-  const float k = x1 && x1->type == Vertex::kSurface ? pdf_nee(c.s, x0, *x1) / pdf_light_origin(c.s, x0.light) : 1;
+  const float origin = pdf_light_origin(c, x0);
+  const float k = x1 && x1->type == Vertex::kSurface && origin > 0 ? pdf_nee(c.s, x0, *x1) / origin : 1;
   const float k2 = k * k;
   auto ratio = [](float rev, float fwd) {
     const float r = (rev != 0 ? rev : 1) / (fwd != 0 ? fwd : 1);  // delta vertices: 0 stands for 1 (pbrt's remap0)

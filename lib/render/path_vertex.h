@@ -5,6 +5,7 @@
 // integrator would add its merge terms to mis_weight's two sums.
 #pragma once
 #include <cstdint>
+#include <vector>
 
 #include "integrator.h"
 #include "sampler.h"
@@ -25,7 +26,26 @@ struct Vertex {
   bool front = true;   // the path arrived on the shape's front (dielectrics care)
   bool delta = false;  // specular (or stochastic) scattering here: no connection possible
   int light = -1;      // index into Scene::lights of the emitter at this vertex, when strategies s ≥ 1 can find it
+  // The environment map, at infinity (type kLight, light = Scene::lights.size()): ng = ns is the direction
+  // its light travels (into the scene), p is only a ray origin. As in pbrt-v3's BDPT, its "area" density is
+  // per unit solid angle, and the next vertex's density from it is per unit area of the disk it starts on.
+  bool infinite = false;
   float pdf_fwd = 0, pdf_rev = 0;
+};
+
+// How light subpaths choose where to start: each of Scene::lights and the environment map (last, index
+// lights.size(), when it emits) with probability ∝ its power, luminance-weighted: Le π A for an area light
+// (one-sided quads; spheres 4π r²), π R² ∫ L dω for the map, R the radius of the scene's bounding sphere,
+// which the map's light subpaths start on a disk of (pbrt-v3's InfiniteAreaLight::Power and Sample_Le).
+// Next-event estimation keeps its uniform choice (scene.h); the MIS weights use both densities.
+struct EmitterChoice {
+  std::vector<float> cdf;  // cdf[i] = P(choice ≤ i); empty: nothing emits
+  int env = -1;            // the map's index, or -1
+  V3 center;
+  float radius = 0, pdf_pos = 0;  // pdf_pos = 1 / (π R²), the disk's density
+  static EmitterChoice of(const Scene& s);
+  float prob(int l) const { return l < 0 || l >= static_cast<int>(cdf.size()) ? 0 : cdf[l] - (l > 0 ? cdf[l - 1] : 0); }
+  int sample(float u, float& prob) const;
 };
 
 // Which connection strategies an estimator uses: all, or only path tracing's (s ≤ 1) and light tracing's
@@ -37,16 +57,24 @@ struct PathContext {
   const IntegratorSettings& set;
   float aspect;  // the film's width / height (the camera's densities depend on it)
   Strategies strategies = Strategies::all;
+  EmitterChoice emitters = EmitterChoice::of(s);
   bool uses(int s, int t) const { return strategies == Strategies::all || s <= 1 || t == 1; }
 };
 
-// A solid-angle density at `from` towards `to` as a density per unit area at `to` (pbrt-v3's ConvertDensity).
+// The unit direction from a to b (either may be the environment vertex).
+V3 direction(const Vertex& a, const Vertex& b);
+// A solid-angle density at `from` towards `to` as a density per unit area at `to` (pbrt-v3's ConvertDensity;
+// unchanged towards the environment vertex, whose density is per solid angle).
 float to_area(float pdf, const Vertex& from, const Vertex& to);
-// Emission leaves a light cosine-distributed about its normal (pdf cos θ / π), as a density at `to`.
-float pdf_emit(const Vertex& light, const Vertex& to);
-// Density of a light subpath's first vertex on light l: the light's choice, then a uniform point on it.
-float pdf_light_origin(const Scene& s, int l);
-// Density per unit area at light vertex x0 of next-event estimation (sample_light) from x1.
+// The density at `to` of a light subpath leaving light vertex `light`: an area light emits cosine-distributed
+// about its normal (pdf cos θ / π, made per unit area at `to`); the environment from a disk perpendicular to
+// its direction (pdf_pos |cos θ_to|, pbrt-v3's PdfLight).
+float pdf_emit(const PathContext& c, const Vertex& light, const Vertex& to);
+// Density of a light subpath's first vertex x0: the light's choice (EmitterChoice), then a uniform point on
+// it (per unit area), or for the environment its direction (per unit solid angle; pbrt-v3's PdfLightOrigin).
+float pdf_light_origin(const PathContext& c, const Vertex& x0);
+// Density at light vertex x0 of next-event estimation (sample_light) from x1: per unit area, or per unit solid
+// angle for the environment.
 float pdf_nee(const Scene& s, const Vertex& x0, const Vertex& x1);
 // Solid-angle density with which surface vertex v (reached from `prev`) samples direction wn (unit).
 float pdf_dir(const PathContext& c, const Vertex& v, const Vertex& prev, V3 wn);
@@ -61,12 +89,14 @@ float geometry(const Vertex& a, const Vertex& b);
 bool visible(const Scene& s, const Vertex& a, const Vertex& b);
 
 // The camera subpath of camera ray `ray` into path[0 ...] (at most max_depth + 2 vertices, the camera first);
-// returns its length. `escaped` receives the environment it escapes to (see walk in path_vertex.cpp).
+// returns its length. A path escaping to an emitting environment map ends on an environment vertex (counted);
+// `escaped` receives the uniform environment it escapes to (found by camera paths alone, weight 1).
 // Draws its numbers as Dim::bsdf_dir, bsdf_pick and roulette, one of each per vertex.
 int camera_subpath(const PathContext& c, const Ray& ray, Sampler& sampler, Vertex* path, Color& escaped);
 // A light subpath into path[0 ...] (at most max_depth + 1 vertices, the light first); returns its length
-// (0 without area lights). Draws Dim::emit_pick, emit_point and emit_dir, then light_bsdf_dir,
-// light_bsdf_pick and light_roulette per vertex.
+// (0 when nothing emits). Draws Dim::emit_pick, emit_point (an area light's point; the map's direction) and
+// emit_dir (an area light's direction; the point on the map's disk), then light_bsdf_dir, light_bsdf_pick and
+// light_roulette per vertex.
 int light_subpath(const PathContext& c, Sampler& sampler, Vertex* path);
 
 // The MIS weight of strategy (s, t) by the power heuristic: 1 / Σ_i (p_i / p_s)², the ratios walked outwards
