@@ -35,6 +35,7 @@ TEST(CliOptions, NkrenderRejectsOutOfRangeValues) {
   const std::string r = std::string(NKRENDER_EXE) + " -q -o {out}";
   expect_rejected(
       {{r + " --spp 0", "--spp: expected an integer from 1 to 1048576, got 0"},
+       {r + " --time 0", "--time: expected a number from 0.01 to 31536000, got 0"},
        {r + " --width 0", "--width: expected an integer from 1 to 16384, got 0"},
        {r + " --height 20000", "--height: expected an integer from 1 to 16384, got 20000"},
        {r + " --threads -1", "--threads: expected an integer from 0 to 4096, got -1"},

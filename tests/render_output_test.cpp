@@ -1,11 +1,13 @@
 // What every nkrender command shares: the metals for a Fresnel mode (make_metals), the one writer of a render
 // (write_render: every nkrender_* attribute, the PNG converted to sRGB) and the display matrix it uses.
+#include <ImfDoubleAttribute.h>
 #include <ImfHeader.h>
 #include <ImfInputFile.h>
 #include <ImfIntAttribute.h>
 #include <ImfStringAttribute.h>
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 
 #include "cheap_fresnel.h"
@@ -91,6 +93,11 @@ TEST(MakeMetals, TablesWithoutRoughTablesIsAnErrorNamingTheOption) {
 std::string attribute(const Imf::Header& h, const char* name) {
   if (const auto* s = h.findTypedAttribute<Imf::StringAttribute>(name)) return s->value();
   if (const auto* i = h.findTypedAttribute<Imf::IntAttribute>(name)) return std::to_string(i->value());
+  if (const auto* d = h.findTypedAttribute<Imf::DoubleAttribute>(name)) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", d->value());
+    return buf;
+  }
   return "(missing)";
 }
 
@@ -126,6 +133,30 @@ TEST(WriteRender, EveryAttributeAndThePngInSrgb) {
   EXPECT_EQ(image_base("out/a.png"), "out/a");
   EXPECT_EQ(image_base("out/a.exr"), "out/a");
   EXPECT_EQ(image_base("out/a"), "out/a");
+}
+
+TEST(RenderFor, TheImageEqualsAnSppRenderOfTheSppItReached) {
+  // --time renders passes until the time is spent; which spp it reaches depends on the machine, but the image
+  // must be exactly the --spp render of that spp (here Sobol, whose point sets depend on the spp, and BDPT,
+  // whose splats do too).
+  ScratchDir dir("render_for");
+  const std::string base = std::string(NKRENDER_EXE) + " -q --width 24 --height 20 --sampler sobol --integrator bdpt";
+  std::string out;
+  ASSERT_EQ(nk::test::run_capturing(base + " --time 1 -o " + (dir / "timed"), dir, out), 0) << out;
+  EXPECT_NE(out.find("passes, the last finished one"), std::string::npos) << out;
+  Imf::InputFile f((dir / "timed.exr").c_str());
+  const std::string spp = attribute(f.header(), "nkrender_spp");
+  EXPECT_EQ(attribute(f.header(), "nkrender_time_budget_s"), "1");
+  ASSERT_GT(std::stoi(spp), 1) << "a second is many passes of 480 pixels";
+  ASSERT_EQ(nk::test::run_capturing(base + " --spp " + spp + " -o " + (dir / "fixed"), dir, out), 0) << out;
+  int w = 0, h = 0;
+  const std::vector<float> timed = nk::read_exr_rgb(dir / "timed.exr", w, h),
+                           fixed = nk::read_exr_rgb(dir / "fixed.exr", w, h);
+  ASSERT_EQ(timed.size(), 24u * 20 * 3);
+  EXPECT_EQ(timed, fixed) << spp << " spp";
+  // --spp and --time together are an error.
+  EXPECT_NE(nk::test::run_capturing(base + " --time 1 --spp 4 -o " + (dir / "both"), dir, out), 0);
+  EXPECT_NE(out.find("excludes"), std::string::npos) << out;
 }
 
 }  // namespace

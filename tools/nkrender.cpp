@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <csignal>
 #include <cstdio>
+#include <memory>
 
 #include "cli_checks.h"
 #include "fresnel_maps.h"
@@ -25,6 +26,7 @@ struct RenderOptions {
   std::string randomise = nkr::capitulum_randomisation_name(nkr::SamplerOptions{}.capitulum);
   std::string fresnel = nkr::to_string(nkr::FresnelMode::lut);
   std::string multiscatter = nkr::to_string(nkr::MetalLibrary{}.multiscatter);
+  double time = 0;  // > 0: --time
   bool quiet = false;
 };
 
@@ -34,7 +36,14 @@ void add_render_options(CLI::App& app, RenderOptions& o) {
   app.add_option("-o,--output", o.out,
                  "output path, with or without .exr/.png: writes both .exr (linear) and .png (sRGB)")
       ->capture_default_str();
-  app.add_option("--spp", o.rs.spp, "samples per pixel")->capture_default_str()->check(range(1, 1 << 20));
+  CLI::Option* spp =
+      app.add_option("--spp", o.rs.spp, "samples per pixel")->capture_default_str()->check(range(1, 1 << 20));
+  app.add_option("--time", o.time,
+                 "render for this many seconds of wall time instead of --spp: passes of growing spp, the last one "
+                 "finished written, its spp in the EXR (nkrender_spp). The spp reached depends on the machine and "
+                 "its load, so the image is not deterministic; it equals a --spp render of the spp reached")
+      ->check(range(0.01, 31536000.0))
+      ->excludes(spp);
   app.add_option("--width", o.rs.width, "image width")->capture_default_str()->check(range(1, 1 << 14));
   app.add_option("--height", o.rs.height, "image height")->capture_default_str()->check(range(1, 1 << 14));
   app.add_option("--seed", o.rs.seed, "random seed; the image is a function of the seed only")->capture_default_str();
@@ -77,13 +86,24 @@ int run_render(RenderOptions o) {
   const nkr::Scene scene = o.scene_file.empty() ? nkr::default_scene(std::move(metals))
                                                 : nkr::load_scene_file(o.scene_file, std::move(metals));
   nkr::RenderStats stats;
-  nkr::Progress bar("");
+  auto bar = std::make_unique<nkr::Progress>("");
   std::function<void(int, int)> progress;
-  if (!o.quiet) progress = std::ref(bar);
-  const RenderRecord record = render_record(scene, o.rs);  // before rendering: mixed spaces are an error
+  if (!o.quiet) progress = [&](int done, int total) { (*bar)(done, total); };
+  RenderRecord record = render_record(scene, o.rs);  // before rendering: mixed spaces are an error
   const std::string out = image_base(o.out);
-  const nkr::Image img = nkr::render(scene, o.rs, stats, progress, &g_interrupted);
-  if (!o.quiet) bar.finish();
+  // --time: one bar per pass, labelled with the pass, its spp and the time it was sized to fill.
+  auto on_pass = [&](int pass, int spp, double left) {
+    if (o.quiet) return;
+    if (pass > 1) bar->finish();
+    bar = std::make_unique<nkr::Progress>(pass == 1 ? "pass 1, 1 spp (timing): "
+                                                    : "pass " + std::to_string(pass) + ", " + std::to_string(spp) +
+                                                          " spp (estimated to fill 90% of " +
+                                                          std::to_string(static_cast<int>(left + 0.5)) + " s): ");
+  };
+  const nkr::Image img = o.time > 0 ? nkr::render_for(o.time, scene, o.rs, stats, progress, on_pass, &g_interrupted)
+                                    : nkr::render(scene, o.rs, stats, progress, &g_interrupted);
+  record.settings.spp = stats.spp, record.time_budget = o.time;
+  if (!o.quiet) bar->finish();
   if (stats.interrupted) {
     // Never over a previous complete image: the partial render gets its own name.
     write_render(out + ".partial", img, record);
@@ -93,8 +113,10 @@ int run_render(RenderOptions o) {
   }
   write_render(out, img, record);
   std::printf("nkrender: %dx%d, %d spp, %s sampler, %s Fresnel, %.2f s, %.2f M paths/s -> %s.exr, %s.png\n", o.rs.width,
-              o.rs.height, o.rs.spp, o.rs.sampler.c_str(), o.fresnel.c_str(), stats.seconds,
+              o.rs.height, stats.spp, o.rs.sampler.c_str(), o.fresnel.c_str(), stats.seconds,
               stats.paths / stats.seconds / 1e6, out.c_str(), out.c_str());
+  if (o.time > 0)
+    std::printf("nkrender: --time %g: %d passes, the last finished one %d spp\n", o.time, stats.passes, stats.spp);
   return 0;
 }
 
@@ -107,6 +129,7 @@ int main(int argc, char** argv) {
       "Examples:\n"
       "  nkrender                                    # the built-in Cornell box -> out/render.exr, out/render.png\n"
       "  nkrender scenes/scratched_metals.json --width 640 --height 320 -o out/metals\n"
+      "  nkrender --time 30 -o out/box               # as many spp as 30 s allow; the spp reached is in the EXR\n"
       "  nkrender --fresnel spectral -o out/spectral # the full spectral integral at every hit (ground truth)\n"
       "  nkrender --materials /tmp/lut/manifest.json # metals compiled by 'nkc compile --out /tmp/lut', no rebuild");
   RenderOptions render_options;

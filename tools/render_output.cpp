@@ -1,5 +1,6 @@
 #include "render_output.h"
 
+#include <ImfDoubleAttribute.h>
 #include <ImfIntAttribute.h>
 #include <ImfStringAttribute.h>
 
@@ -26,6 +27,7 @@ Imf::Header render_header(int width, int height, const RenderRecord& r) {
   h.insert("nkrender_fresnel", Imf::StringAttribute(nkr::to_string(r.fresnel)));
   h.insert("nkrender_multiscatter", Imf::StringAttribute(nkr::to_string(r.multiscatter)));
   h.insert("nkrender_seed", Imf::StringAttribute(std::to_string(r.settings.seed)));
+  if (r.time_budget > 0) h.insert("nkrender_time_budget_s", Imf::DoubleAttribute(r.time_budget));
   return h;
 }
 

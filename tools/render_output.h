@@ -14,6 +14,7 @@ struct RenderRecord {
   nkr::FresnelMode fresnel = nkr::FresnelMode::lut;
   nkr::Multiscatter multiscatter = nkr::Multiscatter::tables;
   std::string color_space = "srgb";  // the metals' linear space, the render's
+  double time_budget = 0;            // > 0: rendered for this many seconds (--time), settings.spp the spp reached
 };
 
 // The record of a render of `scene` with `rs` (its metals say the Fresnel mode, scattering and colour space).

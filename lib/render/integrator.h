@@ -36,11 +36,15 @@ struct RenderStats {
   double cpu_seconds = 0;  // summed over the worker threads
   long long paths = 0;
   bool interrupted = false;
+  int spp = 0;     // samples per pixel of the image returned (render_for: the spp it reached)
+  int passes = 0;  // render_for: the passes run, the dropped last one included
 };
 
 // `progress(done, total)` is called from the calling thread a few times a second; `cancel` stops the render
 // (the image then holds what was finished so far, the rest black).
 using ProgressFn = std::function<void(int, int)>;
+// render_for calls it as each pass starts: its number (from 1), its spp, and the seconds left of the budget.
+using PassFn = std::function<void(int pass, int spp, double seconds_left)>;
 
 class Integrator {
  public:
@@ -49,6 +53,16 @@ class Integrator {
   // thread count.
   virtual Image render(const Scene& scene, const RenderSettings& settings, RenderStats& stats,
                        const ProgressFn& progress, const std::atomic<bool>* cancel) const = 0;
+  // Renders for `seconds` of wall time and returns the last image finished, of stats.spp samples per pixel;
+  // settings.spp is ignored. Not deterministic: the spp reached depends on the machine and its load. But the
+  // image equals render() with spp = stats.spp exactly. This default runs passes, each a whole render(): the
+  // samplers' point sets depend on the spp, so passes cannot be summed. Pass 1 is 1 spp (always finished, even
+  // past the budget), pass 2 at most 16 spp; each next pass has the spp that fills 90% of the time left (the
+  // time of a pass fitted as a + b spp to the last two), if that is more than the last; a pass still running
+  // at the end of the budget is stopped and dropped. An integrator whose iterations add up (one sample per
+  // pixel each) can override it.
+  virtual Image render_for(double seconds, const Scene& scene, const RenderSettings& settings, RenderStats& stats,
+                           const ProgressFn& progress, const PassFn& on_pass, const std::atomic<bool>* cancel) const;
 };
 
 // Veach 1997 §9.2.4: the weight of a sample drawn with density a against another strategy's density b.

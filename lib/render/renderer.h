@@ -14,4 +14,10 @@ namespace nkr {
 Image render(const Scene& scene, const RenderSettings& settings, RenderStats& stats, const ProgressFn& progress = {},
              const std::atomic<bool>* cancel = nullptr);
 
+// make_integrator(settings.integrator)->render_for(seconds, ...): renders for `seconds` of wall time; the
+// image's spp is stats.spp (Integrator::render_for). `cancel` stops it: stats.interrupted if no pass finished.
+Image render_for(double seconds, const Scene& scene, const RenderSettings& settings, RenderStats& stats,
+                 const ProgressFn& progress = {}, const PassFn& on_pass = {},
+                 const std::atomic<bool>* cancel = nullptr);
+
 }  // namespace nkr
