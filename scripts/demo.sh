@@ -8,8 +8,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh build
 ./build/nkc compile --out out/luts   # the same compile the build ran, shown: a table of each metal's F0 and F82
-./build/nkrender --width 512 --height 512 --spp 256 -o out/render
-./build/nkrender scenes/coated_metals.json --width 640 --height 360 --spp 128 -o out/coated
+./build/nkrender --width 512 --height 512 --spp 256 --sampler random -o out/render
+./build/nkrender scenes/coated_metals.json --width 640 --height 360 --spp 128 --sampler random -o out/coated
 ./build/nkenv studio -o out/env/studio.exr --png   # a studio HDRI made here: soft boxes over a dim gradient
-./build/nkrender scenes/metals_studio.json --width 640 --height 320 --spp 128 -o out/studio
-./build/nkrender scenes/rings_and_coins.json --width 640 --height 360 --spp 32 -o out/rings_and_coins
+./build/nkrender scenes/metals_studio.json --width 640 --height 320 --spp 128 --sampler random -o out/studio
+./build/nkrender scenes/rings_and_coins.json --width 640 --height 360 --spp 32 --sampler random -o out/rings_and_coins

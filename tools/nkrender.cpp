@@ -19,9 +19,17 @@ namespace {
 std::atomic<bool> g_interrupted{false};
 extern "C" void on_sigint(int) { g_interrupted.store(true); }
 
+// nkrender's default sampler: the most efficient one measured on the shipped scenes (docs/nkrender.md,
+// "Defaults"); the library's RenderSettings keeps random, which its tests and studies are written against.
+constexpr const char* kDefaultSampler = "sobol";
+
 struct RenderOptions {
   std::string scene_file, out = "out/render", manifest, data_dir;
-  nkr::RenderSettings rs;
+  nkr::RenderSettings rs = [] {
+    nkr::RenderSettings r;
+    r.sampler = kDefaultSampler;
+    return r;
+  }();
   std::string integrator = nkr::IntegratorSettings{}.name;
   std::string randomise = nkr::capitulum_randomisation_name(nkr::SamplerOptions{}.capitulum);
   std::string fresnel = nkr::to_string(nkr::FresnelMode::lut);
@@ -56,7 +64,9 @@ void add_render_options(CLI::App& app, RenderOptions& o) {
                  "path+light (only the path-tracing and light-tracing strategies of bdpt: cheaper, caustics too)")
       ->capture_default_str()
       ->check(CLI::IsMember(nkr::integrator_names()));
-  app.add_option("--sampler", o.rs.sampler, "sampling strategy")
+  app.add_option("--sampler", o.rs.sampler,
+                 "sampling strategy; the default is the most efficient measured on the shipped scenes "
+                 "(1 / (MSE x time): docs/nkrender.md, Defaults)")
       ->capture_default_str()
       ->check(CLI::IsMember(nkr::sampler_names()));
   app.add_option("--capitulum-random", o.randomise, "capitulum randomisation per pixel")
