@@ -15,6 +15,7 @@ struct RenderRecord {
   nkr::Multiscatter multiscatter = nkr::Multiscatter::tables;
   std::string color_space = "srgb";  // the metals' linear space, the render's
   bool spectral = false;             // spectral transport (recorded only then: RGB renders stay byte-identical)
+  double time_budget = 0;            // > 0: rendered for this many seconds (--time), settings.spp the spp reached
 };
 
 // The record of a render of `scene` with `rs` (its metals say the Fresnel mode, scattering and colour space).

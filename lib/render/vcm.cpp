@@ -107,8 +107,8 @@ void build_chain(const PathContext& c, const Vertex* light, int s, const Vertex*
     if (b_prev) ch.fwd[s + 1] = pdf(c, b, &a, *b_prev);
     if (a_prev) ch.rev[s - 2] = pdf(c, a, &b, *a_prev);
   } else {
-    ch.fwd[0] = pdf_light_origin(c.s, v(0).light);
-    if (n > 1) ch.fwd[1] = pdf_emit(v(0), v(1));
+    ch.fwd[0] = pdf_light_origin(c, v(0));
+    if (n > 1) ch.fwd[1] = pdf_emit(c, v(0), v(1));
   }
   ch.nee0 = n > 1 && v(1).type == Vertex::kSurface ? pdf_nee(c.s, v(0), v(1)) : 0;
 }
@@ -178,8 +178,8 @@ bool light_tracing(const Pass& p, const Vertex* light, int si, Sampler& sampler,
   return true;
 }
 
-// s = 1, next-event estimation from camera vertex t − 1 (BDPT's). Merging alone keeps only the
-// environment map's (escaping camera paths are weighed against it).
+// s = 1, next-event estimation from camera vertex t − 1 (BDPT's), area lights and the environment map alike.
+// Merging alone has none: its strategies are s = 0 and the merges (light subpaths start on the map too).
 Color next_event(const Pass& p, const Vertex* cam, int t, Sampler& sampler) {
   const Scene& s = p.pc.s;
   const Vertex& pt = cam[t - 1];
@@ -188,14 +188,18 @@ Color next_event(const Pass& p, const Vertex* cam, int t, Sampler& sampler) {
   if (pt.delta) return {};
   const V3 x = pt.p + pt.ng * kRayEpsilon;
   LightSample ls;
-  if (!sample_light(s, x, u_pick, u, ls) || (!p.mis.connect && ls.light >= 0)) return {};
+  if (!p.mis.connect || !sample_light(s, x, u_pick, u, ls)) return {};
   const Color contrib = pt.beta * bsdf_f(s, pt, ls.wi, false) * ls.le * (std::abs(dot(ls.wi, pt.ns)) / ls.pdf);
   if (!nonzero(contrib) || s.occluded({x, ls.wi}, ls.dist * (1 - 1e-4f))) return {};
-  if (ls.light < 0) return contrib * power_heuristic(ls.pdf, pdf_dir(p.pc, pt, cam[t - 2], ls.wi));
   Vertex sampled;
-  sampled.type = Vertex::kLight, sampled.light = ls.light, sampled.le = ls.le, sampled.p = ls.p;
-  sampled.ng = sampled.ns = ls.n;
-  sampled.pdf_fwd = pdf_light_origin(s, ls.light);
+  sampled.type = Vertex::kLight, sampled.le = ls.le;
+  if (ls.light < 0) {  // the environment map, at infinity (as bdpt.cpp's)
+    sampled.infinite = true, sampled.light = p.pc.emitters.env;
+    sampled.p = x + ls.wi, sampled.ng = sampled.ns = -ls.wi;
+  } else {
+    sampled.light = ls.light, sampled.p = ls.p, sampled.ng = sampled.ns = ls.n;
+  }
+  sampled.pdf_fwd = pdf_light_origin(p.pc, sampled);
   return contrib * static_cast<float>(weigh(p, nullptr, 1, cam, t, sampled));
 }
 
@@ -252,6 +256,7 @@ Color camera_estimate(const Pass& p, const Ray& ray, Sampler& sampler, uint32_t 
       const float w = pt.light < 0 ? 1 : static_cast<float>(weigh(p, nullptr, 0, cam, t, Vertex{}));
       l += finite_or_zero(pt.beta * pt.le * w);
     }
+    if (pt.infinite) break;  // the environment vertex ends the path: only s = 0
     if (nee && t - 1 <= set.max_depth) l += finite_or_zero(next_event(p, cam, t, sampler));
     if (p.mis.connect)
       for (int si = 2; si <= nl && si + t - 2 <= set.max_depth; ++si)
