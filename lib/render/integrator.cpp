@@ -72,7 +72,7 @@ Image Integrator::render_for(double seconds, const Scene& scene, const RenderSet
       if (pass == 1) best = std::move(img);  // cancelled: what pass 1 finished
       break;
     }
-    best = std::move(img), stats.spp = spp, stats.paths = ps.paths;
+    best = std::move(img), stats.spp = spp, stats.paths += ps.paths;
     if (pass == 1) {
       b = std::max(ps.seconds, 1e-6);
     } else {
@@ -84,7 +84,7 @@ Image Integrator::render_for(double seconds, const Scene& scene, const RenderSet
   done.store(true);
   watch.join();
   stats.seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  stats.interrupted = cancel && cancel->load();
+  stats.interrupted = stats.spp == 0 && cancel && cancel->load();  // a finished pass is a complete image
   return best;
 }
 

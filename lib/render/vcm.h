@@ -1,5 +1,6 @@
 // Vertex connection and merging (Georgiev, Křivánek, Davidovič & Slusallek 2012; SmallVCM is the authors'
-// reference code), in iterations: each traces one light subpath per pixel (from the area lights, as BDPT's),
+// reference code), in iterations: each traces one light subpath per pixel (from a light chosen by power, an
+// area light or the environment map, as BDPT's),
 // splats its light-tracing strategy (t = 1), stores its vertices on non-delta surfaces in a hash grid
 // (hash_grid.h), then traces one camera subpath per pixel that both connects to its pixel's light subpath
 // (every BDPT strategy: s = 0, next-event estimation s = 1, inner joins) and merges with the stored vertices
@@ -10,8 +11,8 @@
 // the path's stored forward and reverse area densities (path_vertex.h). The radius shrinks per iteration,
 // r_i = r_1 · i^((α − 1)/2) (Knaus & Zwicker 2011), so the merges' bias vanishes as iterations grow.
 // Modes, through the same code: vcm (all), vm (merging only: s = 0 and merges; progressive photon mapping
-// with MIS) and bpt (connections only: BDPT). Environment maps: camera paths that escape to them and
-// next-event estimation of them, as in BDPT (light subpaths do not start on the map).
+// with MIS) and bpt (connections only: BDPT). Environment maps emit as in BDPT: camera paths that escape to
+// them, next-event estimation of them (not in vm) and light subpaths that start on them.
 #pragma once
 #include <memory>
 
