@@ -106,7 +106,7 @@ target_link_libraries(nkrender_lib PUBLIC nkrender_core)
 add_dependencies(nkrender_lib luts)
 
 # nkrender's commands, each registered by its own add_*_command, and what they write renders with.
-add_library(nkrender_tools STATIC tools/render_output.cpp tools/sampler_comparison.cpp tools/fresnel_maps.cpp)
+add_library(nkrender_tools STATIC tools/render_output.cpp tools/sampler_comparison.cpp tools/fresnel_maps.cpp tools/delta_e_maps.cpp tools/transport_maps.cpp)
 target_include_directories(nkrender_tools PUBLIC tools)
 target_link_libraries(nkrender_tools PUBLIC nkrender_lib CLI11::CLI11)
 add_executable(nkrender tools/nkrender.cpp)

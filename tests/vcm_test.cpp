@@ -272,7 +272,7 @@ TEST(Vcm, WeightsOfEveryStrategyOfRandomPathsSumToOne) {
     for (int j = nc - 1; j >= 0; --j) v.push_back(cam[j]);
     const int n = static_cast<int>(v.size());
     for (int i = 0; i < n; ++i) {
-      v[i].pdf_fwd = i == 0 ? pdf_light_origin(s, v[0].light) : pdf(pc, v[i - 1], i >= 2 ? &v[i - 2] : nullptr, v[i]);
+      v[i].pdf_fwd = i == 0 ? pdf_light_origin(pc, v[0]) : pdf(pc, v[i - 1], i >= 2 ? &v[i - 2] : nullptr, v[i]);
       v[i].pdf_rev = i == n - 1 ? 0 : pdf(pc, v[i + 1], i + 2 < n ? &v[i + 2] : nullptr, v[i]);
     }
     ++tested, long_paths += n >= 5;

@@ -1,61 +1,23 @@
 #include "fresnel_maps.h"
 
-#include <ImfChannelList.h>
-#include <ImfFrameBuffer.h>
-#include <ImfIntAttribute.h>
-#include <ImfOutputFile.h>
-#include <ImfStandardAttributes.h>
-#include <ImfStringAttribute.h>
-
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <limits>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
-#include "atomic_file.h"
-#include "ciede2000.h"
 #include "image_io.h"
+#include "atomic_file.h"
 #include "cli_checks.h"
-#include "gnuplot.h"
-#include "progress.h"
 #include "render_output.h"
 #include "scene_file.h"
 #include "text_format.h"
 
 namespace fs = std::filesystem;
-
-std::vector<float> delta_e_map(const nkr::Image& a, const nkr::Image& b, const nk::ColorSpace& space, double white_y) {
-  if (a.width != b.width || a.height != b.height) throw std::invalid_argument("delta_e_map: the images differ in size");
-  std::vector<float> map(static_cast<size_t>(a.width) * a.height);
-  // delta_e_rgb's Lab white is the space's white at Y = 1; scaling both colours by 1/white_y moves it to Y = white_y.
-  const double s = 1 / white_y;
-  for (size_t i = 0; i < map.size(); ++i) {
-    const float *p = &a.rgb[3 * i], *q = &b.rgb[3 * i];
-    map[i] = static_cast<float>(nk::delta_e_rgb({s * p[0], s * p[1], s * p[2]}, {s * q[0], s * q[1], s * q[2]}, space));
-  }
-  return map;
-}
-
-DeltaEStats delta_e_stats(const std::vector<float>& map, const std::vector<unsigned char>& mask) {
-  std::vector<float> v;
-  for (size_t i = 0; i < map.size(); ++i)
-    if (mask.empty() || mask[i]) v.push_back(map[i]);
-  DeltaEStats s;
-  s.pixels = v.size();
-  if (v.empty()) return s;
-  double sum = 0;
-  for (float d : v) sum += d, s.above1 += d > 1, s.above2 += d > 2;
-  s.above1 /= v.size(), s.above2 /= v.size(), s.mean = sum / v.size();
-  std::sort(v.begin(), v.end());
-  s.p99 = v[static_cast<size_t>(std::ceil(0.99 * v.size())) - 1], s.max = v.back();
-  return s;
-}
 
 std::vector<std::string> compared_models() {
   std::vector<std::string> v;
@@ -84,150 +46,6 @@ void validate(const FresnelMapsOptions& o) {
   }
   if (o.noise_floor && o.noise_seed == o.seed)
     fail("--noise-seed: must differ from --seed (" + std::to_string(o.seed) + ") to measure the noise floor");
-}
-
-// 1 where the ray through the pixel's centre first hits a metal: the pixels the Fresnel model colours directly.
-std::vector<unsigned char> metal_mask(const nkr::Scene& s, int w, int h) {
-  std::vector<unsigned char> mask(static_cast<size_t>(w) * h, 0);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      nkr::Hit hit;
-      const nkr::Ray r = s.camera.ray((x + 0.5f) / w, (y + 0.5f) / h, static_cast<float>(w) / h, {0.5f, 0.5f});
-      mask[static_cast<size_t>(y) * w + x] = s.intersect(r, std::numeric_limits<float>::max(), hit) &&
-                                             s.materials[hit.material].type == nkr::MaterialType::conductor;
-    }
-  return mask;
-}
-
-// A single-channel ("Y") float EXR whose header says what the values are.
-void write_map_exr(const std::string& path, int w, int h, const std::vector<float>& map, const std::string& what,
-                   const std::string& white) {
-  Imf::Header header(w, h);
-  header.compression() = Imf::ZIP_COMPRESSION;
-  header.channels().insert("Y", Imf::Channel(Imf::FLOAT));
-  header.insert("nkrender_quantity", Imf::StringAttribute(what));
-  header.insert("nkrender_lab_white", Imf::StringAttribute(white));
-  Imf::addComments(header, what + "; CIELAB white: " + white);
-  nk::write_atomically(path, [&](const std::string& tmp) {
-    try {
-      Imf::OutputFile file(tmp.c_str(), header);
-      Imf::FrameBuffer fb;
-      fb.insert("Y", Imf::Slice(Imf::FLOAT, const_cast<char*>(reinterpret_cast<const char*>(map.data())), sizeof(float),
-                                sizeof(float) * w));
-      file.setFrameBuffer(fb);
-      file.writePixels(h);
-    } catch (const std::exception& e) {
-      throw std::runtime_error(path + ": cannot write OpenEXR: " + e.what());
-    }
-  });
-}
-
-// The false-colour scale: matplotlib's "inferno" (van der Walt & Smith 2015) at seven nodes, sRGB-encoded;
-// perceptually ordered, so a larger ΔE00 always looks brighter. Returns linear sRGB for the PNG writer.
-nkr::V3 false_colour(double t) {
-  static const float nodes[7][3] = {{0, 0, 4},     {40, 11, 84},   {101, 21, 110}, {159, 42, 99},
-                                    {212, 72, 66}, {245, 125, 21}, {252, 255, 164}};
-  t = std::clamp(t, 0.0, 1.0) * 6;
-  const int i = std::min(5, static_cast<int>(t));
-  const float f = static_cast<float>(t - i);
-  float c[3];
-  for (int k = 0; k < 3; ++k) {
-    const float e = ((1 - f) * nodes[i][k] + f * nodes[i + 1][k]) / 255;
-    c[k] = e <= 0.04045f ? e / 12.92f : std::pow((e + 0.055f) / 1.055f, 2.4f);  // IEC 61966-2-1 decoding
-  }
-  return {c[0], c[1], c[2]};
-}
-
-// An RGB canvas that the maps, renders, scale bars and (through gnuplot) labels are put on.
-struct Canvas {
-  nkr::Image img;
-  struct Text {
-    double x, y;  // pixels, y down
-    std::string text;
-    bool centre;
-  };
-  std::vector<Text> texts;
-  Canvas(int w, int h) : img{w, h, std::vector<float>(static_cast<size_t>(w) * h * 3, 0.0f)} {}
-  void set(int x, int y, nkr::V3 c) {
-    if (x < 0 || y < 0 || x >= img.width || y >= img.height) return;
-    float* p = &img.rgb[(static_cast<size_t>(y) * img.width + x) * 3];
-    p[0] = c.x, p[1] = c.y, p[2] = c.z;
-  }
-  void paste(int x0, int y0, int w, int h, const std::vector<float>& rgb) {
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x) {
-        const float* p = &rgb[(static_cast<size_t>(y) * w + x) * 3];
-        set(x0 + x, y0 + y, {p[0], p[1], p[2]});
-      }
-  }
-  void paste_map(int x0, int y0, int w, int h, const std::vector<float>& map, double scale_max) {
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x) set(x0 + x, y0 + y, false_colour(map[static_cast<size_t>(y) * w + x] / scale_max));
-  }
-  // A horizontal colour bar from x0 to x1 with a tick and a number at every whole ΔE00 (every other beyond 10).
-  void scale_bar(int x0, int x1, int y0, double scale_max) {
-    const int bar_h = 10;
-    for (int x = x0; x <= x1; ++x)
-      for (int y = y0; y < y0 + bar_h; ++y) set(x, y, false_colour(static_cast<double>(x - x0) / (x1 - x0)));
-    const int step = scale_max > 10 ? 2 : 1;
-    for (int v = 0; v <= scale_max + 1e-9; v += step) {
-      const int x = x0 + static_cast<int>(std::lround(v / scale_max * (x1 - x0)));
-      for (int y = y0 + bar_h; y < y0 + bar_h + 4; ++y) set(x, y, {1, 1, 1});
-      texts.push_back({static_cast<double>(x), y0 + bar_h + 12.0,
-                       v + step > scale_max + 1e-9 ? "≥" + std::to_string(v) : std::to_string(v), true});
-    }
-    texts.push_back({x0 - 8.0, y0 + bar_h / 2.0, "ΔE00", false});
-  }
-  // Writes the PNG; the labels are drawn by gnuplot. Without gnuplot the image stays, unlabelled, with a warning.
-  void write(const std::string& path) const {
-    nk::write_png_srgb(path, img.width, img.height, img.rgb);
-    if (texts.empty()) return;
-    const std::string tmp = path + ".labelled.png";
-    const int w = img.width, h = img.height;
-    std::string s = "set terminal pngcairo size " + std::to_string(w) + "," + std::to_string(h) +
-                    " background rgb 'black'\nset output '" + tmp +
-                    "'\nset margins 0,0,0,0\nunset border\nunset tics\nunset key\nset xrange [0:" + std::to_string(w) +
-                    "]\nset yrange [0:" + std::to_string(h) + "]\n";
-    for (size_t k = 0; k < texts.size(); ++k) {
-      std::string t;
-      for (char c : texts[k].text)
-        t += c == '\n' ? std::string("\\n") : c == '"' ? std::string("'") : std::string(1, c);
-      s += "set label " + std::to_string(k + 1) + " \"" + t + "\" at " + std::to_string(texts[k].x) + "," +
-           std::to_string(h - texts[k].y) + (texts[k].centre ? " center" : " right") +
-           " front tc rgb 'white' font ',10'\n";
-    }
-    s += "plot '" + path + "' binary filetype=png origin=(0.5,0.5) dx=1 dy=1 with rgbimage\n";
-    try {
-      nkr::run_gnuplot(s);
-      fs::rename(tmp, path);
-    } catch (const std::exception& e) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      std::fprintf(stderr, "fresnel-maps: %s left without its labels: %s\n", path.c_str(), e.what());
-    }
-  }
-};
-
-constexpr int kLegend = 40;  // pixels below a map for its scale bar
-
-void write_map_png(const std::string& path, int w, int h, const std::vector<float>& map, double scale_max) {
-  Canvas c(w, h + kLegend);
-  c.paste_map(0, 0, w, h, map, scale_max);
-  c.scale_bar(w / 4 + 16, w - 12, h + 8, scale_max);
-  c.write(path);
-}
-
-std::string percent(double f) { return fmt::format(f > 0 && f < 0.001 ? "{:.3f}%" : "{:.1f}%", 100 * f); }
-
-std::string fixed(double v, int digits) { return fmt::format("{:.{}f}", v, digits); }
-
-nlohmann::json to_json(const DeltaEStats& s) {
-  return {{"pixels", s.pixels},
-          {"fraction_above_1", s.above1},
-          {"fraction_above_2", s.above2},
-          {"mean", s.mean},
-          {"p99", s.p99},
-          {"max", s.max}};
 }
 
 struct Compared {
@@ -265,9 +83,7 @@ bool render(Run& run, const std::string& model, uint64_t seed, const std::string
   if (run.cancel && run.cancel->load()) return false;
   const nkr::Scene scene = load_scene(o, model);
   if (run.mask.empty()) {
-    const bool has_metal = std::any_of(scene.materials.begin(), scene.materials.end(),
-                                       [](const nkr::Material& m) { return m.type == nkr::MaterialType::conductor; });
-    if (!has_metal)
+    if (!has_metal(scene))
       throw std::runtime_error(run.scene_name +
                                ": the scene has no metal (no material {\"metal\": ...}); fresnel-maps compares the "
                                "Fresnel models of metals");
@@ -278,25 +94,7 @@ bool render(Run& run, const std::string& model, uint64_t seed, const std::string
   rs.width = o.width, rs.height = o.height, rs.spp = o.spp, rs.seed = seed, rs.threads = o.threads,
   rs.sampler = o.sampler;
   rs.integrator.max_depth = o.max_depth;
-  nkr::RenderStats stats;
-  nkr::Progress bar(file + " ");
-  std::function<void(int, int)> progress;
-  if (!o.quiet) progress = std::ref(bar);
-  c.img = nkr::render(scene, rs, stats, progress, run.cancel);
-  if (!o.quiet) bar.finish();
-  c.seconds = stats.seconds;
-  const std::string base = o.out + "/" + file;
-  if (stats.interrupted) {
-    write_render(base + ".partial", c.img, render_record(scene, rs));
-    std::fprintf(stderr,
-                 "nkrender fresnel-maps: interrupted; the pixels of %s finished so far are in %s.partial.exr/png\n",
-                 file.c_str(), base.c_str());
-    return false;
-  }
-  write_render(base, c.img, render_record(scene, rs));
-  std::fprintf(stderr, "fresnel-maps: %s, %.1f s -> %s.exr, %s.png\n", file.c_str(), stats.seconds, base.c_str(),
-               base.c_str());
-  return true;
+  return render_to_files(scene, rs, o.out, file, o.quiet, run.cancel, "fresnel-maps", c.img, c.seconds);
 }
 
 // The spectral reference, every model, and (with the noise floor) all of them again at the noise seed; false
@@ -322,17 +120,11 @@ bool render_all(Run& run, Compared& spectral, std::vector<Compared>& rows) {
   return true;
 }
 
-// The CIELAB white, in words, for the maps' headers and the tables.
-std::string lab_white(const Run& run) {
-  return run.space.name + " white (x " + fixed(run.space.white.x, 4) + ", y " + fixed(run.space.white.y, 4) +
-         ") at Y = " + fixed(run.o.white_y, 3) + " in the render's linear " + run.space.name + " values";
-}
-
 // Each row's ΔE00 map against spectral (written as EXR and PNG) and its statistics; returns results.json's
 // "models".
 nlohmann::json delta_e_maps(const Run& run, const Compared& spectral, std::vector<Compared>& rows) {
   const FresnelMapsOptions& o = run.o;
-  const std::string white = lab_white(run);
+  const std::string white = lab_white(run.space, run.o.white_y);
   nlohmann::json models = nlohmann::json::object();
   for (auto& r : rows) {
     r.map = delta_e_map(r.img, spectral.img, run.space, o.white_y);
@@ -402,7 +194,7 @@ std::string results_md(const Run& run, const Compared& spectral, const std::vect
                ? std::string(" |  |  |")
                : percent(r.repeat.above1) + " | " + percent(r.repeat.above2) + " | " + fixed(r.map_change, 3) + " |") +
           "\n";
-  md += "\nΔE00 per pixel against the spectral render, CIELAB relative to the " + lab_white(run) +
+  md += "\nΔE00 per pixel against the spectral render, CIELAB relative to the " + lab_white(run.space, run.o.white_y) +
         ". Metal pixels: the " + std::to_string(std::count(run.mask.begin(), run.mask.end(), 1)) +
         " pixels whose centre sees a metal directly. At seed " + std::to_string(o.noise_seed) +
         ": the same comparison with both renders at the noise seed; the mean abs change is the mean over pixels of the "
@@ -429,7 +221,7 @@ int run(const FresnelMapsOptions& o, const std::atomic<bool>* cancel) {
                               {"max_depth", o.max_depth},
                               {"multiscatter", o.multiscatter},
                               {"color_space", run.space.name},
-                              {"lab_white", lab_white(run)},
+                              {"lab_white", lab_white(run.space, run.o.white_y)},
                               {"white_y", o.white_y},
                               {"spectral_seconds", spectral.seconds},
                               {"noise_seed", o.noise_floor ? nlohmann::json(o.noise_seed) : nlohmann::json(nullptr)},

@@ -1,13 +1,13 @@
 // `nkrender fresnel-maps`: one scene rendered with each conductor Fresnel model at the same seed, spp and
-// size, and per-pixel CIEDE2000 maps of each against `--fresnel spectral` (docs/studies/fresnel_maps.md, "The cheap models in a
-// real image").
+// size, and per-pixel CIEDE2000 maps of each against `--fresnel spectral` (docs/studies/fresnel_maps.md, "The cheap
+// models in a real image").
 #pragma once
 #include <atomic>
 #include <cstdint>
 #include <string>
 #include <vector>
 
-#include "color_space.h"
+#include "delta_e_maps.h"
 #include "metal_library.h"
 #include "renderer.h"
 
@@ -32,18 +32,6 @@ struct FresnelMapsOptions {
   std::string multiscatter = nkr::to_string(nkr::MetalLibrary{}.multiscatter), manifest, data_dir;
   bool quiet = false;
 };
-
-// Per pixel, ΔE00 (CIE 142-2001) between two renders whose linear RGB is in `space`, through XYZ and CIELAB
-// relative to the space's white chromaticity scaled to Y = white_y.
-std::vector<float> delta_e_map(const nkr::Image& a, const nkr::Image& b, const nk::ColorSpace& space, double white_y);
-
-struct DeltaEStats {
-  size_t pixels = 0;
-  double above1 = 0, above2 = 0;      // fractions of the pixels with ΔE00 > 1 and > 2
-  double mean = 0, p99 = 0, max = 0;  // p99: nearest rank, the smallest value ≥ 99% of the pixels
-};
-// Over the pixels where mask is non-zero (every pixel if mask is empty).
-DeltaEStats delta_e_stats(const std::vector<float>& map, const std::vector<unsigned char>& mask = {});
 
 // Registers the subcommand and its options on `app`; run_fresnel_maps does the work when it was given.
 CLI::App* add_fresnel_maps_command(CLI::App& app, FresnelMapsOptions& o);

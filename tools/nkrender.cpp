@@ -1,6 +1,6 @@
 // nkrender: a small path tracer that renders measured metals through nkc's LUTs. See docs/nkrender.md.
-// The main command renders one scene; `compare` (sampler_comparison.h) and `fresnel-maps` (fresnel_maps.h)
-// are registered by their own functions.
+// The main command renders one scene; `compare` (sampler_comparison.h), `fresnel-maps` (fresnel_maps.h) and
+// `transport-maps` (transport_maps.h) are registered by their own functions.
 #include <CLI/CLI.hpp>
 #include <csignal>
 #include <cstdio>
@@ -14,6 +14,7 @@
 #include "sampler_comparison.h"
 #include "scene_file.h"
 #include "spectral.h"
+#include "transport_maps.h"
 
 namespace {
 
@@ -176,10 +177,13 @@ int main(int argc, char** argv) {
   CLI::App* compare = add_compare_command(app, compare_options);
   FresnelMapsOptions maps_options;
   CLI::App* maps = add_fresnel_maps_command(app, maps_options);
+  TransportMapsOptions transport_options;
+  CLI::App* transport = add_transport_maps_command(app, transport_options);
   CLI11_PARSE(app, argc, argv);
-  // fresnel-maps stops on Ctrl-C as the main render does (the unfinished render as .partial); compare writes
-  // each result atomically, so Ctrl-C just stops it.
+  // fresnel-maps and transport-maps stop on Ctrl-C as the main render does (the unfinished render as .partial); compare
+  // writes each result atomically, so Ctrl-C just stops it.
   if (*maps) return run_fresnel_maps(maps_options, &g_interrupted);
+  if (*transport) return run_transport_maps(transport_options, &g_interrupted);
   if (*compare) std::signal(SIGINT, SIG_DFL);
   try {
     return *compare ? run_compare_command(compare_options) : run_render(render_options);
