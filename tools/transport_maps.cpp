@@ -70,15 +70,15 @@ void write_grid(const TransportMapsOptions& o, const nk::ColorSpace& space, cons
   auto column = [&](const Rendered& top, const Rendered& bottom, int k, const std::string& caption) {
     const int x = k * (w + gap);
     grid.paste(x, band, w, h, nk::display_rgb(top.img.rgb, space));
-    grid.texts.push_back({x + w / 2.0, 12, top.label + "\n" + fixed(top.seconds, 1) + " s", true});
+    grid.texts.push_back({x + w / 2.0, 12, top.file + " transport\n" + fixed(top.seconds, 1) + " s", true});
     grid.paste_map(x, 2 * band + h, w, h, bottom.map, o.scale_max);
     grid.texts.push_back({x + w / 2.0, band + h + 12.0,
-                          caption + "\n> 1: " + percent(bottom.all.above1) + ",  > 2: " + percent(bottom.all.above2) +
-                              ",  mean " + fixed(bottom.all.mean, 2),
+                          caption + "\n> 1: " + percent(bottom.all.above1) + ", > 2: " + percent(bottom.all.above2) +
+                              ", mean " + fixed(bottom.all.mean, 2),
                           true});
   };
-  column(spectral, noise, 0, "noise floor: spectral, seed " + std::to_string(o.noise_seed));
-  column(rgb, rgb, 1, "RGB vs spectral transport");
+  column(spectral, noise, 0, "noise floor (seed " + std::to_string(o.noise_seed) + ")");
+  column(rgb, rgb, 1, "RGB vs spectral");
   grid.scale_bar(grid.img.width / 4, 3 * grid.img.width / 4, 2 * (band + h) + 8, o.scale_max);
   grid.write(o.out + "/grid.png");
 }
