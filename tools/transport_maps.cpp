@@ -73,8 +73,7 @@ void write_grid(const TransportMapsOptions& o, const nk::ColorSpace& space, cons
     grid.texts.push_back({x + w / 2.0, 12, top.file + " transport\n" + fixed(top.seconds, 1) + " s", true});
     grid.paste_map(x, 2 * band + h, w, h, bottom.map, o.scale_max);
     grid.texts.push_back({x + w / 2.0, band + h + 12.0,
-                          caption + "\n> 1: " + percent(bottom.all.above1) + ", > 2: " + percent(bottom.all.above2) +
-                              ", mean " + fixed(bottom.all.mean, 2),
+                          caption + "\n> 1: " + percent(bottom.all.above1) + ", > 2: " + percent(bottom.all.above2),
                           true});
   };
   column(spectral, noise, 0, "noise floor (seed " + std::to_string(o.noise_seed) + ")");
