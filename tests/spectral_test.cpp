@@ -291,7 +291,8 @@ TEST(Spectral, TheEXRRecordsSpectralTransportAndRgbRendersStayAsTheyWere) {
   RenderRecord r;
   EXPECT_EQ(render_header(4, 4, r).findTypedAttribute<Imf::StringAttribute>("nkrender_transport"), nullptr);
   r.spectral = true;
-  const auto* a = render_header(4, 4, r).findTypedAttribute<Imf::StringAttribute>("nkrender_transport");
+  const Imf::Header h = render_header(4, 4, r);  // kept: the attribute lives in the header
+  const auto* a = h.findTypedAttribute<Imf::StringAttribute>("nkrender_transport");
   ASSERT_NE(a, nullptr);
   EXPECT_EQ(a->value(), "spectral");
 }
