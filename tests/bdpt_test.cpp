@@ -8,12 +8,16 @@
 
 #include "bdpt.h"
 #include "camera.h"
+#include "image_stats.h"
 #include "renderer.h"
 #include "sampler.h"
 #include "scene_file.h"
 
 namespace nkr {
 namespace {
+
+using test::pixel_variance;
+using test::region_mean;
 
 const std::string kScenes = std::string(TESTS_DIR) + "/scenes/";
 
@@ -30,29 +34,6 @@ RenderSettings settings(int w, int h, int spp, bool bdpt, uint64_t seed = 1) {
 Image render_scene(const Scene& s, const RenderSettings& rs) {
   RenderStats stats;
   return render(s, rs, stats);
-}
-
-// Mean of channel-averaged pixels over the rectangle [x0, x1) × [y0, y1).
-double region_mean(const Image& img, int x0, int y0, int x1, int y1) {
-  double sum = 0;
-  for (int y = y0; y < y1; ++y)
-    for (int x = x0; x < x1; ++x) {
-      const V3 v = img.at(x, y);
-      sum += (v.x + v.y + v.z) / 3;
-    }
-  return sum / ((x1 - x0) * (y1 - y0));
-}
-
-// Per-pixel variance of one render, estimated from two independent renders a, b: E[(a − b)²] / 2.
-double pixel_variance(const Image& a, const Image& b, int x0, int y0, int x1, int y1) {
-  double sum = 0;
-  for (int y = y0; y < y1; ++y)
-    for (int x = x0; x < x1; ++x)
-      for (int c = 0; c < 3; ++c) {
-        const double d = a.at(x, y)[c] - b.at(x, y)[c];
-        sum += d * d / 2;
-      }
-  return sum / (3.0 * (x1 - x0) * (y1 - y0));
 }
 
 TEST(Camera, RasterInvertsRayForPinholeAndThinLens) {
@@ -185,27 +166,7 @@ void expect_same_image(const Scene& s, int n, int spp_path, int spp_bdpt, const 
     p.push_back(render_scene(s, settings(n, n, spp_path, false, 1 + i)));
     q.push_back(render_scene(s, settings(n, n, spp_bdpt, m, 1 + k + i)));
   }
-  // The mean of k renders' block means and its variance (the sample variance over k, divided by k).
-  auto stats = [&](const std::vector<Image>& r, int x, int y, double& var) {
-    double sum = 0, sum2 = 0;
-    for (const Image& img : r) {
-      const double m = region_mean(img, x, y, x + b, y + b);
-      sum += m, sum2 += m * m;
-    }
-    const double mean = sum / k;
-    var = (sum2 / k - mean * mean) * k / (k - 1) / k;
-    return mean;
-  };
-  double chi2 = 0;
-  int blocks = 0;
-  for (int y = 0; y < n; y += b)
-    for (int x = 0; x < n; x += b, ++blocks) {
-      double vp, vq;
-      const double mp = stats(p, x, y, vp), mq = stats(q, x, y, vq);
-      chi2 += (mp - mq) * (mp - mq) / (vp + vq + 1e-10);
-    }
-  // Each term is about F(1, 6)-distributed (mean 1.5); a bias of a few per cent gives tens.
-  EXPECT_LT(chi2 / blocks, 4.0);
+  EXPECT_LT(test::block_chi2(p, q, n, b), 4.0);
 }
 
 TEST(Bdpt, ConvergesToThePathTracerOnRoughAndScratchedMetals) {

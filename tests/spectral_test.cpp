@@ -13,6 +13,7 @@
 #include "ciede2000.h"
 #include "environment_generators.h"
 #include "render_output.h"
+#include "image_stats.h"
 #include "renderer.h"
 #include "scene_file.h"
 #include "spectral.h"
@@ -255,27 +256,7 @@ void expect_same_image(const Scene& s, int n, int spp_path, int spp_other, const
     p.push_back(render_scene(s, settings(n, spp_path, "path", 1 + i)));
     q.push_back(render_scene(s, settings(n, spp_other, other, 1 + k + i)));
   }
-  auto stats = [&](const std::vector<Image>& r, int x, int y, double& var) {
-    double sum = 0, sum2 = 0;
-    for (const Image& img : r) {
-      double m = 0;
-      for (int j = y; j < y + b; ++j)
-        for (int i = x; i < x + b; ++i) m += (img.at(i, j).x + img.at(i, j).y + img.at(i, j).z) / (3.0 * b * b);
-      sum += m, sum2 += m * m;
-    }
-    const double mean = sum / k;
-    var = (sum2 / k - mean * mean) / (k - 1);
-    return mean;
-  };
-  double chi2 = 0;
-  int blocks = 0;
-  for (int y = 0; y < n; y += b)
-    for (int x = 0; x < n; x += b, ++blocks) {
-      double vp, vq;
-      const double mp = stats(p, x, y, vp), mq = stats(q, x, y, vq);
-      chi2 += (mp - mq) * (mp - mq) / (vp + vq + 1e-10);
-    }
-  EXPECT_LT(chi2 / blocks, 4.0) << other;
+  EXPECT_LT(test::block_chi2(p, q, n, b), 4.0) << other;
 }
 
 TEST(Spectral, EveryIntegratorConvergesToTheSameImage) {

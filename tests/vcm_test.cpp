@@ -8,6 +8,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "image_stats.h"
 #include "renderer.h"
 #include "sampler.h"
 #include "scene_file.h"
@@ -15,6 +16,9 @@
 
 namespace nkr {
 namespace {
+
+using test::pixel_variance;
+using test::region_mean;
 
 const std::string kScenes = std::string(TESTS_DIR) + "/scenes/";
 
@@ -30,28 +34,6 @@ Image render_scene(const Scene& s, const RenderSettings& rs, RenderStats* out = 
   Image img = render(s, rs, stats);
   if (out) *out = stats;
   return img;
-}
-
-double region_mean(const Image& img, int x0, int y0, int x1, int y1) {
-  double sum = 0;
-  for (int y = y0; y < y1; ++y)
-    for (int x = x0; x < x1; ++x) {
-      const V3 v = img.at(x, y);
-      sum += (v.x + v.y + v.z) / 3;
-    }
-  return sum / ((x1 - x0) * (y1 - y0));
-}
-
-// Per-pixel variance of one render from two independent ones: E[(a − b)²] / 2.
-double pixel_variance(const Image& a, const Image& b, int x0, int y0, int x1, int y1) {
-  double sum = 0;
-  for (int y = y0; y < y1; ++y)
-    for (int x = x0; x < x1; ++x)
-      for (int c = 0; c < 3; ++c) {
-        const double d = a.at(x, y)[c] - b.at(x, y)[c];
-        sum += d * d / 2;
-      }
-  return sum / (3.0 * (x1 - x0) * (y1 - y0));
 }
 
 // The box of the built-in scene with its metal spheres made diffuse (grey): the diffuse box.
@@ -76,26 +58,7 @@ void expect_same_image(const Scene& s, int n, int spp_path, int spp, const Integ
     rs.integrator = is;
     q.push_back(render_scene(s, rs));
   }
-  auto stats = [&](const std::vector<Image>& r, int x, int y, double& var) {
-    double sum = 0, sum2 = 0;
-    for (const Image& img : r) {
-      const double m = region_mean(img, x, y, x + b, y + b);
-      sum += m, sum2 += m * m;
-    }
-    const double mean = sum / k;
-    var = (sum2 / k - mean * mean) * k / (k - 1) / k;
-    return mean;
-  };
-  double chi2 = 0;
-  int blocks = 0;
-  for (int y = 0; y < n; y += b)
-    for (int x = 0; x < n; x += b, ++blocks) {
-      double vp, vq;
-      const double mp = stats(p, x, y, vp), mq = stats(q, x, y, vq);
-      chi2 += (mp - mq) * (mp - mq) / (vp + vq + 1e-10);
-    }
-  // Each term is about F(1, 6)-distributed (mean 1.5); a bias of a few per cent gives tens.
-  EXPECT_LT(chi2 / blocks, 4.0) << is.name;
+  EXPECT_LT(test::block_chi2(p, q, n, b), 4.0) << is.name;
 }
 
 IntegratorSettings named(const std::string& name) {
