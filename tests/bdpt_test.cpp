@@ -379,7 +379,9 @@ TEST(Bdpt, MisWeightsOfAllStrategiesSumToOneWithAreaLightsAndAnEnvironmentMap) {
         }
       }
       EXPECT_GT(env, 100);
-      if (!s->lights.empty()) EXPECT_GT(area, 10);
+      if (!s->lights.empty()) {
+        EXPECT_GT(area, 10);
+      }
     }
 }
 

@@ -82,7 +82,7 @@ TEST(Spectral, EveryShippedAlbedoRoundTripsUnderTheIlluminant) {
   REQUIRE_DATA();
   const SpectralTransport t(compiled_metals(), nk::test::data_root());
   std::vector<Color> albedos;
-  for (const std::string dir : {kTests + "/../scenes", kTests + "/scenes"})
+  for (const std::string& dir : {kTests + "/../scenes", kTests + "/scenes"})
     for (const auto& f : std::filesystem::directory_iterator(dir))
       if (f.path().extension() == ".json") {
         std::ifstream in(f.path());

@@ -249,8 +249,12 @@ TEST(Vcm, WeightsOfEveryStrategyOfRandomPathsSumToOne) {
       }
       for (int j = 0; j < n; ++j) {
         EXPECT_GE(w.merge[j], 0);
-        if (mode == VcmMode::bpt) EXPECT_EQ(w.merge[j], 0);
-        if (mode == VcmMode::vm && j > 0) EXPECT_EQ(w.join[j], 0);
+        if (mode == VcmMode::bpt) {
+          EXPECT_EQ(w.merge[j], 0);
+        }
+        if (mode == VcmMode::vm && j > 0) {
+          EXPECT_EQ(w.join[j], 0);
+        }
         sum += w.merge[j];
       }
       ASSERT_NEAR(sum, 1.0, 1e-5) << "path " << k << ", " << n << " vertices, mode " << static_cast<int>(mode);
