@@ -90,6 +90,7 @@ add_library(nkrender_core STATIC
 target_include_directories(nkrender_core PUBLIC lib/render lib/templates)
 target_link_libraries(nkrender_core PUBLIC nkcore nk_multiscatter nk_tool_support nk_util)
 target_sources(nkrender_core PRIVATE lib/render/mesh_generators.cpp)
+target_sources(nkrender_core PRIVATE lib/render/dispersion.cpp)
 target_sources(nkrender_core PRIVATE lib/render/bdpt.cpp)
 target_sources(nkrender_core PRIVATE lib/render/vcm.cpp lib/render/hash_grid.cpp)
 target_sources(nkrender_core PRIVATE lib/render/pixel_integrator.cpp lib/render/path_tracer.cpp lib/render/path_vertex.cpp)

@@ -23,7 +23,7 @@ target_sources(nkrender_tests PRIVATE mesh_test.cpp hardening_test.cpp)
 target_link_libraries(nkrender_tests PRIVATE nkrender_lib nk_microfacet GTest::gtest_main)
 target_compile_definitions(nkrender_tests PRIVATE TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 target_sources(nkrender_tests PRIVATE bdpt_test.cpp compare_test.cpp rings_and_coins_test.cpp interreflections_test.cpp)
-target_sources(nkrender_tests PRIVATE extra_integrator_test.cpp vcm_test.cpp)
+target_sources(nkrender_tests PRIVATE extra_integrator_test.cpp vcm_test.cpp dispersion_test.cpp)
 # nkrender fresnel-maps and transport-maps: their functions compiled in, and the command itself run end to end.
 target_sources(nkrender_tests PRIVATE fresnel_maps_test.cpp transport_maps_test.cpp render_output_test.cpp)
 target_link_libraries(nkrender_tests PRIVATE nkrender_tools)

@@ -74,7 +74,7 @@ struct Run {
 nkr::Scene load_scene(const FresnelMapsOptions& o, const std::string& model) {
   nkr::MetalLibrary m = nkr::make_metals(o.manifest, nkr::fresnel_mode_names().parse(model),
                                          nkr::multiscatter_names().parse(o.multiscatter), o.data_dir);
-  return o.scene_file.empty() ? nkr::default_scene(std::move(m)) : nkr::load_scene_file(o.scene_file, std::move(m));
+  return o.scene_file.empty() ? nkr::default_scene(std::move(m)) : nkr::load_scene_file(o.scene_file, std::move(m), o.data_dir);
 }
 
 // Renders `model` at `seed` into <out>/<file>.exr/png; false if Ctrl-C stopped it (written as .partial).

@@ -109,7 +109,7 @@ void add_render_options(CLI::App& app, RenderOptions& o) {
       ->check(one_of(nkr::transport_names()));
   app.add_option("--materials", o.manifest,
                  "load metals from an nkc manifest.json (and its EXR) instead of the compiled-in LUTs");
-  app.add_option("--data-dir", o.data_dir, "dataset root for --fresnel spectral and --transport spectral");
+  app.add_option("--data-dir", o.data_dir, "dataset root for --fresnel spectral, --transport spectral and dielectrics' ior_dataset");
   app.add_flag("-q,--quiet", o.quiet, "no progress bar");
 }
 
@@ -119,7 +119,7 @@ int run_render(RenderOptions o) {
   nkr::MetalLibrary metals = nkr::make_metals(o.manifest, nkr::fresnel_mode_names().parse(o.fresnel),
                                               nkr::multiscatter_names().parse(o.multiscatter), o.data_dir);
   nkr::Scene scene = o.scene_file.empty() ? nkr::default_scene(std::move(metals))
-                                          : nkr::load_scene_file(o.scene_file, std::move(metals));
+                                          : nkr::load_scene_file(o.scene_file, std::move(metals), o.data_dir);
   if (nkr::transport_names().parse(o.transport) == nkr::Transport::spectral)
     nkr::enable_spectral_transport(scene, o.data_dir);
   nkr::RenderStats stats;

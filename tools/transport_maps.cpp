@@ -33,7 +33,7 @@ nkr::Scene load_scene(const TransportMapsOptions& o, bool spectral) {
   nkr::MetalLibrary m =
       nkr::make_metals(o.manifest, nkr::FresnelMode::lut, nkr::multiscatter_names().parse(o.multiscatter), o.data_dir);
   nkr::Scene s =
-      o.scene_file.empty() ? nkr::default_scene(std::move(m)) : nkr::load_scene_file(o.scene_file, std::move(m));
+      o.scene_file.empty() ? nkr::default_scene(std::move(m)) : nkr::load_scene_file(o.scene_file, std::move(m), o.data_dir);
   if (spectral) nkr::enable_spectral_transport(s, o.data_dir);
   return s;
 }

@@ -85,6 +85,22 @@ bool sample_random_walk(const Material& m, const MetalLibrary& lib, V3 wo, P2 u,
   return true;
 }
 
+// A smooth dielectric's index for this scattering and the lanes that go on: its constant index and every
+// lane, or for a dispersive one in spectral transport the hero wavelength's index and the hero alone (the
+// sample's secondary lanes terminated: lanes.h). False when the wavelengths are shared by many subpaths
+// (vcm's iteration), which cannot drop lanes: render() refuses dispersive scenes there, so this ends the path.
+bool dielectric_ior(const Material& m, float& ior, Color& lanes) {
+  ior = m.ior, lanes = {1, 1, 1};
+  const PathSpectrum* p = path_spectrum();
+  if (m.dispersion < 0 || !p) return true;
+  PathSpectrum* own = own_path_spectrum();
+  if (!own) return false;
+  ior = p->transport->dielectric_ior(m.dispersion, p->nm[0]);
+  own->terminate_secondary();
+  lanes = {1, 0, 0, 0};
+  return true;
+}
+
 }  // namespace
 
 bool is_smooth(const Material& m, const MetalLibrary& metals) {
@@ -125,16 +141,19 @@ bool sample_bsdf(const Material& m, const MetalLibrary& metals, V3 wo, bool ente
       return true;
     }
     case MaterialType::dielectric: {
-      const float eta = entering ? m.ior : 1 / m.ior;
+      float ior;
+      Color lanes;
+      if (!dielectric_ior(m, ior, lanes)) return false;
+      const float eta = entering ? ior : 1 / ior;
       const float f = fresnel_dielectric(wo.z, eta);
       if (u1 < f) {
-        out = {{-wo.x, -wo.y, wo.z}, {1, 1, 1}, 1, true};
+        out = {{-wo.x, -wo.y, wo.z}, lanes, 1, true};
         return true;
       }
       const float sin2_t = (1 - wo.z * wo.z) / (eta * eta), cos_t = std::sqrt(std::max(0.0f, 1 - sin2_t));
       const V3 wi = V3{-wo.x, -wo.y, 0} / eta + V3{0, 0, -cos_t};
       const float scale = 1 / (eta * eta);  // radiance is compressed into the denser medium (Veach 1997 §5.2)
-      out = {normalize(wi), {scale, scale, scale}, 1, true};
+      out = {normalize(wi), lanes * scale, 1, true};
       return true;
     }
   }

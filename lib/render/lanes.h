@@ -31,6 +31,20 @@ struct PathSpectrum {
   std::array<float, 4> x{};                      // (λ − 360) / 470: the sigmoid polynomial's argument
   std::array<float, 4> illuminant{};             // the illuminant's relative power
   std::array<std::array<float, 3>, 4> to_rgb{};  // a lane's contribution to the film's RGB per unit radiance
+  bool hero_only = false;                        // terminate_secondary was called
+
+  // pbrt-v4's SampledWavelengths::TerminateSecondary: after a scattering whose direction depends on the
+  // wavelength (a dispersive refraction) only the hero (lane 0) goes on. The others' densities become 0 and the
+  // hero's is divided by the lane count, so the film takes the whole sample, what its lanes gathered before
+  // too, from the hero alone, four times as heavily: each lane's wavelength has the density pdf on its own
+  // (spectral.h), so either estimate is unbiased.
+  void terminate_secondary() {
+    if (hero_only) return;
+    hero_only = true;
+    pdf[0] /= 4;
+    for (float& c : to_rgb[0]) c *= 4;
+    for (int i = 1; i < 4; ++i) pdf[i] = 0, to_rgb[i] = {0, 0, 0};
+  }
 
   float value(const RgbSpectrum& s, int i) const {
     const float v = s.scale * sigmoid((s.c0 * x[i] + s.c1) * x[i] + s.c2);
@@ -42,17 +56,28 @@ struct PathSpectrum {
 // The current thread's path, or null (RGB transport).
 extern thread_local const PathSpectrum* g_path_spectrum;
 inline const PathSpectrum* path_spectrum() { return g_path_spectrum; }
+// The same when this sample owns its wavelengths and may terminate its secondary lanes (a pixel sample); null
+// when they are shared by many subpaths (vcm's iteration), which must then keep all four lanes.
+extern thread_local PathSpectrum* g_own_path_spectrum;
+inline PathSpectrum* own_path_spectrum() { return g_own_path_spectrum; }
 
-// Sets the current path for a scope (the tile loop's pixel sample); restores the previous one after.
+// Sets the current path for a scope (the tile loop's pixel sample); restores the previous one after. A
+// const path is shared (own_path_spectrum() is then null), a mutable one is the sample's own.
 class PathSpectrumScope {
  public:
-  explicit PathSpectrumScope(const PathSpectrum* p) : previous_(g_path_spectrum) { g_path_spectrum = p; }
-  ~PathSpectrumScope() { g_path_spectrum = previous_; }
+  explicit PathSpectrumScope(const PathSpectrum* p) : PathSpectrumScope(p, nullptr) {}
+  explicit PathSpectrumScope(PathSpectrum* p) : PathSpectrumScope(p, p) {}
+  ~PathSpectrumScope() { g_path_spectrum = previous_, g_own_path_spectrum = previous_own_; }
   PathSpectrumScope(const PathSpectrumScope&) = delete;
   PathSpectrumScope& operator=(const PathSpectrumScope&) = delete;
 
  private:
+  PathSpectrumScope(const PathSpectrum* p, PathSpectrum* own)
+      : previous_(g_path_spectrum), previous_own_(g_own_path_spectrum) {
+    g_path_spectrum = p, g_own_path_spectrum = own;
+  }
   const PathSpectrum* previous_;
+  PathSpectrum* previous_own_;
 };
 
 // Conductor `metal`'s reflectance at the path's wavelengths (SpectralTransport::fresnel).

@@ -17,7 +17,8 @@ struct Material {
   Color emission{0, 0, 0};         // radiance emitted (on the side the normal faces, for quads)
   int metal = -1;                  // conductor: index into the MetalLibrary
   float roughness = 0;             // conductor: GGX α (0: perfect mirror)
-  float ior = 1.5f;                // dielectric: real index
+  float ior = 1.5f;                // dielectric: real index (with a dataset: its n_d, what RGB transport uses)
+  int dispersion = -1;             // dielectric: index into Scene::dielectrics of its "ior_dataset"; -1: constant
   float scratches = 0;             // conductor: density of procedural scratches (0: none)
   // Coated conductors (a metal compiled with a film): the film's thickness in nm, constant, or a linear ramp
   // from film_nm at film_from to film_nm_to at film_to (clamped beyond). film_nm < 0: the bare metal.

@@ -27,10 +27,11 @@ struct Tiles {
 };
 
 // Spectral transport's estimate: the path's wavelengths from Dim::wavelength, set as the thread's current
-// ones while li runs (lanes.h), then its lanes and those of the splats it made turned into RGB.
+// ones while li runs (lanes.h), then its lanes and those of the splats it made turned into RGB (with the
+// densities li left: a dispersive refraction may have terminated the secondary lanes of the whole sample).
 Color spectral_li(const SpectralTransport& t, const Ray& ray, Sampler& sampler, const CameraRayEstimator& li,
                   std::vector<Splat>& splats) {
-  const PathSpectrum p = t.path(sampler.get1d(Dim::wavelength));
+  PathSpectrum p = t.path(sampler.get1d(Dim::wavelength));
   const size_t first = splats.size();
   Color l;
   {

@@ -6,6 +6,7 @@
 
 #include "bvh.h"
 #include "camera.h"
+#include "dispersion.h"
 #include "environment.h"
 #include "material.h"
 #include "metal_library.h"
@@ -33,6 +34,7 @@ struct Scene {
   // A lat-long image instead: sampled by next-event estimation as one more light after `lights`.
   std::shared_ptr<const EnvironmentMap> environment_map;
   MetalLibrary metals;
+  std::vector<DielectricIor> dielectrics;  // the datasets of dispersive dielectrics (Material::dispersion)
   // Spectral transport (spectral.h), when enable_spectral_transport made it; null: RGB transport.
   std::shared_ptr<const SpectralTransport> spectral;
   RgbSpectrum environment_spectrum;  // the uniform environment's

@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "data_path.h"
 #include "input_error.h"
 #include "json_file.h"
 #include "mesh_generators.h"
@@ -26,6 +27,7 @@ std::string at(const std::string& where, const std::string& key) { return where.
 
 struct Reader {
   std::string file;
+  std::vector<std::string> data_roots;  // where "ior_dataset" files are found
   [[noreturn]] void fail(const std::string& where, const std::string& what) const {
     throw nk::InputError(file, 0, where + ": " + what);
   }
@@ -127,7 +129,29 @@ void parse_film(const Reader& r, const json& j, const std::string& where, const 
   check(m.film_nm_to, at + ".thickness_nm[1]");
 }
 
-Material parse_material(const Reader& r, const json& j, const std::string& where, const MetalLibrary& metals) {
+// "ior": n, or "ior_dataset": a dataset file (dispersion.h), exclusive.
+void parse_dielectric(const Reader& r, const json& j, const std::string& where, Scene& s, Material& m) {
+  r.only(j, where, {"type", "ior", "ior_dataset", "emission"});
+  m.type = MaterialType::dielectric;
+  if (j.contains("ior") && j.contains("ior_dataset"))
+    r.fail(where + ".ior_dataset", "give either 'ior' (a constant index) or 'ior_dataset' (a file), not both");
+  if (j.contains("ior_dataset")) {
+    const std::string file = r.string(j, where, "ior_dataset");
+    try {
+      s.dielectrics.push_back(load_dielectric_ior(file, r.data_roots));
+    } catch (const std::exception& e) {
+      r.fail(where + ".ior_dataset", e.what());
+    }
+    m.dispersion = static_cast<int>(s.dielectrics.size()) - 1;
+    m.ior = s.dielectrics.back().n_d;
+    return;
+  }
+  m.ior = r.number(j, where, "ior", 1.5f);
+  if (!(m.ior > 0)) r.fail(where + ".ior", "expected a positive index of refraction");
+}
+
+Material parse_material(const Reader& r, const json& j, const std::string& where, Scene& s) {
+  const MetalLibrary& metals = s.metals;
   if (!j.is_object()) r.fail(where, "expected a material object or the name of one in 'materials'");
   Material m;
   const std::string type = j.contains("type") ? r.string(j, where, "type") : j.contains("metal") ? "conductor" : "";
@@ -151,10 +175,7 @@ Material parse_material(const Reader& r, const json& j, const std::string& where
     if (m.scratches < 0) r.fail(where + ".scratches", "expected a non-negative density");
     parse_film(r, j, where, metals, m);
   } else if (type == "dielectric") {
-    r.only(j, where, {"type", "ior", "emission"});
-    m.type = MaterialType::dielectric;
-    m.ior = r.number(j, where, "ior", 1.5f);
-    if (!(m.ior > 0)) r.fail(where + ".ior", "expected a positive index of refraction");
+    parse_dielectric(r, j, where, s, m);
   } else {
     r.fail(where + ".type", "expected \"diffuse\", \"conductor\" or \"dielectric\"" +
                                 (type.empty() ? std::string() : ", got \"" + type + "\""));
@@ -275,13 +296,14 @@ void parse_object(const Reader& r, const json& o, const std::string& where, int 
 
 }  // namespace
 
-Scene load_scene_file(const std::string& path, MetalLibrary metals) {
-  return load_scene_text(path, nk::read_file_text(path), std::move(metals));
+Scene load_scene_file(const std::string& path, MetalLibrary metals, const std::string& data_dir) {
+  return load_scene_text(path, nk::read_file_text(path), std::move(metals), data_dir);
 }
 
-Scene load_scene_text(const std::string& path, const std::string& text, MetalLibrary metals) {
+Scene load_scene_text(const std::string& path, const std::string& text, MetalLibrary metals,
+                      const std::string& data_dir) {
   const json j = nk::parse_json_text(path, text);
-  const Reader r{path};
+  const Reader r{path, nk::data_search_path(data_dir)};
   r.only(j, "", {"camera", "environment", "materials", "objects", "comment"});
   Scene s;
   s.metals = std::move(metals);
@@ -292,7 +314,7 @@ Scene load_scene_text(const std::string& path, const std::string& text, MetalLib
   if (j.contains("materials")) {
     if (!j["materials"].is_object()) r.fail("materials", "expected an object of named materials");
     for (auto it = j["materials"].begin(); it != j["materials"].end(); ++it) {
-      s.materials.push_back(parse_material(r, it.value(), "materials." + it.key(), s.metals));
+      s.materials.push_back(parse_material(r, it.value(), "materials." + it.key(), s));
       named[it.key()] = static_cast<int>(s.materials.size()) - 1;
     }
   }
@@ -309,7 +331,7 @@ Scene load_scene_text(const std::string& path, const std::string& text, MetalLib
         r.fail(where + ".material", "no material named '" + o["material"].get<std::string>() + "' in 'materials'");
       material = it->second;
     } else {
-      s.materials.push_back(parse_material(r, o["material"], where + ".material", s.metals));
+      s.materials.push_back(parse_material(r, o["material"], where + ".material", s));
       material = static_cast<int>(s.materials.size()) - 1;
     }
     parse_object(r, o, where, material, dir, s);

@@ -17,6 +17,7 @@
 namespace nkr {
 
 thread_local const PathSpectrum* g_path_spectrum = nullptr;
+thread_local PathSpectrum* g_own_path_spectrum = nullptr;
 
 const nk::EnumNames<Transport>& transport_names() {
   static const nk::EnumNames<Transport> names{"transport",
@@ -247,8 +248,11 @@ Color lane_fresnel(const PathSpectrum& p, int metal, float cos_theta, float film
   return p.transport->fresnel(metal, cos_theta, film_nm, p);
 }
 
+float SpectralTransport::dielectric_ior(int dielectric, float nm) const { return dielectrics_[dielectric].at(nm); }
+
 void enable_spectral_transport(Scene& s, const std::string& data_dir) {
-  auto t = std::make_shared<const SpectralTransport>(s.metals, data_dir);
+  auto t = std::make_shared<SpectralTransport>(s.metals, data_dir);
+  t->dielectrics_ = s.dielectrics;
   std::map<std::array<float, 3>, RgbSpectrum> fitted;  // an environment map repeats its values: fit each once
   auto emitter = [&](Color c) {
     const std::array<float, 3> key{c.r, c.g, c.b};

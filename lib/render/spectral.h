@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "colorimetry.h"
+#include "dispersion.h"
 #include "enum_names.h"
 #include "fresnel.h"
 #include "lanes.h"
@@ -63,6 +64,9 @@ class SpectralTransport {
   // The bare metal's reflectance at one wavelength (tests integrate it independently of the film).
   double reflectance_at(int metal, double nm, double cos_theta) const;
 
+  // Dispersive dielectric `dielectric` (Material::dispersion, an index into Scene::dielectrics) at nm.
+  float dielectric_ior(int dielectric, float nm) const;
+
   const nk::Colorimetry& colorimetry() const { return c_; }
 
  private:
@@ -74,7 +78,9 @@ class SpectralTransport {
   nk::Colorimetry c_;
   nk::WavelengthGrid grid_;
   std::vector<Metal> metals_;
-  double y_norm_ = 1;  // ∫ S ȳ dλ: the film's normalisation (the white reflector's Y = 1)
+  double y_norm_ = 1;                       // ∫ S ȳ dλ: the film's normalisation (the white reflector's Y = 1)
+  std::vector<DielectricIor> dielectrics_;  // the scene's (enable_spectral_transport copies them)
+  friend void enable_spectral_transport(Scene& s, const std::string& data_dir);
   float lane_reflectance(const Metal& m, float nm, float cos_theta, float film_nm) const;
 };
 

@@ -1,0 +1,256 @@
+// Dispersive dielectrics ("ior_dataset", dispersion.h): Malitson's fused silica against his Sellmeier formula
+// written here, a prism's exit directions against Snell's law applied twice, the secondary lanes' termination
+// unbiased (a glass slab in a white furnace and over a coloured plane), RGB transport at n_d, the scene
+// file's errors, determinism, and vcm's refusal.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include <fmt/format.h>
+
+#include "bsdf.h"
+#include "image_stats.h"
+#include "renderer.h"
+#include "scene_file.h"
+#include "spectral.h"
+#include "surface_hit.h"
+#include "test_support.h"
+
+namespace nkr {
+namespace {
+
+constexpr const char* kSilica = "nk/refractiveindex/SiO2-Malitson.yml";
+
+// Malitson 1965, J. Opt. Soc. Am. 55, 1205, eq. (1): n² − 1 = Σ B_i λ² / (λ² − C_i), λ in µm.
+double malitson(double nm) {
+  const double b[3] = {0.6961663, 0.4079426, 0.8974794}, c[3] = {0.0684043, 0.1162414, 9.896161};
+  const double l2 = (nm / 1000) * (nm / 1000);
+  double s = 1;
+  for (int i = 0; i < 3; ++i) s += b[i] * l2 / (l2 - c[i] * c[i]);
+  return std::sqrt(s);
+}
+
+RenderSettings settings(int w, int h, int spp, const std::string& integrator, uint64_t seed = 1, int threads = 2) {
+  RenderSettings rs;
+  rs.width = w, rs.height = h, rs.spp = spp, rs.seed = seed, rs.threads = threads;
+  rs.integrator.name = integrator;
+  return rs;
+}
+
+Image render_scene(const Scene& s, const RenderSettings& rs) {
+  RenderStats stats;
+  return render(s, rs, stats);
+}
+
+Scene spectral(Scene s) {
+  enable_spectral_transport(s, nk::test::data_root());
+  return s;
+}
+
+TEST(Dispersion, SilicaDatasetIsMalitsonsSellmeier) {
+  REQUIRE_DATA();
+  const DielectricIor d = load_dielectric_ior(kSilica, {nk::test::data_root()});
+  for (double nm : {365.01, 404.66, 486.13, 656.27, 826.5})
+    EXPECT_NEAR(d.at(static_cast<float>(nm)), malitson(nm), 1e-6);
+  EXPECT_NEAR(d.n_d, malitson(587.56), 1e-6);
+  EXPECT_NEAR(d.n_d, 1.4585, 1e-4);  // fused silica's catalogue n_d
+}
+
+const char* kSlab = R"({
+  "camera": { "position": [0, 3, 0], "look_at": [0, 0, 0], "up": [0, 0, -1], "fov": 30 },
+  "environment": [1, 1, 1],
+  "materials": { "glass": { "type": "dielectric", %s }, "plane": { "type": "diffuse", "albedo": [0.2, 0.5, 0.8] } },
+  "objects": [
+    { "type": "quad", "corner": [-5, 1, 5], "u": [10, 0, 0], "v": [0, 0, -10], "material": "glass" },
+    { "type": "quad", "corner": [-5, 0.5, -5], "u": [10, 0, 0], "v": [0, 0, 10], "material": "glass" }%s
+  ]
+})";
+
+Scene slab(const std::string& ior, bool plane) {
+  const std::string plane_quad =
+      plane ? R"(, { "type": "quad", "corner": [-5, 0, 5], "u": [10, 0, 0], "v": [0, 0, -10], "material": "plane" })"
+            : "";
+  char text[2048];
+  std::snprintf(text, sizeof text, kSlab, ior.c_str(), plane_quad.c_str());
+  return load_scene_text("slab.json", text, compiled_metals(), nk::test::data_root());
+}
+
+std::string dataset_ior() { return std::string("\"ior_dataset\": \"") + kSilica + "\""; }
+std::string d_line_ior() {
+  const DielectricIor d = load_dielectric_ior(kSilica, {nk::test::data_root()});
+  return fmt::format("\"ior\": {:.9g}", d.n_d);  // round-trips the float
+}
+
+TEST(Dispersion, SceneFileErrorsNameTheFieldAndTheRange) {
+  REQUIRE_DATA();
+  auto error = [](const std::string& ior) {
+    try {
+      slab(ior, false);
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string both = error(dataset_ior() + ", \"ior\": 1.5");
+  EXPECT_NE(both.find("materials.glass.ior_dataset"), std::string::npos) << both;
+  EXPECT_NE(both.find("not both"), std::string::npos) << both;
+  // Hikari's BK7 formula is valid from 365.015 nm: short of spectral transport's 360.
+  const std::string range = error(R"("ior_dataset": "nk/refractiveindex/J-BK7A-hikari.yml")");
+  EXPECT_NE(range.find("materials.glass.ior_dataset"), std::string::npos) << range;
+  EXPECT_NE(range.find("J-BK7A-hikari.yml: covers 365.015-2058.09 nm"), std::string::npos) << range;
+  const std::string missing = error(R"("ior_dataset": "nk/refractiveindex/none.yml")");
+  EXPECT_NE(missing.find("none.yml: not found"), std::string::npos) << missing;
+}
+
+// RGB transport takes the dataset's n_d: the same image, bit for bit, as the constant index n_d.
+TEST(Dispersion, RgbTransportUsesTheDLineIndex) {
+  REQUIRE_DATA();
+  const RenderSettings rs = settings(16, 16, 8, "path");
+  const Image a = render_scene(slab(dataset_ior(), true), rs), b = render_scene(slab(d_line_ior(), true), rs);
+  EXPECT_EQ(a.rgb, b.rgb);
+}
+
+// An equilateral prism (apex up, extruded along z: three quads, outward normals) and a ray hitting its left
+// face at 50° in the xy plane.
+const char* kPrism = R"({
+  "materials": { "glass": { "type": "dielectric", "ior_dataset": "nk/refractiveindex/SiO2-Malitson.yml" } },
+  "objects": [
+    { "type": "quad", "corner": [-1, 0, -1], "u": [2, 0, 0], "v": [0, 0, 2], "material": "glass" },
+    { "type": "quad", "corner": [1, 0, -1], "u": [-1, 1.7320508, 0], "v": [0, 0, 2], "material": "glass" },
+    { "type": "quad", "corner": [0, 1.7320508, -1], "u": [-1, -1.7320508, 0], "v": [0, 0, 2], "material": "glass" }
+  ]
+})";
+
+// The direction a ray leaves the scene in, refracting wherever it can (u1 just below 1), at the hero
+// wavelength nm of `p`; counts the refractions.
+V3 trace(const Scene& s, Ray ray, int& refractions) {
+  refractions = 0;
+  for (int bounce = 0; bounce < 16; ++bounce) {
+    Hit h;
+    if (!s.intersect(ray, 1e30f, h)) return ray.d;
+    const SurfaceHit sh = resolve_hit(s, h, -ray.d);
+    const Frame frame(sh.ns);
+    BsdfSample bs;
+    if (!sample_bsdf(sh.m, s.metals, frame.to_local(-ray.d), h.front, {0.5f, 0.5f}, 0.9999999f, bs)) break;
+    EXPECT_EQ(bs.weight.g, 0) << "the secondary lanes end at a dispersive refraction";
+    const V3 wi = frame.to_world(bs.wi);
+    const bool below = dot(wi, h.n) < 0;
+    refractions += below;
+    ray = {below ? h.p - h.n * kRayEpsilon : h.p + h.n * kRayEpsilon, wi};
+  }
+  return {0, 0, 0};
+}
+
+TEST(Dispersion, PrismExitDirectionIsSnellsLawTwice) {
+  REQUIRE_DATA();
+  const Scene s = spectral(load_scene_text("prism.json", kPrism, compiled_metals(), nk::test::data_root()));
+  const double pi = std::acos(-1.0), apex = pi / 3, theta1 = 50 * pi / 180;
+  const double phi_in = -pi / 6 + theta1;  // the left face's inward normal is at −30°
+  const V3 d{static_cast<float>(std::cos(phi_in)), static_cast<float>(std::sin(phi_in)), 0};
+  const V3 mid{-0.5f, 0.8660254f, 0};  // the left face's middle
+  double last_deviation = 0;
+  for (double nm : {700.0, 633.0, 550.0, 480.0, 400.0}) {
+    PathSpectrum p = s.spectral->path(0.3f);
+    const float pdf0 = p.pdf[0];
+    p.nm[0] = static_cast<float>(nm);  // the hero at nm (only its index matters at a dispersive hit)
+    V3 out;
+    int refractions;
+    {
+      const PathSpectrumScope scope(&p);
+      out = trace(s, {mid - d * 3, d}, refractions);
+    }
+    EXPECT_EQ(refractions, 2);
+    EXPECT_TRUE(p.hero_only);
+    EXPECT_EQ(p.pdf[0], pdf0 / 4);
+    EXPECT_EQ(p.pdf[1], 0);
+    EXPECT_EQ(p.to_rgb[3][1], 0);
+    // Snell at the left face, the inside ray at A − θ2 to the right face's normal, Snell again.
+    const double n = malitson(nm), theta2 = std::asin(std::sin(theta1) / n);
+    const double theta4 = std::asin(n * std::sin(apex - theta2)), deviation = theta1 + theta4 - apex;
+    const double phi_out = phi_in - deviation;
+    EXPECT_NEAR(std::atan2(out.y, out.x), phi_out, 1e-4) << nm << " nm";
+    EXPECT_NEAR(out.z, 0, 1e-6);
+    EXPECT_GT(deviation, last_deviation) << "blue is deviated more than red";  // red first: decreasing nm
+    last_deviation = deviation;
+  }
+}
+
+// Per-channel mean of an image.
+Color image_mean(const Image& img) {
+  double sum[3] = {0, 0, 0};
+  for (size_t i = 0; i < img.rgb.size(); ++i) sum[i % 3] += img.rgb[i];
+  const double n = static_cast<double>(img.rgb.size() / 3);
+  return {static_cast<float>(sum[0] / n), static_cast<float>(sum[1] / n), static_cast<float>(sum[2] / n)};
+}
+
+// The standard error of the per-channel image mean of the average of renders a and b.
+double mean_error(const Image& a, const Image& b) {
+  return std::sqrt(test::pixel_variance(a, b, 0, 0, a.width, a.height) / (2.0 * a.width * a.height));
+}
+
+// A lossless slab in a white furnace: every path that ends in the environment carries 1, whatever its
+// wavelength and direction, so the image is white; with the termination weighed wrongly (no 4×, or the
+// secondaries kept at pdf ≠ 0) it would be a quarter or a colour.
+TEST(Dispersion, TerminationIsUnbiasedInAWhiteFurnace) {
+  REQUIRE_DATA();
+  const Scene s = spectral(slab(dataset_ior(), false));
+  const Image a = render_scene(s, settings(24, 24, 32, "path", 1)),
+              b = render_scene(s, settings(24, 24, 32, "path", 2));
+  const Color ma = image_mean(a), mb = image_mean(b);
+  const double err = mean_error(a, b);
+  EXPECT_LT(err, 0.02);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR((ma[c] + mb[c]) / 2, 1, 4 * err + 2e-3) << c;  // 2e-3: depth 8 truncates
+}
+
+// Over a coloured plane the slab with Malitson's dispersion and the slab of constant n_d give the same colour
+// within noise (their only difference, the reflections' dispersion, is far below it), in path tracing and in
+// bdpt (whose light subpaths terminate too).
+TEST(Dispersion, DispersiveSlabMatchesTheDLineSlab) {
+  REQUIRE_DATA();
+  const Scene disp = spectral(slab(dataset_ior(), true)), flat = spectral(slab(d_line_ior(), true));
+  for (const char* integrator : {"path", "bdpt"}) {
+    auto pair = [&](const Scene& s, Color& m) {
+      const Image a = render_scene(s, settings(24, 24, 32, integrator, 1)),
+                  b = render_scene(s, settings(24, 24, 32, integrator, 2));
+      const Color ma = image_mean(a), mb = image_mean(b);
+      m = (ma + mb) * 0.5f;
+      return mean_error(a, b);
+    };
+    Color md, mf;
+    const double ed = pair(disp, md), ef = pair(flat, mf), sigma = std::sqrt(ed * ed + ef * ef);
+    EXPECT_LT(ed, 0.02) << integrator;
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(md[c], mf[c], 4 * sigma) << integrator << " channel " << c;
+    EXPECT_GT(mf[2], 1.5 * mf[0]) << "the plane's blue shows through";
+  }
+}
+
+// The prism scene's light tracing (path+light splats through the prism) on 1 and 2 threads.
+TEST(Dispersion, SpectralRenderIsDeterministicAcrossThreads) {
+  REQUIRE_DATA();
+  const Scene s = spectral(
+      load_scene_file(std::string(TESTS_DIR) + "/../scenes/prism.json", compiled_metals(), nk::test::data_root()));
+  for (const char* integrator : {"path+light", "path"}) {
+    const Image one = render_scene(s, settings(32, 18, 2, integrator, 3, 1)),
+                two = render_scene(s, settings(32, 18, 2, integrator, 3, 2));
+    EXPECT_EQ(one.rgb, two.rgb) << integrator;
+  }
+}
+
+// vcm's iteration shares its wavelengths among all subpaths: a dispersive scene is refused there, named.
+TEST(Dispersion, VcmRefusesDispersionInSpectralTransport) {
+  REQUIRE_DATA();
+  const Scene rgb = slab(dataset_ior(), true), spec = spectral(slab(dataset_ior(), true));
+  for (const char* integrator : {"vcm", "vm", "bpt"}) {
+    try {
+      render_scene(spec, settings(8, 8, 1, integrator));
+      ADD_FAILURE() << integrator << " rendered";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("SiO2-Malitson.yml"), std::string::npos) << e.what();
+    }
+    EXPECT_NO_THROW(render_scene(rgb, settings(8, 8, 1, integrator)));
+  }
+}
+
+}  // namespace
+}  // namespace nkr
