@@ -176,6 +176,29 @@ TEST(Dispersion, PrismExitDirectionIsSnellsLawTwice) {
   }
 }
 
+// A constant index is not dispersive: every lane goes on, the wavelengths' densities untouched.
+TEST(Dispersion, ConstantIndexKeepsAllFourLanes) {
+  REQUIRE_DATA();
+  std::string text = kPrism;
+  const std::string dataset = R"("ior_dataset": "nk/refractiveindex/SiO2-Malitson.yml")";
+  text.replace(text.find(dataset), dataset.size(), R"("ior": 1.5)");
+  const Scene s = spectral(load_scene_text("prism.json", text, compiled_metals(), nk::test::data_root()));
+  PathSpectrum p = s.spectral->path(0.3f);
+  const PathSpectrum before = p;
+  const PathSpectrumScope scope(&p);
+  Hit h;
+  const Ray ray{{-3, 0.8660254f, 0}, {1, 0, 0}};
+  ASSERT_TRUE(s.intersect(ray, 1e30f, h));
+  const SurfaceHit sh = resolve_hit(s, h, -ray.d);
+  const Frame frame(sh.ns);
+  BsdfSample bs;
+  ASSERT_TRUE(sample_bsdf(sh.m, s.metals, frame.to_local(-ray.d), h.front, {0.5f, 0.5f}, 0.9999999f, bs));
+  EXPECT_FALSE(p.hero_only);
+  EXPECT_EQ(p.pdf, before.pdf);
+  EXPECT_NEAR(bs.weight.w, 1 / (1.5f * 1.5f), 1e-6);  // refracted in: radiance compressed by 1/η² in every lane
+  EXPECT_EQ(bs.weight.r, bs.weight.w);
+}
+
 // Per-channel mean of an image.
 Color image_mean(const Image& img) {
   double sum[3] = {0, 0, 0};
