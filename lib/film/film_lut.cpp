@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -45,16 +46,21 @@ std::vector<Terms> column_terms(const FilmSpectrum& sp, const FilmAxes& axes, in
   return t;
 }
 
+// Rows whose colour sums run side by side (rgb_of): each is one sequential sum, latency-bound alone.
+constexpr size_t kRowGroup = 4;
+
 // The d-independent terms of one column in separate arrays per component (structure of arrays), so that the
 // loops over wavelengths below vectorise; copied from the column's Terms once per block of rows.
 struct ColumnArrays {
   enum { kR01sRe, kR01sIm, kR12sRe, kR12sIm, kRsRe, kRsIm, kR01pRe, kR01pIm, kR12pRe, kR12pIm, kRpRe, kRpIm, kCount };
   std::vector<double> v[kCount];
-  std::vector<double> e_re, e_im, step_re, step_im, r;  // the phase factor, its step, R per wavelength
+  std::vector<double> e_re, e_im, step_re, step_im;  // the phase factor and its step per wavelength
+  std::vector<double> r[kRowGroup];                  // R per wavelength of a group of rows
   explicit ColumnArrays(const Terms& t) {
     const size_t n = t.size();
     for (std::vector<double>& a : v) a.resize(n);
-    e_re.resize(n), e_im.resize(n), step_re.resize(n), step_im.resize(n), r.resize(n);
+    e_re.resize(n), e_im.resize(n), step_re.resize(n), step_im.resize(n);
+    for (std::vector<double>& a : r) a.resize(n);
     for (size_t l = 0; l < n; ++l) {
       const std::complex<double> c[6] = {t[l].r01s, t[l].r12s, t[l].r0112s, t[l].r01p, t[l].r12p, t[l].r0112p};
       for (int k = 0; k < 6; ++k) v[2 * k][l] = c[k].real(), v[2 * k + 1][l] = c[k].imag();
@@ -93,10 +99,10 @@ __attribute__((target_clones("avx2", "default"))) void reflectances(const double
                   airy_r2(p0[l], p1[l], p2[l], p3[l], p4[l], p5[l], er[l], ei[l]));
 }
 
-void reflectances(ColumnArrays& a) {
+void reflectances(ColumnArrays& a, size_t row) {
   const double* v[ColumnArrays::kCount];
   for (int k = 0; k < ColumnArrays::kCount; ++k) v[k] = a.v[k].data();
-  reflectances(v, a.e_re.data(), a.e_im.data(), a.r.data(), a.r.size());
+  reflectances(v, a.e_re.data(), a.e_im.data(), a.r[row].data(), a.r[row].size());
 }
 
 // e ← e · step: exp(i φ (d + Δd)) = exp(i φ d) exp(i φ Δd), one complex multiply instead of exp and sincos.
@@ -110,22 +116,34 @@ __attribute__((target_clones("avx2", "default"))) void step_phase(double* __rest
 }
 
 void step_phase(ColumnArrays& a) {
-  step_phase(a.e_re.data(), a.e_im.data(), a.step_re.data(), a.step_im.data(), a.r.size());
+  step_phase(a.e_re.data(), a.e_im.data(), a.step_re.data(), a.step_im.data(), a.e_re.size());
 }
 
-Vec3 rgb_of(const ColumnArrays& a, const Colorimetry& c) {
+// The colours of the first `rows` rows of a's group: per row X = Σ R w_x (and Y, Z), each one sequential sum over
+// the wavelengths as xyz_sum forms it; the rows' sums are independent, so side by side they overlap.
+void rgb_of(const ColumnArrays& a, size_t rows, const Colorimetry& c, Vec3* out) {
   const double* wx = c.weights.x.data();
   const double* wy = c.weights.y.data();
   const double* wz = c.weights.z.data();
-  double x = 0, y = 0, z = 0;
-  for (size_t l = 0; l < a.r.size(); ++l) x += a.r[l] * wx[l], y += a.r[l] * wy[l], z += a.r[l] * wz[l];
-  return mul(c.xyz_to_rgb, Vec3{x, y, z});
+  double x[kRowGroup] = {}, y[kRowGroup] = {}, z[kRowGroup] = {};
+  const double* r[kRowGroup];
+  for (size_t b = 0; b < kRowGroup; ++b) r[b] = a.r[b].data();
+  const size_t n = a.e_re.size();
+  if (rows == kRowGroup) {
+    for (size_t l = 0; l < n; ++l)
+      for (size_t b = 0; b < kRowGroup; ++b) x[b] += r[b][l] * wx[l], y[b] += r[b][l] * wy[l], z[b] += r[b][l] * wz[l];
+  } else {
+    for (size_t b = 0; b < rows; ++b)
+      for (size_t l = 0; l < n; ++l) x[b] += r[b][l] * wx[l], y[b] += r[b][l] * wy[l], z[b] += r[b][l] * wz[l];
+  }
+  for (size_t b = 0; b < rows; ++b) out[b] = mul(c.xyz_to_rgb, Vec3{x[b], y[b], z[b]});
 }
 
 // Rows are evaluated in blocks along the uniform thickness axis: the phase factor exactly (exp, sincos) at a
 // block's first row, then stepped by one complex multiply per row. The rounding of the steps grows with
 // their number; blocks of 32 keep it near 1e-14 relative, and a block's values do not depend on the threads.
 constexpr size_t kBlock = 32;
+static_assert(kBlock % kRowGroup == 0, "row groups within blocks");
 
 // Which rows and columns of a fine grid to fill: rows row_first + k row_stride (k < row_count), the same for
 // columns, all of fine axes `f`.
@@ -144,13 +162,20 @@ void fill_grid(std::vector<Row>& rows, const std::vector<Terms>& columns, const 
     const Terms& t = columns[I];
     ColumnArrays a(t);
     phase_factor(t, dd, a.step_re.data(), a.step_im.data());
-    for (size_t k = 0; k < w.row_count; ++k) {
-      if (k % kBlock == 0)
-        phase_factor(t, film_axis_d(f, static_cast<int>(w.row_first + k * w.row_stride)), a.e_re.data(), a.e_im.data());
-      else
-        step_phase(a);
-      reflectances(a);
-      rows[w.row_first + k * w.row_stride][I] = rgb_of(a, c);
+    Vec3 rgb[kRowGroup];
+    for (size_t k0 = 0; k0 < w.row_count; k0 += kRowGroup) {  // a group never straddles a block: kRowGroup | kBlock
+      const size_t group = std::min(kRowGroup, w.row_count - k0);
+      for (size_t b = 0; b < group; ++b) {
+        const size_t k = k0 + b;
+        if (k % kBlock == 0)
+          phase_factor(t, film_axis_d(f, static_cast<int>(w.row_first + k * w.row_stride)), a.e_re.data(),
+                       a.e_im.data());
+        else
+          step_phase(a);
+        reflectances(a, b);
+      }
+      rgb_of(a, group, c, rgb);
+      for (size_t b = 0; b < group; ++b) rows[w.row_first + (k0 + b) * w.row_stride][I] = rgb[b];
     }
   });
 }
@@ -164,17 +189,31 @@ FilmAxes fine_axes(const FilmAxes& a) {
   return f;
 }
 
-// Exact values on the fine grid of a table's axes, with the Airy terms of every fine column.
+// CIELAB of RGB values in one space: delta_e_rgb's conversion, with its matrix and white found once.
+struct LabOf {
+  Mat3 m;
+  Vec3 white;
+  explicit LabOf(const ColorSpace& space) : m(rgb_to_xyz(space)), white(xyz_from_chromaticity(space.white)) {}
+  Lab operator()(const Vec3& rgb) const { return xyz_to_lab(mul(m, rgb), white); }
+};
+// A Lab not yet computed (no RGB value converts to a NaN lightness but a NaN one, whose Lab is simply redone).
+constexpr Lab kNoLab{std::numeric_limits<double>::quiet_NaN(), 0, 0};
+using LabRow = std::vector<Lab>;
+
+// Exact values on the fine grid of a table's axes, with the Airy terms of every fine column, and the CIELAB of
+// each value once some check has needed it (the exact values stay as the grid refines; the table moves).
 struct FineGrid {
   FilmAxes axes;               // the table's
   std::vector<Terms> columns;  // per fine column
   std::vector<Row> rows;       // per fine row, one value per fine column
+  std::vector<LabRow> labs;    // the same shape: CIELAB of rows, or kNoLab
 };
 
 FineGrid make_fine(const FilmSpectrum& sp, const Colorimetry& c, const FilmAxes& axes, int threads) {
   const FilmAxes f = fine_axes(axes);
   const size_t rows = static_cast<size_t>(f.d_count), cols = static_cast<size_t>(f.mu_count);
-  FineGrid g{axes, column_terms(sp, f, threads), std::vector<Row>(rows, Row(cols))};
+  FineGrid g{axes, column_terms(sp, f, threads), std::vector<Row>(rows, Row(cols)),
+             std::vector<LabRow>(rows, LabRow(cols, kNoLab))};
   fill_grid(g.rows, g.columns, c, f, Fill{0, 1, rows, 0, 1, cols}, threads);
   return g;
 }
@@ -188,6 +227,9 @@ void refine_thickness(FineGrid& g, const Colorimetry& c, int threads) {
   for (size_t J = 1; J < rows.size(); J += 2) rows[J].resize(g.columns.size());
   fill_grid(rows, g.columns, c, f, Fill{1, 2, g.rows.size() - 1, 0, 1, g.columns.size()}, threads);
   g.rows = std::move(rows);
+  std::vector<LabRow> labs(g.rows.size(), LabRow(g.columns.size(), kNoLab));
+  for (size_t J = 0; J < g.labs.size(); ++J) labs[2 * J] = std::move(g.labs[J]);
+  g.labs = std::move(labs);
 }
 
 // mu_count n → 2n − 1, the same way along the other axis: only the new odd columns are computed.
@@ -203,6 +245,11 @@ void refine_angle(FineGrid& g, const FilmSpectrum& sp, const Colorimetry& c, int
   g.columns = std::move(columns);
   for (Row& old : g.rows) {
     Row row(g.columns.size());
+    for (size_t I = 0; I < old.size(); ++I) row[2 * I] = old[I];
+    old = std::move(row);
+  }
+  for (LabRow& old : g.labs) {
+    LabRow row(g.columns.size(), kNoLab);
     for (size_t I = 0; I < old.size(); ++I) row[2 * I] = old[I];
     old = std::move(row);
   }
@@ -230,16 +277,20 @@ struct Worst {
   }
 };
 
-// ΔE00 at every fine point that is not a table node, one fine row per work item.
-FilmLutError midpoint_error(const std::vector<Vec3>& table, const FineGrid& g, const ColorSpace& space, int threads) {
+// ΔE00 at every fine point that is not a table node, one fine row per work item: delta_e_rgb(interpolated, exact),
+// the exact value's Lab kept in the grid for the next checks.
+FilmLutError midpoint_error(const std::vector<Vec3>& table, FineGrid& g, const ColorSpace& space, int threads) {
   const FilmAxes f = fine_axes(g.axes);
+  const LabOf lab(space);
   std::vector<Worst> all(g.rows.size()), angle(g.rows.size()), thickness(g.rows.size());
   parallel_for(g.rows.size(), threads, [&](size_t J) {
     const double d = film_axis_d(f, static_cast<int>(J));
     const bool grid_row = J % 2 == 0;
     for (size_t I = grid_row ? 1 : 0; I < g.columns.size(); I += grid_row ? 2 : 1) {
       const double mu = film_axis_mu(f, static_cast<int>(I));
-      const double e = delta_e_rgb(film_lookup_bilinear(table, g.axes, mu, d), g.rows[J][I], space);
+      Lab& exact = g.labs[J][I];
+      if (std::isnan(exact.l)) exact = lab(g.rows[J][I]);
+      const double e = ciede2000(lab(film_lookup_bilinear(table, g.axes, mu, d)), exact);
       all[J].take(e, mu, d);
       if (grid_row)
         angle[J].take(e, mu, d);
@@ -269,6 +320,7 @@ constexpr int kPerAngle = 16;
 
 Worst random_error(const std::vector<Vec3>& table, const FilmSpectrum& sp, const Colorimetry& c, const FilmAxes& axes,
                    int points, uint64_t seed, int threads) {
+  const LabOf lab(c.space);  // delta_e_rgb's conversion
   const int angles = (points + kPerAngle - 1) / kPerAngle;
   std::vector<Worst> worst(static_cast<size_t>(angles));
   parallel_for(worst.size(), threads, [&](size_t a) {
@@ -279,7 +331,7 @@ Worst random_error(const std::vector<Vec3>& table, const FilmSpectrum& sp, const
     for (int k = 0; k < count; ++k) {
       const double d = axes.d_min_nm + (axes.d_max_nm - axes.d_min_nm) * rng.next();
       const Vec3 exact = mul(c.xyz_to_rgb, xyz_sum(terms, c, d));
-      worst[a].take(delta_e_rgb(film_lookup_bilinear(table, axes, mu, d), exact, c.space), mu, d);
+      worst[a].take(ciede2000(lab(film_lookup_bilinear(table, axes, mu, d)), lab(exact)), mu, d);
     }
   });
   Worst w;
@@ -386,7 +438,7 @@ FilmLutError film_lut_error(const FilmSpectrum& sp, const Colorimetry& c, const 
   check_lengths(sp, c);
   if (table.size() != static_cast<size_t>(axes.mu_count) * axes.d_count)
     throw std::invalid_argument("film_lut_error: the table's size is not mu_count x d_count");
-  const FineGrid g = make_fine(sp, c, axes, threads);
+  FineGrid g = make_fine(sp, c, axes, threads);
   return with_random(midpoint_error(table, g, c.space, threads),
                      random_error(table, sp, c, axes, random_points, seed, threads));
 }

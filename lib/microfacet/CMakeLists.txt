@@ -6,6 +6,8 @@ target_include_directories(nk_ggx INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 add_library(nk_microfacet STATIC ggx_albedo.cpp)
 target_include_directories(nk_microfacet PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nk_microfacet PUBLIC nk_ggx nk_util)  # ggx.h, numbers.h
+# Lets the node loops vectorise their square roots (no errno to set); values are unchanged.
+target_compile_options(nk_microfacet PRIVATE -fno-math-errno -fno-trapping-math)
 
 add_executable(microfacet_tests microfacet_test.cpp ggx_test.cpp)
 target_link_libraries(microfacet_tests PRIVATE nk_microfacet nk_optics GTest::gtest_main)

@@ -87,24 +87,157 @@ struct VisibleNormals {
   ggx::VisibleNormals<double> frame;
   VisibleNormals(double mu_, double a_)
       : mu(mu_), sin_o(std::sqrt(std::max(0.0, 1 - mu_ * mu_))), a(a_), frame(V3{sin_o, 0, mu_}, a_) {}
-  V3 h(double p1, double d2) const { return frame.normal(p1, d2); }  // d2: before the warp onto the projection
-  double cos_h(V3 h) const { return sin_o * h.x + mu * h.z; }
-  double wi_z(V3 h) const { return 2 * cos_h(h) * h.z - mu; }  // wi = 2 (wo·h) h − wo
 };
 
-// The first zero of wi.z along the ray ρ (cos φ, sin φ), by bisection: wi.z > 0 at the centre (h lies
-// between n and wo) and ≤ 0 on the rim (h ⊥ wo or h.z = 0 send wi below the horizon); checked to cross
-// once in between. (Regula falsi needs fewer steps on average but stalls against the rim's square root.)
-double ray_cutoff(const VisibleNormals& vn, double cp, double sp) {
-  // At μ = 0, wi.z = 2 (wo·h) h.z > 0 for every visible normal: the whole disk, without rounding at its rim.
-  if (vn.mu == 0) return 1;
-  const auto above = [&](double rho) { return vn.wi_z(vn.h(rho * cp, rho * sp)) > 0; };
-  double lo = 0, hi = 1;
-  for (int i = 0; i < kBisections; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (above(mid) ? lo : hi) = mid;
+// The frame of VisibleNormals as plain numbers, for the batched evaluation below.
+struct Frame {
+  double mu, sin_o, a, s, t1x, t1y, t1z, t2x, t2y, t2z, vx, vy, vz;
+  explicit Frame(const VisibleNormals& vn)
+      : mu(vn.mu),
+        sin_o(vn.sin_o),
+        a(vn.a),
+        s(vn.frame.s),
+        t1x(vn.frame.t1.x),
+        t1y(vn.frame.t1.y),
+        t1z(vn.frame.t1.z),
+        t2x(vn.frame.t2.x),
+        t2y(vn.frame.t2.y),
+        t2z(vn.frame.t2.z),
+        vx(vn.frame.v.x),
+        vy(vn.frame.v.y),
+        vz(vn.frame.v.z) {}
+};
+
+// max(0, x) as a select: std::fmax's value for every x the quadrature meets (never NaN nor −0: 1 − y and
+// sums with a positive term round to +0, not −0), and a select vectorises where fmax does not.
+inline double pos(double x) { return 0.0 < x ? x : 0.0; }
+
+// For the n disk points (rho[i] cp[i], rho[i] sp[i]): cos_h = wo·h and wi.z, with exactly the operations of
+// VisibleNormals::h, cos_h and wi_z (ggx::VisibleNormals::normal, then normalize) in the same order, so the same
+// bits; the points are independent, so the loop vectorises (built for AVX2 and the baseline, as lut.cpp's kernel:
+// without FMA no multiply-add is contracted, so both builds give the same bits).
+__attribute__((target_clones("avx2", "default"))) void eval_points(const Frame& f, const double* __restrict rho,
+                                                                   const double* __restrict cp,
+                                                                   const double* __restrict sp,
+                                                                   double* __restrict cos_h, double* __restrict wi_z,
+                                                                   int n) {
+  const double s = f.s, mu = f.mu, sin_o = f.sin_o, a = f.a;
+  for (int i = 0; i < n; ++i) {
+    const double p1 = rho[i] * cp[i], d2 = rho[i] * sp[i];
+    const double p2 = (1 - s) * std::sqrt(pos(1 - p1 * p1)) + s * d2;
+    const double lift = std::sqrt(pos(1 - p1 * p1 - p2 * p2));
+    const double nx = p1 * f.t1x + p2 * f.t2x + lift * f.vx, ny = p1 * f.t1y + p2 * f.t2y + lift * f.vy,
+                 nz = p1 * f.t1z + p2 * f.t2z + lift * f.vz;
+    const double ux = a * nx, uy = a * ny, uz = pos(nz);
+    const double l = std::sqrt(ux * ux + uy * uy + uz * uz);
+    const double hx = ux / l, hz = uz / l;
+    const double c = sin_o * hx + mu * hz;
+    cos_h[i] = c;
+    wi_z[i] = 2 * c * hz - mu;  // wi = 2 (wo·h) h − wo
   }
-  return lo;
+}
+
+// The nodes' weights radial ρ G2/G1(wo) from wi.z, and cos_h clamped to [0, 1]: the operations of
+// ggx::lambda_cos (with pos for its fmax), in its order.
+__attribute__((target_clones("avx2", "default"))) void node_weights(
+    double a, double g1o, const double* __restrict radial, const double* __restrict rho, const double* __restrict wi_z,
+    double* __restrict weight, double* __restrict cos_h, int n) {
+  for (int i = 0; i < n; ++i) {
+    const double wz = wi_z[i], a2s2 = a * a * pos((1 - wz) * (1 + wz));
+    const double lambda = a2s2 / (2 * wz * (wz + std::sqrt(wz * wz + a2s2)));
+    // G2/G1(wo) = (1 + Λo)/(1 + Λo + Λi) = 1/(1 + Λi G1(wo)): 1 at μ = 0, where Λo = ∞.
+    const double g2_over_g1 = wz > 0 ? 1 / (1 + lambda * g1o) : 0;
+    weight[i] = radial[i] * rho[i] * g2_over_g1;
+    cos_h[i] = std::clamp(cos_h[i], 0.0, 1.0);
+  }
+}
+
+// The ray cut-offs of every ray at once: on each ray the bisection's ρ_cut, the first zero of wi.z to 2^-24.
+// wi.z > 0 at the centre (h lies between n and wo) and ≤ 0 on the rim (h ⊥ wo or h.z = 0 send wi below the
+// horizon), crossing once in between, so 24 bisection steps end at lo = m 2^-24 with wi.z(lo) > 0 (or lo = 0)
+// and wi.z(lo + 2^-24) ≤ 0 (or lo + 2^-24 = 1), and such an m is unique. It is found here with fewer evaluations
+// and the same bits: kBracket bisection steps, then regula falsi (Illinois: halving the stale end's value, since
+// plain regula falsi stalls against the rim's square root) from that bracket guesses the zero, and the two
+// dyadic points around the guess are checked; a ray whose check fails (none on the shipped grids) goes on
+// bisecting as before. Every step evaluates all rays together, so the evaluation vectorises.
+constexpr int kBracket = 6, kSecant = 5;
+void ray_cutoffs(const Frame& f, const double* cp, const double* sp, double* lo) {
+  // At μ = 0, wi.z = 2 (wo·h) h.z > 0 for every visible normal: the whole disk, without rounding at its rim.
+  if (f.mu == 0) {
+    std::fill(lo, lo + kRays, 1.0);
+    return;
+  }
+  double hi[kRays], x[kRays], cos_h[kRays], wz[kRays], f_lo[kRays], f_hi[kRays];
+  const auto eval = [&](const double* rho) { eval_points(f, rho, cp, sp, cos_h, wz, kRays); };
+  std::fill(lo, lo + kRays, 0.0), std::fill(hi, hi + kRays, 1.0);
+  eval(lo), std::copy(wz, wz + kRays, f_lo);
+  eval(hi), std::copy(wz, wz + kRays, f_hi);
+  for (int i = 0; i < kBracket; ++i) {
+    for (int k = 0; k < kRays; ++k) x[k] = 0.5 * (lo[k] + hi[k]);
+    eval(x);
+    for (int k = 0; k < kRays; ++k) {
+      const bool above = wz[k] > 0;
+      (above ? lo[k] : hi[k]) = x[k], (above ? f_lo[k] : f_hi[k]) = wz[k];
+    }
+  }
+  // Illinois on copies of the bracket: the guess only, the bracket [lo, hi] stays the bisection's.
+  double a[kRays], b[kRays], side[kRays];
+  std::copy(lo, lo + kRays, a), std::copy(hi, hi + kRays, b), std::fill(side, side + kRays, 0.0);
+  for (int i = 0; i < kSecant; ++i) {
+    for (int k = 0; k < kRays; ++k) {
+      const double t = f_lo[k] / (f_lo[k] - f_hi[k]);  // in [0, 1) while f_lo > 0 ≥ f_hi
+      x[k] = std::clamp(a[k] + t * (b[k] - a[k]), a[k], b[k]);
+    }
+    eval(x);
+    for (int k = 0; k < kRays; ++k) {
+      const bool above = wz[k] > 0;
+      if (above) {
+        if (side[k] > 0) f_hi[k] *= 0.5;
+        a[k] = x[k], f_lo[k] = wz[k], side[k] = 1;
+      } else {
+        if (side[k] < 0) f_lo[k] *= 0.5;
+        b[k] = x[k], f_hi[k] = wz[k], side[k] = -1;
+      }
+    }
+  }
+  // The dyadic cell of the guess, inside the bracket, and its two ends checked as the bisection would see them.
+  constexpr double kGrid = 0x1p24;
+  double m_lo[kRays], m_hi[kRays], ok_lo[kRays];
+  for (int k = 0; k < kRays; ++k) {
+    const double m = std::clamp(std::floor(x[k] * kGrid), lo[k] * kGrid, hi[k] * kGrid - 1);
+    m_lo[k] = m / kGrid, m_hi[k] = (m + 1) / kGrid;
+  }
+  eval(m_lo);
+  for (int k = 0; k < kRays; ++k) ok_lo[k] = m_lo[k] == 0 || wz[k] > 0;
+  eval(m_hi);
+  for (int k = 0; k < kRays; ++k) {
+    if (ok_lo[k] && (m_hi[k] == 1 || !(wz[k] > 0))) {
+      lo[k] = m_lo[k];
+      continue;
+    }
+    for (int i = kBracket; i < kBisections; ++i) {  // the rest of the bisection, on this ray alone
+      const double mid = 0.5 * (lo[k] + hi[k]);
+      double c, w;
+      eval_points(f, &mid, cp + k, sp + k, &c, &w, 1);
+      (w > 0 ? lo[k] : hi[k]) = mid;
+    }
+  }
+}
+
+// The rays' directions: midpoints of [−π/2, π/2], with their mirror images the periodic trapezoid rule on the
+// circle.
+struct Rays {
+  double cp[kRays], sp[kRays];
+  Rays() {
+    for (int k = 0; k < kRays; ++k) {
+      const double phi = -0.5 * kPi + kPi * (k + 0.5) / kRays;
+      cp[k] = std::cos(phi), sp[k] = std::sin(phi);
+    }
+  }
+};
+const Rays& rays() {
+  static const Rays r;
+  return r;
 }
 
 AlbedoQuadrature mirror(double mu) { return {{1.0}, {mu}}; }
@@ -147,27 +280,25 @@ AlbedoQuadrature ggx_albedo_quadrature(double mu, double r) {
   mu = std::clamp(mu, 0.0, 1.0), r = std::clamp(r, 0.0, 1.0);
   const double a = r * r;
   if (a * a < std::numeric_limits<double>::min()) return mirror(mu);  // α² would underflow the Smith terms
-  const VisibleNormals vn(mu, a);
+  const Frame f{VisibleNormals(mu, a)};
   const double g1o = ggx::g1_cos(mu, a);
   const RadialRule& rule = radial_rule();
-  AlbedoQuadrature q;
-  q.weight.reserve(kAlbedoNodes), q.cos_h.reserve(kAlbedoNodes);
-  for (int k = 0; k < kRays; ++k) {
-    // Midpoints of [−π/2, π/2]: with their mirror images, the periodic trapezoid rule on the circle.
-    const double phi = -0.5 * kPi + kPi * (k + 0.5) / kRays, cp = std::cos(phi), sp = std::sin(phi);
-    const double rho_cut = ray_cutoff(vn, cp, sp);
-    for (int j = 0; j < kRadial; ++j) {
-      const double rho = rho_cut * rule.rho[j];
-      const V3 h = vn.h(rho * cp, rho * sp);
-      const double wz = vn.wi_z(h);
-      // G2/G1(wo) = (1 + Λo)/(1 + Λo + Λi) = 1/(1 + Λi G1(wo)): 1 at μ = 0, where Λo = ∞.
-      const double g2_over_g1 = wz > 0 ? 1 / (1 + ggx::lambda_cos(wz, a) * g1o) : 0;
-      // (1/π) (2π/kRays) (w_j ρ_cut) ρ: the disk's uniform density, the φ weight of a ray with its mirror
-      // image, the radial rule stretched onto [0, ρ_cut], and the polar Jacobian.
-      q.weight.push_back((2.0 / kRays) * rule.w[j] * rho_cut * rho * g2_over_g1);
-      q.cos_h.push_back(std::clamp(vn.cos_h(h), 0.0, 1.0));
+  const Rays& ray = rays();
+  double rho_cut[kRays];
+  ray_cutoffs(f, ray.cp, ray.sp, rho_cut);
+  // Every node's disk point and radial weight, ray-major, then their h and weights in batches.
+  std::vector<double> rho(kAlbedoNodes), cp(kAlbedoNodes), sp(kAlbedoNodes), radial(kAlbedoNodes);
+  for (int k = 0, n = 0; k < kRays; ++k)
+    for (int j = 0; j < kRadial; ++j, ++n) {
+      rho[n] = rho_cut[k] * rule.rho[j], cp[n] = ray.cp[k], sp[n] = ray.sp[k];
+      // (1/π) (2π/kRays) (w_j ρ_cut): the disk's uniform density, the φ weight of a ray with its mirror image,
+      // the radial rule stretched onto [0, ρ_cut] (node_weights multiplies in the polar Jacobian ρ).
+      radial[n] = (2.0 / kRays) * rule.w[j] * rho_cut[k];
     }
-  }
+  AlbedoQuadrature q{std::vector<double>(kAlbedoNodes), std::vector<double>(kAlbedoNodes)};
+  std::vector<double> wi_z(kAlbedoNodes);
+  eval_points(f, rho.data(), cp.data(), sp.data(), q.cos_h.data(), wi_z.data(), kAlbedoNodes);
+  node_weights(a, g1o, radial.data(), rho.data(), wi_z.data(), q.weight.data(), q.cos_h.data(), kAlbedoNodes);
   return q;
 }
 

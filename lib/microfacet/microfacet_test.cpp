@@ -4,11 +4,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <vector>
 
 #include "fresnel.h"
+#include "ggx.h"
 
 namespace nk {
 namespace {
@@ -288,6 +291,59 @@ TEST(MicrofacetTable, TabulateUsesTheSameNodes) {
       EXPECT_NEAR(channels[2][i * 5 + j], integrate(q, [&](double c) { return copper.reflectance(c); }), 1e-15);
     }
   EXPECT_EQ(red[0], gold.reflectance(0.0));  // r = 0, μ = 0: the mirror at grazing
+}
+
+// ---- The quadrature's nodes against their first form ----------------------------------------------------
+// The nodes as ggx_albedo_quadrature first built them, one ray at a time: ggx.h's VisibleNormals for every
+// point, 24 bisections per ray cut-off. The batched build must give the same doubles: the compiled tables
+// (and generated/) depend on their bits.
+AlbedoQuadrature per_ray_quadrature(double mu, double r) {
+  using V3 = ggx::Vec3<double>;
+  const double a = r * r, sin_o = std::sqrt(std::max(0.0, 1 - mu * mu));
+  const ggx::VisibleNormals<double> vn(V3{sin_o, 0, mu}, a);
+  const auto cos_h = [&](V3 h) { return sin_o * h.x + mu * h.z; };
+  const auto wi_z = [&](V3 h) { return 2 * cos_h(h) * h.z - mu; };
+  const double g1o = ggx::g1_cos(mu, a);
+  const GaussLegendre& g = gauss_legendre(32);
+  AlbedoQuadrature q;
+  for (int k = 0; k < 32; ++k) {
+    const double phi = -0.5 * kPi + kPi * (k + 0.5) / 32, cp = std::cos(phi), sp = std::sin(phi);
+    double lo = 0, hi = 1;
+    for (int i = 0; i < 24 && mu != 0; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (wi_z(vn.normal(mid * cp, mid * sp)) > 0 ? lo : hi) = mid;
+    }
+    const double rho_cut = mu == 0 ? 1 : lo;
+    for (int j = 0; j < 32; ++j) {
+      const double u = 1 - g.x[j], rho = rho_cut * (1 - u * u * u);
+      const V3 h = vn.normal(rho * cp, rho * sp);
+      const double wz = wi_z(h);
+      const double g2_over_g1 = wz > 0 ? 1 / (1 + ggx::lambda_cos(wz, a) * g1o) : 0;
+      q.weight.push_back((2.0 / 32) * (g.w[j] * 3 * u * u) * rho_cut * rho * g2_over_g1);
+      q.cos_h.push_back(std::clamp(cos_h(h), 0.0, 1.0));
+    }
+  }
+  return q;
+}
+
+TEST(MicrofacetAlbedo, BatchedNodesAreThePerRayNodes) {
+  // The shipped 32 x 32 grid's cells, E_avg's 64 Gauss-Legendre cosines, and the extremes.
+  std::vector<double> mus{1e-12, 1e-6, 0.003, 0.5, 1.0}, rs{1e-3, 0.05, 0.5, 1.0};
+  for (int j = 0; j < 32; ++j) mus.push_back(j / 31.0), rs.push_back(j / 31.0);
+  for (double x : gauss_legendre(64).x) mus.push_back(x);
+  long nodes = 0;
+  for (double r : rs) {
+    if (r == 0) continue;  // the mirror: one node, tested above
+    for (double mu : mus) {
+      const AlbedoQuadrature got = ggx_albedo_quadrature(mu, r), want = per_ray_quadrature(mu, r);
+      ASSERT_EQ(got.weight.size(), want.weight.size());
+      for (size_t n = 0; n < got.weight.size(); ++n, ++nodes) {
+        ASSERT_EQ(got.weight[n], want.weight[n]) << "mu " << mu << " r " << r << " node " << n;
+        ASSERT_EQ(got.cos_h[n], want.cos_h[n]) << "mu " << mu << " r " << r << " node " << n;
+      }
+    }
+  }
+  EXPECT_GT(nodes, 3000000);
 }
 
 }  // namespace

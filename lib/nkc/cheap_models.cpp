@@ -60,11 +60,22 @@ namespace {
 constexpr int kErrorAngles = 181;
 double error_mu(int i) { return i == kErrorAngles - 1 ? 0.0 : std::cos(0.5 * i * M_PI / 180); }
 
-ModelError error_over_angle(const std::function<Vec3(double)>& model, const std::vector<Vec3>& exact,
-                            const ColorSpace& s) {
+// delta_e_rgb(model, exact) at every angle, with the exact values' CIELAB found once for the four models.
+struct ExactLabs {
+  Mat3 m;
+  Vec3 white;
+  std::vector<Lab> lab;
+  ExactLabs(const std::vector<Vec3>& exact, const ColorSpace& s)
+      : m(rgb_to_xyz(s)), white(xyz_from_chromaticity(s.white)) {
+    for (const Vec3& v : exact) lab.push_back(of(v));
+  }
+  Lab of(const Vec3& rgb) const { return xyz_to_lab(mul(m, rgb), white); }
+};
+
+ModelError error_over_angle(const std::function<Vec3(double)>& model, const ExactLabs& exact) {
   ModelError e;
   for (int i = 0; i < kErrorAngles; ++i) {
-    const double deg = 0.5 * i, de = delta_e_rgb(model(error_mu(i)), exact[i], s);
+    const double deg = 0.5 * i, de = ciede2000(exact.of(model(error_mu(i))), exact.lab[i]);
     e.mean_de += de;
     if (de > e.max_de) e.max_de = de, e.angle_of_max_deg = deg;
     if (deg <= 60) e.max_de_below_60 = std::max(e.max_de_below_60, de);
@@ -77,16 +88,20 @@ ModelError error_over_angle(const std::function<Vec3(double)>& model, const std:
 CheapModels evaluate_cheap_models(const std::vector<FresnelMedium>& media, const Resampled& nk, const Colorimetry& c,
                                   const WavelengthGrid& grid, double n0) {
   CheapModels m;
+  // Every angle in one block call: each angle's value is the one spectral_rgb gives it alone.
+  std::vector<double> mus(kErrorAngles);
+  for (int i = 0; i < kErrorAngles; ++i) mus[i] = error_mu(i);
   std::vector<Vec3> exact(kErrorAngles);
-  for (int i = 0; i < kErrorAngles; ++i) exact[i] = spectral_rgb(media, c, error_mu(i));
+  spectral_rgb_block(media, c, mus.data(), kErrorAngles, exact.data());
+  const ExactLabs labs(exact, c.space);
   const Vec3 f0 = exact[0];
   m.f82 = fit_f82_tint(f0, spectral_rgb(media, c, kF82Mu));
   m.projected = project_ior(nk, c);
   m.sampled = sample_ior(nk, grid);
-  m.schlick_error = error_over_angle([&](double mu) { return schlick(f0, mu); }, exact, c.space);
-  m.f82_error = error_over_angle([&](double mu) { return f82_tint(m.f82, mu); }, exact, c.space);
-  m.projected_error = error_over_angle([&](double mu) { return rgb_ior_fresnel(m.projected, n0, mu); }, exact, c.space);
-  m.sampled_error = error_over_angle([&](double mu) { return rgb_ior_fresnel(m.sampled, n0, mu); }, exact, c.space);
+  m.schlick_error = error_over_angle([&](double mu) { return schlick(f0, mu); }, labs);
+  m.f82_error = error_over_angle([&](double mu) { return f82_tint(m.f82, mu); }, labs);
+  m.projected_error = error_over_angle([&](double mu) { return rgb_ior_fresnel(m.projected, n0, mu); }, labs);
+  m.sampled_error = error_over_angle([&](double mu) { return rgb_ior_fresnel(m.sampled, n0, mu); }, labs);
   return m;
 }
 

@@ -19,13 +19,13 @@ namespace {
 
 // Every part of one catalog entry, or an exception: the material exists only once all of them have.
 CompiledMaterial compile_entry(const CatalogEntry& e, const std::string& path, const std::string& film_path,
-                               const Colorimetry& c, const Recipe& s, const AlbedoGrid& grid,
-                               const AlbedoTables& albedo, int threads) {
+                               const Colorimetry& c, const Recipe& s, const LutNodes& nodes, const AlbedoTables& albedo,
+                               int threads) {
   MaterialLut lut = compile_material(e, path, c, s);
   std::optional<FilmTables> film;
   if (e.film) film = compile_film(*e.film, film_path, lut.nk, c, s, lut.times, threads);
   StageTimer t(lut.times, "rough");
-  RoughTables rough = compile_rough(media_on_grid(lut.nk, s.ambient_ior), lut.rgb, s, c, grid, albedo);
+  RoughTables rough = compile_rough(media_on_grid(lut.nk, s.ambient_ior), lut.rgb, s, c, nodes, albedo);
   t.stop();
   return CompiledMaterial(std::move(lut), std::move(rough), std::move(film));
 }
@@ -119,14 +119,23 @@ CompileResult compile_catalog(const CompileSettings& s, const std::function<void
   // The cache (material_cache.h), if asked for and usable: what it holds costs no numerical work.
   const std::optional<MaterialCache> cache = open_cache_if(s.cache_dir, r.recipe, r.colorimetry, r.cache.disabled);
   // The quadrature nodes shared by every metal, made only when the albedo tables or a material need them.
-  std::once_flag grid_once;
+  std::once_flag grid_once, nodes_once;
   AlbedoGrid grid;
+  LutNodes nodes;
   auto shared_grid = [&]() -> const AlbedoGrid& {
     std::call_once(grid_once, [&] {
-      StageTimer nodes(r.times, "rough nodes");
+      StageTimer t(r.times, "rough nodes");
       grid = make_albedo_grid(s.rough_mu, s.rough_r, s.threads);
     });
     return grid;
+  };
+  auto shared_nodes = [&]() -> const LutNodes& {  // the grid's nodes placed in the LUT: the same for every metal
+    const AlbedoGrid& g = shared_grid();
+    std::call_once(nodes_once, [&] {
+      StageTimer t(r.times, "rough nodes");
+      nodes = lut_nodes(g, s.param, static_cast<size_t>(s.angles));
+    });
+    return nodes;
   };
   const auto albedo = [&] {
     const AlbedoGrid& g = shared_grid();
@@ -155,8 +164,7 @@ CompileResult compile_catalog(const CompileSettings& s, const std::function<void
       paths[i] = resolve_catalog_file(s.catalog, e.dataset, roots);
       if (e.film) film_paths[i] = resolve_catalog_file(s.catalog, e.film->dataset, roots);
       auto compile = [&] {
-        return compile_entry(e, paths[i], film_paths[i], r.colorimetry, r.recipe, shared_grid(), r.albedo,
-                             s.threads);
+        return compile_entry(e, paths[i], film_paths[i], r.colorimetry, r.recipe, shared_nodes(), r.albedo, s.threads);
       };
       if (cache)
         done[i].emplace(cached_material(*cache, e, {paths[i], film_paths[i]}, compile, outcomes[i]));

@@ -2,19 +2,46 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "ciede2000.h"
 #include "lut.h"
 
 namespace nk {
 
-Vec3 lut_at(const std::vector<Vec3>& lut, AngleParam p, double cos_theta) {
-  const double c = std::clamp(cos_theta, 0.0, 1.0), last = static_cast<double>(lut.size() - 1);
+namespace {
+
+// lut_at's entry and fraction: i and t − i of the position t of cos θ on the LUT's axis.
+void lut_position(size_t entries, AngleParam p, double cos_theta, size_t& i, double& f) {
+  const double c = std::clamp(cos_theta, 0.0, 1.0), last = static_cast<double>(entries - 1);
   const double t = p == AngleParam::cos_theta ? (1 - c) * last : std::acos(c) * (2 / M_PI) * last;
-  const size_t i = std::min(static_cast<size_t>(t), lut.size() - 2);
-  const double f = t - static_cast<double>(i);
+  i = std::min(static_cast<size_t>(t), entries - 2);
+  f = t - static_cast<double>(i);
+}
+
+}  // namespace
+
+Vec3 lut_at(const std::vector<Vec3>& lut, AngleParam p, double cos_theta) {
+  size_t i;
+  double f;
+  lut_position(lut.size(), p, cos_theta, i, f);
   const Vec3 &a = lut[i], &b = lut[i + 1];
   return {a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1]), a[2] + f * (b[2] - a[2])};
+}
+
+LutNodes lut_nodes(const AlbedoGrid& grid, AngleParam param, size_t entries) {
+  if (entries < 2 || entries > UINT32_MAX) throw std::invalid_argument("lut_nodes: a LUT needs 2 to 2^32 entries");
+  LutNodes n{&grid, entries, param, {}, {}, {}};
+  for (const AlbedoQuadrature& q : grid.cells) {
+    n.offset.push_back(n.index.size());
+    for (double cos_h : q.cos_h) {
+      size_t i;
+      double f;
+      lut_position(entries, param, cos_h, i, f);
+      n.index.push_back(static_cast<uint32_t>(i)), n.frac.push_back(f);
+    }
+  }
+  return n;
 }
 
 AlbedoTables albedo_tables(const Recipe& r) { return albedo_tables(make_albedo_grid(r.rough_mu, r.rough_r), 1); }
@@ -26,16 +53,39 @@ AlbedoTables albedo_tables(const AlbedoGrid& grid, int threads) {
 
 namespace {
 
-// E_F of one cell: Σ_n weight_n lut_at(cos_h_n) per channel, each channel one sequential sum in node order
-// (tabulate_rgb's sums, without its std::function).
-Vec3 cell_e_f(const AlbedoQuadrature& q, const std::vector<Vec3>& lut, AngleParam p) {
-  double s0 = 0, s1 = 0, s2 = 0;
-  for (size_t n = 0; n < q.weight.size(); ++n) {
-    const Vec3 f = lut_at(lut, p, q.cos_h[n]);
-    const double w = q.weight[n];
-    s0 += w * f[0], s1 += w * f[1], s2 += w * f[2];
+// E_F of kCells cells side by side: Σ_n weight_n lut_at(cos_h_n) per channel, each cell's channel one sequential
+// sum in node order (tabulate_rgb's sums, without its std::function), with the LUT positions found once
+// (lut_nodes). The cells' sums are independent chains, so they overlap instead of waiting on one another.
+constexpr size_t kCells = 4;
+void cells_e_f(const LutNodes& nodes, const Vec3* lut, size_t first, size_t count, Vec3* out) {
+  const std::vector<AlbedoQuadrature>& cells = nodes.grid->cells;
+  double s[kCells][3] = {};
+  const double* w[kCells];
+  const uint32_t* idx[kCells];
+  const double* fr[kCells];
+  size_t offset = nodes.offset[first];
+  size_t len = cells[first].weight.size();
+  for (size_t k = 0; k < count; ++k) {
+    const AlbedoQuadrature& q = cells[first + k];
+    w[k] = q.weight.data(), idx[k] = nodes.index.data() + offset, fr[k] = nodes.frac.data() + offset;
+    offset += q.weight.size();
+    len = std::min(len, q.weight.size());
   }
-  return {s0, s1, s2};
+  // Lockstep over the nodes the cells have in common (all of them on a full grid), then any cell's rest alone.
+  const auto add = [&](size_t k, size_t n) {
+    const Vec3 &a = lut[idx[k][n]], &b = lut[idx[k][n] + 1];
+    const double f = fr[k][n], wn = w[k][n];
+    s[k][0] += wn * (a[0] + f * (b[0] - a[0])), s[k][1] += wn * (a[1] + f * (b[1] - a[1])),
+        s[k][2] += wn * (a[2] + f * (b[2] - a[2]));
+  };
+  if (count == kCells)
+    for (size_t n = 0; n < len; ++n)
+      for (size_t k = 0; k < kCells; ++k) add(k, n);
+  else
+    len = 0;
+  for (size_t k = 0; k < count; ++k)
+    for (size_t n = len; n < cells[first + k].weight.size(); ++n) add(k, n);
+  for (size_t k = 0; k < count; ++k) out[k] = {s[k][0], s[k][1], s[k][2]};
 }
 
 // F_avg per wavelength, hemispherical_average's 64-node sum with the wavelengths side by side (the loop over them
@@ -70,9 +120,18 @@ Vec3 f_avg_rgb(const std::vector<FresnelMedium>& media, const Colorimetry& c) {
 
 RoughTables compile_rough(const std::vector<FresnelMedium>& media, const std::vector<Vec3>& lut, const Recipe& r,
                           const Colorimetry& c, const AlbedoGrid& grid, const AlbedoTables& albedo) {
+  return compile_rough(media, lut, r, c, lut_nodes(grid, r.param, lut.size()), albedo);
+}
+
+RoughTables compile_rough(const std::vector<FresnelMedium>& media, const std::vector<Vec3>& lut, const Recipe& r,
+                          const Colorimetry& c, const LutNodes& nodes, const AlbedoTables& albedo) {
+  if (lut.size() != nodes.entries || r.param != nodes.param)
+    throw std::invalid_argument("compile_rough: the LUT's size or spacing is not the one its nodes were placed in");
   RoughTables t;
-  t.e_f.reserve(grid.cells.size());
-  for (const AlbedoQuadrature& q : grid.cells) t.e_f.push_back(cell_e_f(q, lut, r.param));
+  const size_t cells = nodes.grid->cells.size();
+  t.e_f.resize(cells);
+  for (size_t first = 0; first < cells; first += kCells)
+    cells_e_f(nodes, lut.data(), first, std::min(kCells, cells - first), t.e_f.data() + first);
   t.f_avg = f_avg_rgb(media, c);
   // Kulla-Conty's F_ms is not linear in F: per wavelength first, then the colour integral.
   const std::vector<double> f_avg_l = f_avg_per_wavelength(media);

@@ -1,6 +1,7 @@
 // The rough-metal tables of a compiled metal: GGX single-scatter albedo with its own Fresnel, the
 // hemispherical average Fresnel and Kulla & Conty's multiple-scattering colour, from the exact spectra.
 #pragma once
+#include <cstdint>
 #include <vector>
 
 #include "colorimetry.h"
@@ -33,10 +34,26 @@ Vec3 lut_at(const std::vector<Vec3>& lut, AngleParam p, double cos_theta);
 AlbedoTables albedo_tables(const Recipe& r);
 AlbedoTables albedo_tables(const AlbedoGrid& grid, int threads);
 
+// Where every quadrature node of a grid falls in a LUT of `entries` entries spaced by `param`: lut_at's entry
+// index and fraction, which do not depend on the metal, so they are found once per compile and every metal's
+// E_F is then a weighted sum of lerps (the same doubles as lut_at's). Memory: 12 bytes a node, 12 MB for 32 × 32.
+struct LutNodes {
+  const AlbedoGrid* grid = nullptr;  // the weights; must outlive this
+  size_t entries = 0;
+  AngleParam param = AngleParam::cos_theta;
+  std::vector<uint32_t> index;  // per node, cell-major as grid->cells
+  std::vector<double> frac;
+  std::vector<size_t> offset;  // per cell, where its nodes start
+};
+LutNodes lut_nodes(const AlbedoGrid& grid, AngleParam param, size_t entries);
+
 // One metal's tables. E_F sums the LUT over the quadrature nodes (the geometry does not depend on the
 // wavelength, so this is the per-wavelength integral up to the LUT's interpolation, < 1e-4); F_avg and
 // F_ms come from the per-wavelength reflectances `media`.
 RoughTables compile_rough(const std::vector<FresnelMedium>& media, const std::vector<Vec3>& lut, const Recipe& r,
                           const Colorimetry& c, const AlbedoGrid& grid, const AlbedoTables& albedo);
+// The same from nodes already placed in the LUT (lut.size() must be nodes.entries, r.param nodes.param).
+RoughTables compile_rough(const std::vector<FresnelMedium>& media, const std::vector<Vec3>& lut, const Recipe& r,
+                          const Colorimetry& c, const LutNodes& nodes, const AlbedoTables& albedo);
 
 }  // namespace nk
