@@ -23,7 +23,9 @@ def main(argv):
     runs = int(argv[5]) if len(argv) == 6 else 5
     here = os.path.dirname(os.path.abspath(__file__))
     with tempfile.TemporaryDirectory() as out:
-        fast = min(timed([nkc, "compile", "--catalog", catalog, "--out", out + "/nkc"])[0] for _ in range(runs))
+        # --no-cache: every run computes (a cached run reads the last one's results: no numerical work).
+        fast = min(timed([nkc, "compile", "--no-cache", "--catalog", catalog, "--out", out + "/nkc"])[0]
+                   for _ in range(runs))
         slow, check = timed([sys.executable, here + "/nkc_reference.py", catalog, data, out + "/py", "--check",
                              out + "/nkc"])
     print(check.strip())
