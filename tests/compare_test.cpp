@@ -9,10 +9,16 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <array>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "ciede2000.h"
+#include "image_io.h"
+#include "metal_library.h"
+#include "recipe.h"
 #include "sampler.h"
+#include "spectral_fresnel.h"
 #include "test_support.h"
 
 namespace {
@@ -97,6 +103,97 @@ TEST(Compare, FresnelModeReachesTheRendersAndTheReferenceCache) {
   Imf::InputFile exr((dir / "random_2spp.exr").c_str());
   EXPECT_EQ(exr.header().typedAttribute<Imf::StringAttribute>("nkrender_fresnel").value(), "schlick");
   EXPECT_NE(nk::test::read_file(dir / "random_2spp.exr"), lut);
+}
+
+// The mean of channel c over an EXR that compare wrote.
+double exr_mean(const std::string& path, int c) {
+  int w = 0, h = 0;
+  const std::vector<float> rgb = nk::read_exr_rgb(path, w, h);
+  double sum = 0;
+  for (size_t i = c; i < rgb.size(); i += 3) sum += rgb[i];
+  return sum / (static_cast<double>(w) * h);
+}
+
+// --transport reaches the renders and the references: two smooth gold mirrors at 45° (the periscope of
+// spectral_test.cpp) give LUT(45°)² in RGB transport and Σ_λ w(λ) R(λ, 45°)² in spectral transport, so the
+// spectral renders' means move from the RGB ones in the direction of the closed form, and the distance between
+// the two references is the closed-form ΔE00 (≈ 3.1 in sRGB).
+TEST(Compare, TransportReachesTheRendersAndTheReferences) {
+  REQUIRE_DATA();
+  const nkr::MetalLibrary lib = nkr::compiled_metals();
+  const int gold = lib.find("gold");
+  ASSERT_GE(gold, 0);
+  const nk::SpectralFresnel exact =
+      nk::spectral_fresnel(nk::recipe_of(lib.luts[gold].meta, lib.catalog, lib.cie_catalog), lib.luts[gold].meta.source,
+                           nk::data_search_path(nk::test::data_root()));
+  const float c45[2] = {std::sqrt(0.5f), std::sqrt(0.5f)};
+  const std::array<double, 3> two = exact.walk_rgb(c45, 2);
+  const nkr::Color lut = lib.fresnel(gold, c45[0]);
+  const nk::Vec3 lut2{lut.r * lut.r, lut.g * lut.g, lut.b * lut.b}, spectral2{two[0], two[1], two[2]};
+  const double closed_form = nk::delta_e_rgb(lut2, spectral2, nk::color_space(lib.color_space()));
+
+  ScratchDir dir("compare_transport");
+  const std::string scene = nk::test::write_file(dir.path, "periscope.json", R"({"camera": {"position": [0, 0, 10],
+  "look_at": [0, 0, 0], "fov": 2}, "environment": [1, 1, 1], "objects": [
+    {"type": "quad", "corner": [-0.7071, -1, -0.7071], "u": [1.4142, 0, 1.4142], "v": [0, 2, 0], "material": {"metal": "gold"}},
+    {"type": "quad", "corner": [-5.7071, -1, 0.7071], "u": [1.4142, 0, -1.4142], "v": [0, 2, 0], "material": {"metal": "gold"}}]})");
+  std::string out;
+  ASSERT_EQ(run(std::string(NKRENDER_EXE) + " compare " + scene +
+                    " --width 8 --height 8 --spp 8,32 --grid-spp 32 --reference-spp 256 --crop 0,0,4,4 --threads 1 "
+                    "--transport rgb,spectral --sampler sobol --data-dir " +
+                    nk::test::data_root() + " --out " + dir.path,
+                dir, out),
+            0)
+      << out;
+  int references = 0;
+  for (const auto& e : fs::directory_iterator(dir.path))
+    references += e.path().filename().string().rfind("reference_", 0) == 0;
+  EXPECT_EQ(references, 2);  // one per transport
+  for (const std::string f : {"grid_32spp.png", "grid_32spp_spectral.png", "delta_e_references_spectral.png",
+                              "delta_e_references_spectral.exr", "random_spectral_8spp.exr"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  const nlohmann::json r = nlohmann::json::parse(nk::test::read_file(dir / "results.json"));
+  EXPECT_EQ(r["transports"], nlohmann::json({"rgb", "spectral"}));
+  EXPECT_EQ(r["samplers"], nlohmann::json({"random", "sobol"}));
+  const auto& at = r["results"]["32"];
+  EXPECT_EQ(at.size(), 4u);
+  EXPECT_EQ(at["spectral:sobol"]["transport"], "spectral");
+  EXPECT_EQ(at["sobol"]["transport"], "rgb");
+  {
+    Imf::InputFile exr((dir / "sobol_spectral_32spp.exr").c_str());
+    EXPECT_EQ(exr.header().typedAttribute<Imf::StringAttribute>("nkrender_transport").value(), "spectral");
+  }
+  for (int c = 0; c < 3; ++c) {
+    const double rgb = exr_mean(dir / "sobol_32spp.exr", c), spectral = exr_mean(dir / "sobol_spectral_32spp.exr", c);
+    EXPECT_NEAR(rgb, lut2[c], 1e-4) << "channel " << c;
+    EXPECT_NEAR(spectral, spectral2[c], 0.01) << "channel " << c;
+    if (std::abs(spectral2[c] - lut2[c]) > 0.02)  // the direction the closed form says
+      EXPECT_GT((spectral - rgb) * (spectral2[c] - lut2[c]), 0) << "channel " << c;
+  }
+  const auto& d = r["reference_distance"]["spectral"];
+  EXPECT_EQ(d["from"], "rgb");
+  EXPECT_NEAR(d["all_pixels"]["mean"].get<double>(), closed_form, 0.3);
+  EXPECT_GT(d["all_pixels"]["fraction_above_2"].get<double>(), 0.9);
+  // The transport table's time ratio, recomputed from the times and path counts compare reports.
+  const auto per_path = [](const nlohmann::json& e) {
+    return e["cpu_seconds"].get<double>() / e["paths"].get<double>();
+  };
+  EXPECT_NEAR(at["spectral:sobol"]["vs_rgb"]["cpu_time_per_path_ratio"].get<double>(),
+              per_path(at["spectral:sobol"]) / per_path(at["sobol"]), 1e-9);
+  EXPECT_NE(nk::test::read_file(dir / "efficiency.md").find("\npath (spectral):\n"), std::string::npos);
+}
+
+TEST(Compare, RepeatedTransportIsAClearError) {
+  ScratchDir dir("compare_bad_transport");
+  std::string out;
+  EXPECT_NE(
+      run(std::string(NKRENDER_EXE) + " compare --width 8 --height 8 --transport rgb,rgb --out " + dir.path, dir, out),
+      0);
+  EXPECT_NE(out.find("--transport: 'rgb' is listed twice"), std::string::npos) << out;
+  EXPECT_NE(
+      run(std::string(NKRENDER_EXE) + " compare --width 8 --height 8 --transport rgb,hsv --out " + dir.path, dir, out),
+      0);
+  EXPECT_NE(out.find("hsv"), std::string::npos) << out;
 }
 
 TEST(Compare, UnknownIntegratorIsAClearError) {

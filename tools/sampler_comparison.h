@@ -1,5 +1,5 @@
-// `nkrender compare`: one scene rendered with every integrator asked for and every sampler at the same spp,
-// against a cached reference.
+// `nkrender compare`: one scene rendered with every integrator and sampler asked for, in every transport asked
+// for, at the same spp, against a cached reference of the same transport.
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -25,15 +25,23 @@ struct CompareOptions {
   // The compared renders' integrators, each with every sampler; the reference is always path traced (its
   // cache key does not change). Every ratio is to random sampling with the first integrator.
   std::vector<std::string> integrators{"path"};  // registered integrator names
+  // The compared samplers; random is always rendered (first): it is the baseline and measures the reference's noise.
+  std::vector<std::string> samplers = nkr::sampler_names();
+  // The transports (nkr::transport_names()), each against its own reference of the same transport: the
+  // efficiency figures measure noise (spectral colour noise included), not RGB transport's bias, which is
+  // reported apart as the ΔE00 between the two references.
+  std::vector<std::string> transports{"rgb"};
+  std::string data_dir;  // dataset root for spectral transport
 };
 
 // Equal-time efficiency, 1 / (MSE × time), of a render relative to a baseline's, both MSEs corrected for
-// the reference's own noise (its MSE, mse_ref, is part of every measured MSE and is subtracted). Above 1:
+// the reference's own noise (its MSE, mse_ref, is part of every measured MSE and is subtracted; base_mse_ref
+// when the baseline's reference is another one, as RGB's for a spectral render). Above 1:
 // the render reaches a given error in less time than the baseline. NaN (null in JSON, "n/a" in tables) when
 // either error is within the reference's noise: the figure would be noise over noise.
 inline double relative_efficiency(double rmse, double seconds, double base_rmse, double base_seconds,
-                                  double mse_ref = 0) {
-  const double mse = rmse * rmse - mse_ref, base = base_rmse * base_rmse - mse_ref;
+                                  double mse_ref = 0, double base_mse_ref = -1) {
+  const double mse = rmse * rmse - mse_ref, base = base_rmse * base_rmse - (base_mse_ref < 0 ? mse_ref : base_mse_ref);
   if (!(mse > 0 && base > 0)) return std::nan("");
   return base * base_seconds / (mse * seconds);
 }
@@ -52,7 +60,7 @@ struct CompareCommand {
   std::string randomise = nkr::capitulum_randomisation_name(nkr::SamplerOptions{}.capitulum);
   std::string fresnel = nkr::to_string(nkr::FresnelMode::lut);
   std::string multiscatter = nkr::to_string(nkr::MetalLibrary{}.multiscatter);
-  std::string manifest, data_dir;
+  std::string manifest;
 };
 
 // Registers `compare` and its options on `app`; run_compare_command does the work when it was given.
