@@ -19,7 +19,7 @@ add_dependencies(nkc_tests nkc nkrender nkenv nksampling nkreport example_lookup
 gtest_discover_tests(nkc_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
 
 add_executable(nkrender_tests render_test.cpp spectral_test.cpp sampler_test.cpp fuzz_regression_test.cpp rough_render_test.cpp film_render_test.cpp environment_test.cpp cheap_fresnel_test.cpp)
-target_sources(nkrender_tests PRIVATE mesh_test.cpp hardening_test.cpp)
+target_sources(nkrender_tests PRIVATE mesh_test.cpp hardening_test.cpp env_spectral_test.cpp)
 target_link_libraries(nkrender_tests PRIVATE nkrender_lib nk_microfacet GTest::gtest_main)
 target_compile_definitions(nkrender_tests PRIVATE TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 target_sources(nkrender_tests PRIVATE bdpt_test.cpp compare_test.cpp rings_and_coins_test.cpp interreflections_test.cpp)

@@ -1,5 +1,6 @@
 // nkenv: writes the environments nkrender lights scenes with, as lat-long OpenEXR images (the mapping of
-// lib/render/environment.h): a studio of soft boxes, or a clear sky with a sun. See docs/nkrender.md, "Environment light and nkenv".
+// lib/render/environment.h): a studio of soft boxes, or a clear sky with a sun. See docs/nkrender.md, "Environment
+// light and nkenv".
 #include <ImfHeader.h>
 #include <ImfStandardAttributes.h>
 #include <ImfStringAttribute.h>
@@ -44,7 +45,13 @@ void write(const std::string& path, const nkr::LatLongImage& img, const std::str
            Imf::StringAttribute("lat-long, +y up: v = theta/pi from +y (top row up), u = 1/2 + atan2(x, -z)/(2 pi): "
                                 "the centre is -z, +x at u = 3/4; linear sRGB"));
   for (const auto& [k, v] : extra) h.insert("nkenv_" + k, Imf::StringAttribute(v));
-  nk::write_exr_rgb(path, h, img.rgb);
+  if (!img.bands_nm.empty())
+    h.insert("nkenv_spectral", Imf::StringAttribute(fmt::format(
+                                   "S0 channels: the emitted spectrum at {} bands, {:g}-{:g} nm, half; relative "
+                                   "unit: XYZ = integral of S0 x cmf dnm / integral of ybar dnm, the RGB "
+                                   "channels being that XYZ in linear sRGB",
+                                   img.bands_nm.size(), img.bands_nm.front(), img.bands_nm.back())));
+  nkr::write_lat_long_exr(path, h, img);
   if (png) {
     const std::string p = (std::filesystem::path(path).replace_extension(".png")).string();
     nk::write_png_srgb(p, img.width, img.height, img.rgb);
@@ -62,6 +69,7 @@ std::string joined(int argc, char** argv) {
 struct Common {
   std::string cie = std::string(NKC_SOURCE_DIR) + "/cie/catalog.json", data_dir;
   bool png = false;
+  float band_step = nkr::kDefaultBandStepNm;
 };
 
 void add_common(CLI::App* c, Common& common, std::string& out, int& width, int& height) {
@@ -74,6 +82,11 @@ void add_common(CLI::App* c, Common& common, std::string& out, int& width, int& 
   c->add_option("--cie", common.cie, "colorimetry catalog (the observer's table)")->capture_default_str();
   c->add_option("--data-dir", common.data_dir, "data root where the catalog's tables are");
   c->add_flag("--png", common.png, "also write an sRGB PNG preview beside it (clamped)");
+  c->add_option("--spectral-step", common.band_step,
+                "spacing of the emitted spectrum's bands (S0 channels from 360 nm to 830 nm, read by spectral "
+                "transport), nm; 0: RGB only")
+      ->capture_default_str()
+      ->check(range(0.0f, 100.0f));
 }
 
 struct StudioCommand {
@@ -161,6 +174,7 @@ int run_studio(StudioCommand& c, const nk::Observer& obs, const nk::WavelengthGr
     c.settings.boxes.clear();
     for (const std::string& b : c.boxes) c.settings.boxes.push_back(parse_box(b));
   }
+  c.settings.bands_nm = nkr::spectral_bands(common.band_step);
   const nkr::LatLongImage img = nkr::make_studio(c.settings, obs, grid);
   std::string list;
   for (const auto& b : c.settings.boxes)
@@ -169,24 +183,26 @@ int run_studio(StudioCommand& c, const nk::Observer& obs, const nk::WavelengthGr
   write(c.out, img, "studio", command, obs.name,
         {{"boxes", list}, {"colour", "blackbody through the observer, XYZ -> linear sRGB, no white balance"}},
         common.png);
-  std::printf("nkenv: studio %dx%d, %zu soft boxes -> %s\n", img.width, img.height, c.settings.boxes.size(),
-              c.out.c_str());
+  std::printf("nkenv: studio %dx%d, %zu soft boxes, %zu spectral bands -> %s\n", img.width, img.height,
+              c.settings.boxes.size(), img.bands_nm.size(), c.out.c_str());
   return 0;
 }
 
-int run_sky(const nkr::SkySettings& sky, const std::string& out, const nk::Observer& obs,
-            const nk::WavelengthGrid& grid, const Common& common, const std::string& command) {
+int run_sky(nkr::SkySettings sky, const std::string& out, const nk::Observer& obs, const nk::WavelengthGrid& grid,
+            const Common& common, const std::string& command) {
   nkr::SkyInfo info;
+  sky.bands_nm = nkr::spectral_bands(common.band_step);
   const nkr::LatLongImage img = nkr::make_sky(sky, obs, grid, &info);
   const std::vector<std::pair<std::string, std::string>> extra = {
       {"model", "Preetham, Shirley & Smits 1999 sky; sun 5778 K blackbody, 128 klx, Rayleigh + aerosol transmittance"},
       {"kcd_per_unit", fmt::format("{:.6g}", info.kcd_per_unit)}};
   write(out, img, "sky", command, obs.name, extra, common.png);
   std::printf(
-      "nkenv: sky %dx%d, T %g, sun at %g deg elevation, %g azimuth: sun %.1f klx + sky %.1f klx on the ground (1 "
+      "nkenv: sky %dx%d, %zu spectral bands, T %g, sun at %g deg elevation, %g azimuth: sun %.1f klx + sky %.1f klx on "
+      "the ground (1 "
       "unit = %.4g kcd/m2) -> %s\n",
-      img.width, img.height, sky.turbidity, sky.sun_elevation_deg, sky.sun_azimuth_deg, info.sun_illuminance_klx,
-      info.sky_illuminance_klx, info.kcd_per_unit, out.c_str());
+      img.width, img.height, img.bands_nm.size(), sky.turbidity, sky.sun_elevation_deg, sky.sun_azimuth_deg,
+      info.sun_illuminance_klx, info.sky_illuminance_klx, info.kcd_per_unit, out.c_str());
   return 0;
 }
 

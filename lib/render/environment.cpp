@@ -1,5 +1,9 @@
 #include "environment.h"
 
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfInputFile.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -121,7 +125,28 @@ Color EnvironmentMap::texel(int i, int j) const {
   const size_t k = static_cast<size_t>(j) * width_ + i;
   const float* p = &rgb_[k * 3];
   const PathSpectrum* s = path_spectrum();
+  if (s && band_values_) return band_lanes(k, *s) * intensity_;
   return (s && !spectra_.empty() ? s->lanes(spectra_[k]) : Color{p[0], p[1], p[2]}) * intensity_;
+}
+
+Color EnvironmentMap::band_lanes(size_t k, const PathSpectrum& p) const {
+  const int nb = static_cast<int>(bands_nm_.size());
+  const float* v = band_values_->data() + k * nb;
+  const float first = bands_nm_.front(), step = (bands_nm_.back() - first) / (nb - 1);
+  float out[4];
+  for (int i = 0; i < 4; ++i) {
+    const float t = std::clamp((p.nm[i] - first) / step, 0.0f, static_cast<float>(nb - 1));
+    const int b = std::min(static_cast<int>(t), nb - 2);
+    out[i] = (v[b] + (t - b) * (v[b + 1] - v[b])) * band_scale_;
+  }
+  return {out[0], out[1], out[2], out[3]};
+}
+
+void EnvironmentMap::set_spectra(std::vector<float> bands_nm, std::vector<float> values) {
+  if (bands_nm.size() < 2 || values.size() != bands_nm.size() * width_ * height_)
+    throw std::invalid_argument("EnvironmentMap: expected at least two bands and width × height × bands values");
+  bands_nm_ = std::move(bands_nm);
+  band_values_ = std::make_shared<const std::vector<float>>(std::move(values));
 }
 
 namespace {
@@ -155,6 +180,104 @@ float EnvironmentMap::pdf(V3 d) const {
   return distribution_.pdf(cell(uv.x, width_), cell(uv.y, height_)) / (2 * kPi * kPi * sin_theta);
 }
 
+namespace {
+
+// The wavelength of an emissive channel "S0.<λ>nm" (Fichet et al. 2021: the decimal separator a comma), or
+// −1 when the channel is not one; throws naming a channel that starts so but does not parse.
+double emissive_wavelength(const std::string& path, const std::string& name) {
+  if (name.rfind("S0.", 0) != 0) return -1;
+  std::string number = name.substr(3);
+  const bool nm = number.size() > 2 && number.compare(number.size() - 2, 2, "nm") == 0;
+  if (nm) number.resize(number.size() - 2);
+  std::replace(number.begin(), number.end(), ',', '.');
+  size_t used = 0;
+  double v = -1;
+  try {
+    v = std::stod(number, &used);
+  } catch (const std::exception&) {
+  }
+  if (!nm || used != number.size() || !(v > 0) || !std::isfinite(v))
+    throw nk::InputError(
+        path, 0,
+        "spectral channel '" + name + "': expected S0.<wavelength>nm with a decimal comma, e.g. S0.550,000000nm");
+  return v;
+}
+
+struct Band {
+  double nm;
+  std::string channel;
+};
+
+// The file's emissive bands by wavelength, checked: distinct, uniformly spaced, covering 360-830 nm.
+std::vector<Band> emissive_bands(const std::string& path, const Imf::Header& h) {
+  std::vector<Band> bands;
+  for (auto it = h.channels().begin(); it != h.channels().end(); ++it) {
+    const double nm = emissive_wavelength(path, it.name());
+    if (nm > 0) bands.push_back({nm, it.name()});
+  }
+  if (bands.empty()) return bands;
+  std::sort(bands.begin(), bands.end(), [](const Band& a, const Band& b) { return a.nm < b.nm; });
+  if (bands.size() < 2)
+    throw nk::InputError(path, 0,
+                         "spectral channel '" + bands[0].channel + "' is alone: expected bands over 360-830 nm");
+  for (size_t i = 1; i < bands.size(); ++i)
+    if (!(bands[i].nm > bands[i - 1].nm))
+      throw nk::InputError(path, 0,
+                           "spectral channels '" + bands[i - 1].channel + "' and '" + bands[i].channel +
+                               "' have the same wavelength: expected strictly increasing wavelengths");
+  const double step = bands[1].nm - bands[0].nm;
+  for (size_t i = 2; i < bands.size(); ++i)
+    if (std::abs(bands[i].nm - bands[i - 1].nm - step) > 1e-3 * step)
+      throw nk::InputError(path, 0,
+                           "spectral channel '" + bands[i].channel + "' is " +
+                               std::to_string(bands[i].nm - bands[i - 1].nm) + " nm after '" + bands[i - 1].channel +
+                               "', the first bands " + std::to_string(step) +
+                               " nm apart: expected uniformly spaced bands (is one missing?)");
+  if (bands.front().nm > 360 || bands.back().nm < 830)
+    throw nk::InputError(path, 0,
+                         "spectral channels from '" + bands.front().channel + "' to '" + bands.back().channel +
+                             "': expected bands covering 360-830 nm, the wavelengths spectral transport samples");
+  return bands;
+}
+
+// Reads the emissive bands into `map` (none: the map stays RGB-only).
+void read_spectra(const std::string& path, EnvironmentMap& map) {
+  std::vector<Band> bands;
+  std::vector<float> values;
+  const int w = map.width(), h = map.height();
+  try {
+    Imf::InputFile file(path.c_str());
+    bands = emissive_bands(path, file.header());
+    if (bands.empty()) return;
+    const size_t nb = bands.size(), px = nb * sizeof(float);
+    values.assign(static_cast<size_t>(w) * h * nb, 0.0f);
+    const auto box = file.header().dataWindow();
+    Imf::FrameBuffer fb;
+    for (size_t b = 0; b < nb; ++b)
+      fb.insert(bands[b].channel, Imf::Slice::Make(Imf::FLOAT, values.data() + b, box, px, px * w));
+    file.setFrameBuffer(fb);
+    file.readPixels(box.min.y, box.max.y);
+  } catch (const nk::InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw nk::InputError(path, 0, std::string("cannot read the spectral channels: ") + e.what());
+  }
+  const size_t nb = bands.size();
+  for (size_t i = 0; i < values.size(); ++i)
+    if (!(values[i] >= 0) || !std::isfinite(values[i])) {
+      const size_t px = i / nb;
+      throw nk::InputError(path, 0,
+                           "spectral channel '" + bands[i % nb].channel + "' at row " + std::to_string(px / w) +
+                               ", column " + std::to_string(px % w) + " has " + std::to_string(values[i]) +
+                               ": expected finite, non-negative radiance");
+    }
+  std::vector<float> nm;
+  for (const Band& b : bands) nm.push_back(static_cast<float>(b.nm));
+  map.set_spectra(std::move(nm), std::move(values));
+}
+
+}  // namespace
+
 EnvironmentMap load_environment_map(const std::string& path, float rotation_deg, float intensity) {
   int width = 0, height = 0;
   std::vector<float> rgb = nk::read_exr_rgb(path, width, height);
@@ -166,7 +289,9 @@ EnvironmentMap load_environment_map(const std::string& path, float rotation_deg,
                                " has " + "RGB"[i % 3] + " = " + std::to_string(rgb[i]) +
                                ": expected finite, non-negative radiance");
     }
-  return EnvironmentMap(width, height, std::move(rgb), rotation_deg, intensity);
+  EnvironmentMap map(width, height, std::move(rgb), rotation_deg, intensity);
+  read_spectra(path, map);
+  return map;
 }
 
 }  // namespace nkr

@@ -14,7 +14,10 @@
 // Radiance in a direction is its pixel's value × intensity, constant over the pixel (no filtering): exactly
 // the function the distribution is built from. Values are taken to be in the scene's working RGB space (the
 // metals' space, sRGB unless the LUTs say otherwise); negative and non-finite values count as 0.
+// A map may also carry each texel's spectrum (nkenv writes them, environment_generators.h): spectral transport
+// then takes a texel's radiance at a lane's wavelength from its bands, RGB transport never looks at them.
 #pragma once
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -80,6 +83,16 @@ class EnvironmentMap {
     for (size_t k = 0; k < spectra_.size(); ++k)
       spectra_[k] = emitter(Color{rgb_[k * 3], rgb_[k * 3 + 1], rgb_[k * 3 + 2]});
   }
+  // Each texel's spectral radiance on bands_nm (uniformly spaced, increasing; width × height × bands values,
+  // texel-major) in environment_generators.h's unit. In spectral transport a texel's radiance at λ is the
+  // bands' linear interpolation (held beyond the first and last) × band_scale, instead of its RGB's uplift;
+  // sampling stays on the RGB luminance (it is only a density). band_scale = ∫ S ȳ dλ / ∫ ȳ dλ of the film
+  // (SpectralTransport::band_scale): what makes a spectrum of XYZ = sRGB (1, 1, 1) render as the RGB (1, 1, 1)
+  // emitter, the illuminant S, does.
+  void set_spectra(std::vector<float> bands_nm, std::vector<float> values);
+  void set_band_scale(float s) { band_scale_ = s; }
+  bool has_spectra() const { return band_values_ != nullptr; }
+  const std::vector<float>& bands_nm() const { return bands_nm_; }
   int width() const { return width_; }
   int height() const { return height_; }
 
@@ -87,6 +100,10 @@ class EnvironmentMap {
   int width_, height_;
   std::vector<float> rgb_;
   std::vector<RgbSpectrum> spectra_;  // empty in RGB transport
+  std::vector<float> bands_nm_;
+  std::shared_ptr<const std::vector<float>> band_values_;  // shared: the spectral copy of the map keeps them
+  float band_scale_ = 1;
+  Color band_lanes(size_t texel, const PathSpectrum& p) const;
   float cos_rot_, sin_rot_, intensity_;
   Distribution2D distribution_;
   V3 to_image(V3 d) const;  // world → the image's frame: R_y(−rotation)
@@ -100,6 +117,10 @@ inline float luminance(V3 c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * 
 
 // Reads an RGB OpenEXR lat-long map (nk::read_exr_rgb); throws naming the file, and for a texel that is NaN,
 // infinite or negative, its row and column (the constructor, for generated maps, clamps those to zero).
+// Emissive spectral channels in the layout of Fichet et al. 2021 ("S0.550,000000nm"; other Stokes components
+// and reflective channels are ignored) are read too: they must parse, have distinct, uniformly spaced
+// wavelengths covering 360-830 nm (a gap is a missing band) and finite, non-negative values, or the error names
+// the file and the channel.
 EnvironmentMap load_environment_map(const std::string& path, float rotation_deg, float intensity);
 
 }  // namespace nkr

@@ -1,9 +1,18 @@
 #include "environment_generators.h"
 
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfOutputFile.h>
+#include <ImfStringAttribute.h>
+#include <Imath/half.h>
+
+#include <cstdio>
 #include <stdexcept>
 
+#include "atomic_file.h"
 #include "color_space.h"
 #include "environment.h"
+#include "image_io.h"
 
 namespace nkr {
 namespace {
@@ -56,6 +65,46 @@ double smooth_ramp(double x, double feather) {  // 0 outside, 1 inside, smoothst
 
 double wrap_deg(double a) { return a - 360 * std::floor((a + 180) / 360); }  // to [−180, 180)
 
+// CIE 015:2018 Table 6, the components of daylight S0, S1, S2, 300 to 830 nm every 10 nm.
+constexpr double kDaylight[3][54] = {
+    {0.04,  6.0,   29.6,  55.3,  57.3,  61.8,  61.5,  68.8,  63.4,  65.8,  94.8,  104.8, 105.9, 96.8,
+     113.9, 125.6, 125.5, 121.3, 121.3, 113.5, 113.1, 110.8, 106.5, 108.8, 105.3, 104.4, 100.0, 96.0,
+     95.1,  89.1,  90.5,  90.3,  88.4,  84.0,  85.1,  81.9,  82.6,  84.9,  81.3,  71.9,  74.3,  76.4,
+     63.3,  71.7,  77.0,  65.2,  47.7,  68.6,  65.0,  66.0,  61.0,  53.3,  58.9,  61.9},
+    {0.02,  4.5,   22.4,  42.0,  40.6, 41.6,  38.0,  42.4,  38.5,  35.0,  43.4,  46.3,  43.9,  37.1,
+     36.7,  35.9,  32.6,  27.9,  24.3, 20.1,  16.2,  13.2,  8.6,   6.1,   4.2,   1.9,   0.0,   -1.6,
+     -3.5,  -3.5,  -5.8,  -7.2,  -8.6, -9.5,  -10.9, -10.7, -12.0, -14.0, -13.6, -12.0, -13.3, -12.9,
+     -10.6, -11.6, -12.2, -10.2, -7.8, -11.2, -10.4, -10.6, -9.7,  -8.3,  -9.3,  -9.8},
+    {0.0,  2.0,  4.0,  8.5,  7.8,  6.7,  5.3,  6.1,  3.0, 1.2, -1.1, -0.5, -0.7, -1.2, -2.6, -2.9, -2.8, -2.6,
+     -2.6, -1.8, -1.5, -1.3, -1.2, -1.0, -0.5, -0.3, 0.0, 0.2, 0.5,  2.1,  3.2,  4.1,  4.7,  5.1,  6.7,  7.3,
+     8.6,  9.8,  10.2, 8.3,  9.6,  8.5,  7.0,  7.6,  8.0, 6.7, 5.2,  7.4,  6.8,  7.0,  6.4,  5.5,  6.1,  6.5}};
+
+double observer_y_sum(const nk::Observer& o) {
+  double y = 0;
+  for (double v : o.y) y += v;
+  return y;
+}
+
+// Planck's spectrum at `kelvin` and luminance `luminance` in the header's unit, at nm.
+struct PlanckSpectrum {
+  double kelvin, factor;
+  PlanckSpectrum(double k, double luminance, const nk::Observer& o, const nk::WavelengthGrid& g) : kelvin(k) {
+    double y = 0;
+    for (int i = 0; i < g.size(); ++i) y += planck(g.at(i), k) * o.y[i];
+    factor = luminance * observer_y_sum(o) / y;
+  }
+  double operator()(double nm) const { return factor * planck(nm, kelvin); }
+};
+
+std::vector<double> daylight_on_bands(const std::array<double, 3>& c, const std::vector<float>& bands) {
+  std::vector<double> v;
+  for (float nm : bands) {
+    const auto s = daylight_components(nm);
+    v.push_back(c[0] * s[0] + c[1] * s[1] + c[2] * s[2]);
+  }
+  return v;
+}
+
 void put(LatLongImage& img, int i, int j, V3 v) {
   float* p = &img.rgb[(static_cast<size_t>(j) * img.width + i) * 3];
   p[0] = v.x, p[1] = v.y, p[2] = v.z;
@@ -89,6 +138,42 @@ nk::Observer analytic_observer(const nk::WavelengthGrid& grid) {
   return o;
 }
 
+std::vector<float> spectral_bands(float step_nm) {
+  if (!(step_nm >= 0 && step_nm <= 470)) throw std::invalid_argument("spectral band step: expected 0-470 nm");
+  std::vector<float> nm;
+  if (step_nm == 0) return nm;
+  for (int k = 0; nm.empty() || nm.back() < 830; ++k) nm.push_back(360 + step_nm * k);
+  return nm;
+}
+
+std::array<double, 3> daylight_components(double nm) {
+  const double t = std::clamp((nm - 300) / 10, 0.0, 53.0);
+  const int i = std::min(static_cast<int>(t), 52);
+  const double a = t - i;
+  std::array<double, 3> s;
+  for (int k = 0; k < 3; ++k) s[k] = kDaylight[k][i] + a * (kDaylight[k][i + 1] - kDaylight[k][i]);
+  return s;
+}
+
+namespace {
+// XYZ → the daylight components' weights: the inverse of their tristimulus values' matrix.
+nk::Mat3 daylight_inverse(const nk::Observer& o, const nk::WavelengthGrid& grid) {
+  nk::Mat3 a{};  // a[i][j]: component j's tristimulus value i, in the header's unit
+  const double ybar = observer_y_sum(o);
+  for (int l = 0; l < grid.size(); ++l) {
+    const auto s = daylight_components(grid.at(l));
+    const double cmf[3] = {o.x[l], o.y[l], o.z[l]};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) a[i][j] += s[j] * cmf[i] / ybar;
+  }
+  return nk::inverse(a);
+}
+}  // namespace
+
+std::array<double, 3> daylight_fit(const nk::Vec3& xyz, const nk::Observer& o, const nk::WavelengthGrid& grid) {
+  return nk::mul(daylight_inverse(o, grid), xyz);
+}
+
 V3 blackbody_srgb(double kelvin, const nk::Observer& observer, const nk::WavelengthGrid& grid) {
   if (!(kelvin >= 500 && kelvin <= 1e5))
     throw std::invalid_argument("colour temperature: expected 500-100000 K, got " + std::to_string(kelvin));
@@ -109,6 +194,39 @@ std::vector<SoftBox> default_soft_boxes() {
   };
 }
 
+namespace {
+
+// A studio texel's make-up: the gradient's mean grey and each box's mean weight over its sub-samples.
+struct StudioTexel {
+  double grey = 0;
+  std::vector<double> box;
+};
+
+// The spectra of studio texels: grey × the white daylight + Σ weight × the box's Planck spectrum, per band.
+void studio_spectra(const StudioSettings& s, const std::vector<StudioTexel>& texels, const nk::Observer& observer,
+                    const nk::WavelengthGrid& grid, LatLongImage& img) {
+  const size_t nb = s.bands_nm.size();
+  img.bands_nm = s.bands_nm;
+  if (nb == 0) return;
+  static const nk::Mat3 to_xyz = nk::rgb_to_xyz(nk::color_space("srgb"));
+  const std::vector<double> white =
+      daylight_on_bands(daylight_fit(nk::mul(to_xyz, nk::Vec3{1, 1, 1}), observer, grid), s.bands_nm);
+  std::vector<std::vector<double>> box(s.boxes.size());
+  for (size_t k = 0; k < s.boxes.size(); ++k) {
+    const PlanckSpectrum p(s.boxes[k].kelvin, s.boxes[k].luminance, observer, grid);
+    for (float nm : s.bands_nm) box[k].push_back(p(nm));
+  }
+  img.spectral.assign(texels.size() * nb, 0.0f);
+  for (size_t t = 0; t < texels.size(); ++t)
+    for (size_t b = 0; b < nb; ++b) {
+      double v = texels[t].grey * white[b];
+      for (size_t k = 0; k < box.size(); ++k) v += texels[t].box[k] * box[k][b];
+      img.spectral[t * nb + b] = static_cast<float>(std::max(0.0, v));
+    }
+}
+
+}  // namespace
+
 LatLongImage make_studio(const StudioSettings& s, const nk::Observer& observer, const nk::WavelengthGrid& grid) {
   check_size(s.width, s.height);
   std::vector<V3> colour;
@@ -117,11 +235,14 @@ LatLongImage make_studio(const StudioSettings& s, const nk::Observer& observer, 
       throw std::invalid_argument("soft box: expected a positive size and a non-negative luminance");
     colour.push_back(blackbody_srgb(b.kelvin, observer, grid) * b.luminance);
   }
-  LatLongImage img{s.width, s.height, std::vector<float>(static_cast<size_t>(s.width) * s.height * 3)};
+  LatLongImage img{s.width, s.height, std::vector<float>(static_cast<size_t>(s.width) * s.height * 3), {}, {}};
+  std::vector<StudioTexel> texels(s.bands_nm.empty() ? 0 : static_cast<size_t>(s.width) * s.height,
+                                  StudioTexel{0, std::vector<double>(s.boxes.size(), 0.0)});
   constexpr int kSub = 4;
   for (int j = 0; j < s.height; ++j)
     for (int i = 0; i < s.width; ++i) {
       V3 sum{0, 0, 0};
+      StudioTexel* texel = texels.empty() ? nullptr : &texels[static_cast<size_t>(j) * s.width + i];
       for (int a = 0; a < kSub; ++a)
         for (int b = 0; b < kSub; ++b) {
           const double u = (i + (b + 0.5) / kSub) / s.width, v = (j + (a + 0.5) / kSub) / s.height;
@@ -129,16 +250,19 @@ LatLongImage make_studio(const StudioSettings& s, const nk::Observer& observer, 
           const double grey = elevation >= 0 ? s.horizon + (s.zenith - s.horizon) * elevation / 90
                                              : s.horizon + (s.nadir - s.horizon) * -elevation / 90;
           sum += V3{1, 1, 1} * static_cast<float>(grey);
+          if (texel) texel->grey += static_cast<float>(grey) / (kSub * kSub);
           for (size_t k = 0; k < s.boxes.size(); ++k) {
             const SoftBox& box = s.boxes[k];
             const double w =
                 smooth_ramp(box.width_deg / 2 - std::abs(wrap_deg(azimuth - box.azimuth_deg)), s.feather_deg) *
                 smooth_ramp(box.height_deg / 2 - std::abs(elevation - box.elevation_deg), s.feather_deg);
             if (w > 0) sum += colour[k] * static_cast<float>(w);
+            if (w > 0 && texel) texel->box[k] += static_cast<float>(w) / (kSub * kSub);
           }
         }
       put(img, i, j, sum / (kSub * kSub));
     }
+  studio_spectra(s, texels, observer, grid, img);
   return img;
 }
 
@@ -156,6 +280,19 @@ V3 horizontal_irradiance(const LatLongImage& img) {
     }
   }
   return {static_cast<float>(e[0]), static_cast<float>(e[1]), static_cast<float>(e[2])};
+}
+
+std::vector<double> horizontal_spectral_irradiance(const LatLongImage& img) {
+  const size_t nb = img.bands_nm.size();
+  std::vector<double> e(nb, 0.0);
+  const double dphi = 2 * kPiD / img.width;
+  for (int j = 0; j < img.height / 2; ++j) {  // the horizon is a row boundary (check_size)
+    const double t0 = j * kPiD / img.height, t1 = (j + 1) * kPiD / img.height;
+    const double w = dphi * (std::sin(t1) * std::sin(t1) - std::sin(t0) * std::sin(t0)) / 2;
+    for (size_t t = static_cast<size_t>(j) * img.width; t < static_cast<size_t>(j + 1) * img.width; ++t)
+      for (size_t b = 0; b < nb; ++b) e[b] += img.spectral[t * nb + b] * w;
+  }
+  return e;
 }
 
 namespace {
@@ -193,20 +330,27 @@ struct PreethamSky {
 };
 
 // The sun: 5778 K through Rayleigh and aerosol extinction at Kasten's air mass (Preetham et al. 1999, A.2;
-// λ in µm, Ångström α = 1.3, β = 0.04608 T − 0.04586), scaled to 128 klx outside the atmosphere. Returns its
-// illuminance at normal incidence in klx, per channel.
-V3 sun_normal_illuminance(double T, double ts, const nk::Observer& observer, const nk::WavelengthGrid& grid) {
-  const double air_mass = 1 / (std::cos(ts) + 0.15 * std::pow(93.885 - ts / kDeg, -1.253));
-  const double beta = 0.04608 * T - 0.04586;
-  std::vector<double> above, below;
-  for (int i = 0; i < grid.size(); ++i) {
-    const double um = grid.at(i) / 1000, p = planck(grid.at(i), 5778);
-    above.push_back(p);
-    below.push_back(p * std::exp(-air_mass * (0.008735 * std::pow(um, -4.08) + beta * std::pow(um, -1.3))));
+// λ in µm, Ångström α = 1.3, β = 0.04608 T − 0.04586), scaled to 128 klx outside the atmosphere.
+struct SunSpectrum {
+  double air_mass, beta, to_klx = 1;
+  SunSpectrum(double T, double ts, const nk::Observer& observer, const nk::WavelengthGrid& grid)
+      : air_mass(1 / (std::cos(ts) + 0.15 * std::pow(93.885 - ts / kDeg, -1.253))), beta(0.04608 * T - 0.04586) {
+    std::vector<double> above;
+    for (int i = 0; i < grid.size(); ++i) above.push_back(planck(grid.at(i), 5778));
+    to_klx = 128 / spectrum_to_xyz(above, observer)[1];
   }
+  double transmitted(double nm) const {  // times to_klx: klx per unit of spectrum_to_xyz's sum
+    const double um = nm / 1000;
+    return planck(nm, 5778) * std::exp(-air_mass * (0.008735 * std::pow(um, -4.08) + beta * std::pow(um, -1.3)));
+  }
+};
+
+// The sun's illuminance at normal incidence in klx, per channel.
+V3 sun_normal_illuminance(const SunSpectrum& sun, const nk::Observer& observer, const nk::WavelengthGrid& grid) {
+  std::vector<double> below;
+  for (int i = 0; i < grid.size(); ++i) below.push_back(sun.transmitted(grid.at(i)));
   nk::Vec3 sun_xyz = spectrum_to_xyz(below, observer);
-  const double to_klx = 128 / spectrum_to_xyz(above, observer)[1];
-  for (double& v : sun_xyz) v *= to_klx;
+  for (double& v : sun_xyz) v *= sun.to_klx;
   return xyz_to_srgb(sun_xyz);
 }
 
@@ -260,14 +404,48 @@ void check_sky(const SkySettings& s) {
 
 }  // namespace
 
+namespace {
+
+// The sky's spectra (SkySettings::bands_nm): each sky texel's daylight_fit to its XYZ plus the sun disk's
+// coverage × its spectrum, times `scale`; below the horizon the ground, albedo / π × the spectral irradiance.
+void sky_spectra(const SkySettings& s, const LatLongImage& sky_img, const std::vector<float>& coverage,
+                 const std::vector<double>& sun_radiance, double scale, const nk::Observer& observer,
+                 const nk::WavelengthGrid& grid, LatLongImage& img) {
+  const size_t nb = s.bands_nm.size();
+  img.bands_nm = s.bands_nm;
+  if (nb == 0) return;
+  static const nk::Mat3 to_xyz = nk::rgb_to_xyz(nk::color_space("srgb"));
+  std::vector<std::array<double, 3>> components;
+  for (float nm : s.bands_nm) components.push_back(daylight_components(nm));
+  const nk::Mat3 fit = daylight_inverse(observer, grid);
+  img.spectral.assign(static_cast<size_t>(s.width) * s.height * nb, 0.0f);
+  const size_t half = static_cast<size_t>(s.width) * (s.height / 2);
+  for (size_t t = 0; t < half; ++t) {
+    const float* p = &sky_img.rgb[t * 3];
+    const nk::Vec3 c = nk::mul(fit, nk::mul(to_xyz, nk::Vec3{p[0], p[1], p[2]}));
+    for (size_t b = 0; b < nb; ++b) {
+      const auto& d = components[b];
+      const double v = c[0] * d[0] + c[1] * d[1] + c[2] * d[2] + coverage[t] * sun_radiance[b];
+      img.spectral[t * nb + b] = static_cast<float>(std::max(0.0, v * scale));
+    }
+  }
+  const std::vector<double> e = horizontal_spectral_irradiance(img);
+  for (size_t t = half; t < static_cast<size_t>(s.width) * s.height; ++t)
+    for (size_t b = 0; b < nb; ++b) img.spectral[t * nb + b] = static_cast<float>(e[b] * s.ground_albedo / kPiD);
+}
+
+}  // namespace
+
 LatLongImage make_sky(const SkySettings& s, const nk::Observer& observer, const nk::WavelengthGrid& grid,
                       SkyInfo* info) {
   check_sky(s);
   const double T = s.turbidity, ts = (90 - s.sun_elevation_deg) * kDeg;
   const PreethamSky sky(T, ts, direction(s.sun_azimuth_deg * kDeg, s.sun_elevation_deg * kDeg));
-  const V3 sun_normal = sun_normal_illuminance(T, ts, observer, grid);  // klx at normal incidence, per channel
+  const SunSpectrum sun(T, ts, observer, grid);
+  const V3 sun_normal = sun_normal_illuminance(sun, observer, grid);  // klx at normal incidence, per channel
 
-  LatLongImage sky_img{s.width, s.height, std::vector<float>(static_cast<size_t>(s.width) * s.height * 3, 0.0f)};
+  LatLongImage sky_img{
+      s.width, s.height, std::vector<float>(static_cast<size_t>(s.width) * s.height * 3, 0.0f), {}, {}};
   LatLongImage sun_img = sky_img;
   const int half = s.height / 2;
   std::vector<float> coverage(static_cast<size_t>(s.width) * half, 0.0f);
@@ -281,13 +459,66 @@ LatLongImage make_sky(const SkySettings& s, const nk::Observer& observer, const 
   // Normalise: horizontal illuminance π. The ground below the horizon reflects what falls on it.
   const V3 e_sky = horizontal_irradiance(sky_img), e_sun = horizontal_irradiance(sun_img), e = e_sky + e_sun;
   const double scale = kPiD / luminance(e);
-  LatLongImage img{s.width, s.height, std::vector<float>(sky_img.rgb.size())};
+  LatLongImage img{s.width, s.height, std::vector<float>(sky_img.rgb.size()), {}, {}};
   const V3 ground = e * static_cast<float>(s.ground_albedo / kPiD * scale);
   for (int j = 0; j < s.height; ++j)
     for (int i = 0; i < s.width; ++i)
       put(img, i, j, j < half ? (get(sky_img, i, j) + get(sun_img, i, j)) * static_cast<float>(scale) : ground);
+  std::vector<double> sun_bands;  // the disk's spectral radiance, in the header's unit (spectrum_to_xyz has no ∫ ȳ)
+  for (float nm : s.bands_nm)
+    sun_bands.push_back(sun.transmitted(nm) * sun.to_klx * observer_y_sum(observer) / sun_solid_angle);
+  sky_spectra(s, sky_img, coverage, sun_bands, scale, observer, grid, img);
   if (info) *info = {1 / scale, luminance(e_sun), luminance(e_sky), sun_radiance * static_cast<float>(scale)};
   return img;
+}
+
+namespace {
+// "S0.550,000000nm": Fichet et al. 2021 §3.1, the emissive (unpolarised: Stokes S0) channel at 550 nm, its
+// decimal separator a comma because '.' separates OpenEXR layers.
+std::string spectral_channel_name(float nm) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "S0.%.6fnm", static_cast<double>(nm));
+  std::string s = buf;
+  s[s.find('.', 3)] = ',';
+  return s;
+}
+}  // namespace
+
+void write_lat_long_exr(const std::string& path, Imf::Header header, const LatLongImage& img, bool half_spectral) {
+  const size_t nb = img.bands_nm.size(), n = static_cast<size_t>(img.width) * img.height;
+  if (img.rgb.size() != n * 3 || img.spectral.size() != n * nb)
+    throw std::logic_error(path + ": the image's channels do not match its size");
+  if (nb == 0) return nk::write_exr_rgb(path, header, img.rgb);
+  header.insert("spectralLayoutVersion", Imf::StringAttribute("1.0"));
+  header.insert("emissiveUnits", Imf::StringAttribute("W.m^-2.sr^-1"));
+  for (const char* c : {"R", "G", "B"}) header.channels().insert(c, Imf::Channel(Imf::FLOAT));
+  const Imf::PixelType type = half_spectral ? Imf::HALF : Imf::FLOAT;
+  for (float nm : img.bands_nm) header.channels().insert(spectral_channel_name(nm), Imf::Channel(type));
+  std::vector<Imath::half> halves;
+  if (half_spectral) halves.assign(img.spectral.begin(), img.spectral.end());
+  nk::write_atomically(path, [&](const std::string& tmp) {
+    try {
+      Imf::OutputFile file(tmp.c_str(), header);
+      Imf::FrameBuffer fb;
+      char* rgb = const_cast<char*>(reinterpret_cast<const char*>(img.rgb.data()));
+      const size_t px = 3 * sizeof(float);
+      for (int c = 0; c < 3; ++c)
+        fb.insert(c == 0   ? "R"
+                  : c == 1 ? "G"
+                           : "B",
+                  Imf::Slice(Imf::FLOAT, rgb + c * sizeof(float), px, px * img.width));
+      const size_t size = half_spectral ? sizeof(Imath::half) : sizeof(float);
+      char* spectral = half_spectral ? reinterpret_cast<char*>(halves.data())
+                                     : const_cast<char*>(reinterpret_cast<const char*>(img.spectral.data()));
+      for (size_t b = 0; b < nb; ++b)
+        fb.insert(spectral_channel_name(img.bands_nm[b]),
+                  Imf::Slice(type, spectral + b * size, nb * size, nb * size * img.width));
+      file.setFrameBuffer(fb);
+      file.writePixels(img.height);
+    } catch (const std::exception& e) {
+      throw std::runtime_error(path + ": cannot write OpenEXR: " + e.what());
+    }
+  });
 }
 
 }  // namespace nkr

@@ -3,19 +3,49 @@
 // Smits 1999). Lat-long images in environment.h's mapping, linear sRGB (Rec. 709 primaries, D65 white).
 // Directions are given as azimuth (degrees, φ of environment.h: 0 towards −z, the image centre, 90 towards
 // +x) and elevation (degrees above the horizon, 90 − θ).
+// Beside the RGB, each texel's emitted spectrum on a few bands (issue #23: spectral transport renders the
+// soft boxes' and the sky's own spectra, not an uplift of their RGB). Unit: an equal-energy spectrum of value
+// 1 has luminance 1, XYZ = ∫ L(λ) (x̄, ȳ, z̄)(λ) dλ / ∫ ȳ dλ, the RGB channels being that XYZ in linear sRGB:
+// the two agree up to the bands' linear interpolation (environment_spectral_test measures it).
 #pragma once
+#include <ImfHeader.h>
+
+#include <array>
 #include <string>
 #include <vector>
 
 #include "cie.h"
+#include "color_space.h"
 #include "vecmath.h"
 
 namespace nkr {
 
 struct LatLongImage {
   int width = 0, height = 0;
-  std::vector<float> rgb;  // row-major, row 0 at the top (straight up)
+  std::vector<float> rgb;       // row-major, row 0 at the top (straight up)
+  std::vector<float> bands_nm;  // the spectral bands' wavelengths, increasing; empty: RGB only
+  std::vector<float> spectral;  // width × height × bands, texel-major, the unit above
 };
+
+// Bands every step_nm from 360 nm until 830 nm is covered (step 0: none, an RGB-only map). The default, 10 nm:
+// both spectra are smooth (environment_spectral_test's band error).
+std::vector<float> spectral_bands(float step_nm);
+constexpr float kDefaultBandStepNm = 10;
+
+// The CIE daylight components S0, S1, S2 (CIE 015:2018, Table 6; 10 nm from 300 to 830 nm), linearly
+// interpolated, at nm; clamped to the table's ends.
+std::array<double, 3> daylight_components(double nm);
+// The spectrum a S0 + b S1 + c S2 whose XYZ through the observer (the unit above) is exactly xyz: how
+// Preetham et al. 1999 (section 3.2) give their sky a spectrum, solved here for all three of XYZ at once.
+// Used for the sky and for the studio's neutral gradient (sRGB white: a D65-like daylight).
+std::array<double, 3> daylight_fit(const nk::Vec3& xyz, const nk::Observer& observer, const nk::WavelengthGrid& grid);
+
+// Writes the map as OpenEXR: R, G, B in float (as nkenv always wrote them), and when it has bands their
+// spectra as emissive channels "S0.550,000000nm" in the layout of Fichet, Pacanowski & Wilkie, "An OpenEXR
+// Layout for Spectral Images" (JCGT 10(3), 2021), with its spectralLayoutVersion and emissiveUnits attributes;
+// `half_spectral` stores them in half (a third of float's size; environment_spectral_test measures the error).
+void write_lat_long_exr(const std::string& path, Imf::Header header, const LatLongImage& img,
+                        bool half_spectral = true);
 
 // The CIE 1931 observer approximated by Wyman, Sloan & Shirley 2013's multi-lobe Gaussian fit (JCGT 2(2),
 // "Simple analytic approximations to the CIE XYZ colour matching functions"): what nkenv uses when the
@@ -39,8 +69,10 @@ struct StudioSettings {
   std::vector<SoftBox> boxes = default_soft_boxes();
   float zenith = 0.05f, horizon = 0.015f, nadir = 0.005f;  // a neutral grey gradient, linear in elevation
   float feather_deg = 2;                                   // each box edge ramps up over this width (smoothstep)
+  std::vector<float> bands_nm = spectral_bands(kDefaultBandStepNm);  // empty: no spectra
 };
-// Each pixel is the mean of 4 × 4 samples inside it (anti-aliased box edges).
+// Each pixel is the mean of 4 × 4 samples inside it (anti-aliased box edges). Spectra: each box's Planck
+// spectrum at its luminance, the gradient daylight_fit's sRGB white.
 LatLongImage make_studio(const StudioSettings& s, const nk::Observer& observer, const nk::WavelengthGrid& grid);
 
 struct SkySettings {
@@ -49,6 +81,7 @@ struct SkySettings {
   float sun_elevation_deg = 35, sun_azimuth_deg = 135;
   float sun_radius_deg = 0.5f;  // the real sun is 0.2666°; larger softens shadows at the same irradiance
   float ground_albedo = 0.2f;   // below the horizon: a grey Lambertian ground lit by this sky and sun
+  std::vector<float> bands_nm = spectral_bands(kDefaultBandStepNm);  // empty: no spectra
 };
 struct SkyInfo {
   double kcd_per_unit = 0;                                  // the map's unit in kcd/m² (Preetham's luminance unit)
@@ -61,11 +94,15 @@ struct SkyInfo {
 // Appendix A.2, ozone, water and mixed-gas absorption left out) at Kasten's relative air mass, with the
 // spectrum of a 5778 K blackbody. Normalised so that the horizontal illuminance (sky + sun) is π: a white
 // Lambertian plane facing up has radiance 1. Deterministic: pixels are means of fixed sub-samples.
+// Spectra: the sky texel's daylight_fit to its XYZ, the sun's attenuated 5778 K Planck spectrum, the ground
+// the albedo / π times the spectral irradiance.
 LatLongImage make_sky(const SkySettings& s, const nk::Observer& observer, const nk::WavelengthGrid& grid,
                       SkyInfo* info = nullptr);
 
 // ∫ over the upper hemisphere of the map's radiance × cos θ: the irradiance of a plane facing up, per
 // channel, exact for the piecewise-constant map (each row's ∫ cos θ dω in closed form).
 V3 horizontal_irradiance(const LatLongImage& img);
+// The same per spectral band.
+std::vector<double> horizontal_spectral_irradiance(const LatLongImage& img);
 
 }  // namespace nkr

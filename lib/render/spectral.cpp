@@ -98,6 +98,9 @@ SpectralTransport::SpectralTransport(const MetalLibrary& lib, const std::string&
   double y = 0;
   for (size_t l = 0; l < c_.observer.y.size(); ++l) y += c_.illuminant.s[l] * c_.observer.y[l];
   y_norm_ = y * r0.grid.step_nm;  // the Riemann sum of ∫ S ȳ dλ on the grid, as the LUTs' weights have it
+  double ybar = 0;
+  for (double v : c_.observer.y) ybar += v;
+  band_scale_ = y / ybar;
 }
 
 PathSpectrum SpectralTransport::path(float u) const {
@@ -261,7 +264,10 @@ void enable_spectral_transport(Scene& s, const std::string& data_dir) {
   s.environment_spectrum = emitter(s.environment);
   if (s.environment_map) {
     auto map = std::make_shared<EnvironmentMap>(*s.environment_map);
-    map->fit_spectra(emitter);
+    if (map->has_spectra())
+      map->set_band_scale(static_cast<float>(t->band_scale()));  // its own spectra: no uplift of its RGB
+    else
+      map->fit_spectra(emitter);
     s.environment_map = map;
   }
   s.spectral = t;

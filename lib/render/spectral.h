@@ -64,6 +64,9 @@ class SpectralTransport {
   double reflectance_at(int metal, double nm, double cos_theta) const;
 
   const nk::Colorimetry& colorimetry() const { return c_; }
+  // What a spectral environment texel (environment_generators.h's unit: XYZ = ∫ L x̄ȳz̄ dλ / ∫ ȳ dλ) is
+  // multiplied by in the lanes so the film (÷ ∫ S ȳ dλ) gives its XYZ: ∫ S ȳ dλ / ∫ ȳ dλ.
+  double band_scale() const { return band_scale_; }
 
  private:
   struct Metal {
@@ -75,11 +78,13 @@ class SpectralTransport {
   nk::WavelengthGrid grid_;
   std::vector<Metal> metals_;
   double y_norm_ = 1;  // ∫ S ȳ dλ: the film's normalisation (the white reflector's Y = 1)
+  double band_scale_ = 1;
   float lane_reflectance(const Metal& m, float nm, float cos_theta, float film_nm) const;
 };
 
 // --transport spectral for a loaded scene: makes the scene's SpectralTransport and fits a spectrum to every
-// albedo and emission it has (materials, lights, the uniform environment and each environment-map texel).
+// albedo and emission it has (materials, lights, the uniform environment and each environment-map texel; a
+// map with its own spectra keeps them, scaled by band_scale).
 // Call it on the finished scene (after collect_lights): a light or material added later has no spectrum.
 void enable_spectral_transport(Scene& s, const std::string& data_dir);
 
