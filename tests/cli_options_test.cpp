@@ -92,6 +92,8 @@ TEST(CliOptions, NkcNkreportNkenvNksamplingRejectOutOfRangeValues) {
        {env + " sky -o {out} --turbidity 12", "--turbidity: expected a number from 1.7 to 10, got 12"},
        {env + " sky -o {out} --sun-elevation 0", "--sun-elevation: expected a number from 1 to 90, got 0"},
        {env + " sky -o {out} --ground-albedo 1.2", "--ground-albedo: expected a number from 0 to 1, got 1.2"},
+       {env + " sky -o {out} --spectral-step 200", "--spectral-step: expected a number from 0 to 100, got 200"},
+       {env + " studio -o {out} --spectral-step -1", "--spectral-step: expected a number from 0 to 100, got -1"},
        {std::string(NKSAMPLING_EXE) + " --out {out} --trials 1",
         "--trials: expected an integer from 2 to 1000000, got 1"}},
       "cli_others");
