@@ -3,10 +3,11 @@
 # equal-time efficiency 1 / (MSE x CPU seconds), both renderers measured in one run (docs/studies/cycles.md).
 # Opt-in: it installs Debian's blender package when blender is missing (nothing else in the project needs it).
 #
-#   scripts/cycles_compare.sh [OUT_DIR]      # default out/cycles; about 40 CPU minutes, most of them Cycles'
+#   scripts/cycles_compare.sh [OUT_DIR]      # default out/cycles; about 20 CPU minutes, most of them Cycles'
 #
-# Environment: SPP (compared sample counts, default "16 64 256"), REF_SPP (each reference half, default 1024: a
-# reference of 2048 spp per renderer), THREADS (default 2), WIDTH x HEIGHT (default 256 x 192).
+# Environment: NK_SPP and CYCLES_SPP (compared sample counts, default "16 64 256" and "16 64 128"), NK_REF_SPP and
+# CYCLES_REF_SPP (each reference half, default 1024 and 256: references of 2048 and 512 spp; a Cycles sample costs
+# about 5 of nkrender's), THREADS (default 2), WIDTH x HEIGHT (default 256 x 192).
 # nkrender runs with its CLI defaults (path tracing, Sobol, --max-depth 8) but --seed, --threads and the size.
 # Each renderer's renders are compared with its own reference (two halves of other seeds, whose own noise is
 # subtracted); CPU seconds are the process's user + system time minus that of a 1-spp render of the same process
@@ -14,8 +15,10 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-out/cycles}
-spps=${SPP:-16 64 256}
-ref_spp=${REF_SPP:-1024}
+nk_spps=${NK_SPP:-16 64 256}
+nk_ref=${NK_REF_SPP:-1024}
+cy_spps=${CYCLES_SPP:-16 64 128}
+cy_ref=${CYCLES_REF_SPP:-256}
 threads=${THREADS:-2}
 width=${WIDTH:-256}
 height=${HEIGHT:-192}
@@ -52,13 +55,13 @@ print("nkrender\t%s\t%s\t%s\t%.4f\t%.4f" % (name, spp, seed, r.ru_utime + r.ru_s
 }
 nk warm 1 1 # page cache and LUTs, not counted
 nk one 1 1
-for s in $spps; do nk "s$s" "$s" 1; done
-nk ref_a "$ref_spp" 1001
-nk ref_b "$ref_spp" 1002
+for s in $nk_spps; do nk "s$s" "$s" 1; done
+nk ref_a "$nk_ref" 1001
+nk ref_b "$nk_ref" 1002
 
 renders=(warm:1:0 one:1:0)
-for s in $spps; do renders+=("s$s:$s:0"); done
-renders+=("ref_a:$ref_spp:1001" "ref_b:$ref_spp:1002")
+for s in $cy_spps; do renders+=("s$s:$s:0"); done
+renders+=("ref_a:$cy_ref:1001" "ref_b:$cy_ref:1002")
 mkdir -p "$out/cycles"
 blender -b --factory-startup --python bench/cycles/smallpt_box.py -- "$scene" "$out/cycles" "$f0" "$width" "$height" \
   "$threads" "${renders[@]}" >"$out/cycles.log" 2>&1 || { tail -20 "$out/cycles.log"; exit 1; }
@@ -68,4 +71,4 @@ tail -n +2 "$out/cycles/cycles_times.tsv" | while IFS=$'\t' read -r name spp see
   printf 'cycles\t%s\t%s\t%s\t%s\t%s\n' "$name" "$spp" "$seed" "$cpu" "$wall" >>"$out/times.tsv"
 done
 blender -b --factory-startup --python bench/cycles/analyze.py -- "$out" 2>&1 | grep '^|' || true
-echo "cycles_compare: $out/table.md, $out/results.json, $out/side_by_side.png"
+echo "cycles_compare: $out/table.md, $out/results.json, $out/side_by_side.png, $out/equal_time.png"
