@@ -3,11 +3,12 @@
 # equal-time efficiency 1 / (MSE x CPU seconds), both renderers measured in one run (docs/studies/cycles.md).
 # Opt-in: it installs Debian's blender package when blender is missing (nothing else in the project needs it).
 #
-#   scripts/cycles_compare.sh [OUT_DIR]      # default out/cycles; about 20 CPU minutes, most of them Cycles'
+#   scripts/cycles_compare.sh [OUT_DIR]      # default out/cycles; about 15 CPU minutes, most of them Cycles'
 #
-# Environment: NK_SPP and CYCLES_SPP (compared sample counts, default "16 64 256" and "16 64 128"), NK_REF_SPP and
+# Environment: NK_SPP and CYCLES_SPP (compared sample counts, default "16 64 256" and "16 64"), NK_REF_SPP and
 # CYCLES_REF_SPP (each reference half, default 1024 and 256: references of 2048 and 512 spp; a Cycles sample costs
-# about 5 of nkrender's), THREADS (default 2), WIDTH x HEIGHT (default 256 x 192).
+# about 5 of nkrender's), THREADS (default 2), WIDTH x HEIGHT (default 256 x 192); CYCLES_ONLY=1 keeps the nkrender
+# renders already in OUT_DIR and redoes Cycles'.
 # nkrender runs with its CLI defaults (path tracing, Sobol, --max-depth 8) but --seed, --threads and the size.
 # Each renderer's renders are compared with its own reference (two halves of other seeds, whose own noise is
 # subtracted); CPU seconds are the process's user + system time minus that of a 1-spp render of the same process
@@ -17,7 +18,7 @@ cd "$(dirname "$0")/.."
 out=${1:-out/cycles}
 nk_spps=${NK_SPP:-16 64 256}
 nk_ref=${NK_REF_SPP:-1024}
-cy_spps=${CYCLES_SPP:-16 64 128}
+cy_spps=${CYCLES_SPP:-16 64}
 cy_ref=${CYCLES_REF_SPP:-256}
 threads=${THREADS:-2}
 width=${WIDTH:-256}
@@ -39,7 +40,11 @@ mkdir -p "$out"
 f0=$(awk -F'|' '$2 ~ /^ silver / { gsub(/^ +| +$/, "", $4); gsub(/ +/, ",", $4); print $4 }' docs/catalog.md)
 echo "cycles_compare: silver F0 $f0"
 
-printf 'renderer\tname\tspp\tseed\tcpu_s\twall_s\n' >"$out/times.tsv"
+if [ -n "${CYCLES_ONLY:-}" ]; then  # keep the nkrender renders of an earlier run in OUT_DIR; redo Cycles'
+  grep -v "^cycles" "$out/times.tsv" >"$out/times.nk" && mv "$out/times.nk" "$out/times.tsv"
+else
+  printf 'renderer\tname\tspp\tseed\tcpu_s\twall_s\n' >"$out/times.tsv"
+fi
 nk() {  # name spp seed: one nkrender run, its CPU seconds (user + system, all threads) and wall seconds
   python3 -c '
 import resource, subprocess, sys, time
@@ -53,11 +58,13 @@ print("nkrender\t%s\t%s\t%s\t%.4f\t%.4f" % (name, spp, seed, r.ru_utime + r.ru_s
 ' "$1" "$2" "$3" "$scene" "$width" "$height" "$threads" "$out" >>"$out/times.tsv"
   tail -1 "$out/times.tsv"
 }
-nk warm 1 1 # page cache and LUTs, not counted
-nk one 1 1
-for s in $nk_spps; do nk "s$s" "$s" 1; done
-nk ref_a "$nk_ref" 1001
-nk ref_b "$nk_ref" 1002
+if [ -z "${CYCLES_ONLY:-}" ]; then
+  nk warm 1 1 # page cache and LUTs, not counted
+  nk one 1 1
+  for s in $nk_spps; do nk "s$s" "$s" 1; done
+  nk ref_a "$nk_ref" 1001
+  nk ref_b "$nk_ref" 1002
+fi
 
 renders=(warm:1:0 one:1:0)
 for s in $cy_spps; do renders+=("s$s:$s:0"); done

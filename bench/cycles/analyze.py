@@ -124,7 +124,7 @@ def main():
     for spp in sorted(set(by_spp["nkrender"]) | set(by_spp["cycles"])):
         n, c = by_spp["nkrender"].get(spp), by_spp["cycles"].get(spp)
         cell = lambda x: ("%.3g | %.2f | %.3g" % (x["mse"], x["render_cpu_s"], x["efficiency"] or float("nan"))
-                          if x else " | ")
+                          if x else " | | ")
         ratio = n["efficiency"] / c["efficiency"] if n and c and n["efficiency"] and c["efficiency"] else None
         off = (n["efficiency_off_lamp"] / c["efficiency_off_lamp"]
                if n and c and n["efficiency_off_lamp"] and c["efficiency_off_lamp"] else None)

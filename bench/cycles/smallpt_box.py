@@ -12,7 +12,8 @@
 # - spheres of radius >= 1000 (smallpt's walls) become a grid patch whose vertices lie on the sphere, 128 x 128 cells
 #   over +-3300 units (the cells' sagitta is under 0.005 units; the patches meet where the spheres do, so the room is
 #   closed as in smallpt);
-# - the other spheres are true spheres: Cycles' point primitive (one point of that radius, via geometry nodes);
+# - the other spheres are true spheres, Cycles' point primitive (one point of that radius, via geometry nodes), but
+#   glass ones: Cycles culls a point's back face, so those are a smooth-shaded icosphere of 81920 faces;
 # - quads are one quadrilateral; an emitting quad emits on its front side (u x v) only, as nkrender's;
 # - diffuse: Diffuse BSDF (roughness 0: Lambert); dielectric: Glass BSDF, sharp, nkrender's IOR; metal: Principled,
 #   metallic 1, roughness 0, base colour = the LUT's F0 (Cycles 3.4's metallic Fresnel is a Schlick-like blend from
@@ -22,6 +23,7 @@ import math
 import sys
 import time
 
+import bmesh
 import bpy
 from mathutils import Matrix, Vector
 
@@ -112,7 +114,7 @@ def material(spec, named, f0, cache):
             raise SystemExit("cycles: only smooth metals are translated")
         m = metal(label, f0)
     elif s.get("type") == "dielectric":
-        m = glass(label, s.get("ior", 1.5))
+        m = glass("glass_" + label, s.get("ior", 1.5))
     elif s.get("type") == "diffuse":
         m = diffuse(label, s["albedo"], s.get("emission"))
     else:
@@ -170,6 +172,21 @@ def true_sphere(name, c, r, mat):
     return o
 
 
+def mesh_sphere(name, c, r, mat):
+    # For glass: Cycles' point spheres are back-face culled (kernel/geom/point_intersect.h), so a ray inside one
+    # never leaves it. An icosphere of 81920 faces, smooth shaded: its facets deviate from the sphere by < 0.003 r.
+    bm = bmesh.new()
+    bmesh.ops.create_icosphere(bm, subdivisions=6, radius=r)
+    mesh = bpy.data.meshes.new(name)
+    bm.to_mesh(mesh)
+    bm.free()
+    for poly in mesh.polygons:
+        poly.use_smooth = True
+    o = link(name, mesh, mat)
+    o.location = c
+    return o
+
+
 def quad(name, p, u, v, mat):
     p, u, v = Vector(p), Vector(u), Vector(v)
     mesh = bpy.data.meshes.new(name)
@@ -207,6 +224,8 @@ def build(scene_path, f0, width, height):
         m = material(ob["material"], named, f0, cache)
         if ob["type"] == "sphere" and ob["radius"] >= BIG_RADIUS:
             wall_patch("wall%d" % i, ob["center"], ob["radius"], m)
+        elif ob["type"] == "sphere" and m.name.startswith("glass"):
+            mesh_sphere("sphere%d" % i, ob["center"], ob["radius"], m)
         elif ob["type"] == "sphere":
             true_sphere("sphere%d" % i, ob["center"], ob["radius"], m)
         elif ob["type"] == "quad":
