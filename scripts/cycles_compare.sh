@@ -3,10 +3,10 @@
 # equal-time efficiency 1 / (MSE x CPU seconds), both renderers measured in one run (docs/studies/cycles.md).
 # Opt-in: it installs Debian's blender package when blender is missing (nothing else in the project needs it).
 #
-#   scripts/cycles_compare.sh [OUT_DIR]      # default out/cycles; about 15 CPU minutes, most of them Cycles'
+#   scripts/cycles_compare.sh [OUT_DIR]      # default out/cycles; about 11 CPU minutes, half of them Cycles'
 #
 # Environment: NK_SPP and CYCLES_SPP (compared sample counts, default "16 64 256" and "16 64"), NK_REF_SPP and
-# CYCLES_REF_SPP (each reference half, default 1024 and 256: references of 2048 and 512 spp; a Cycles sample costs
+# CYCLES_REF_SPP (each reference half, default 1024 and 128: references of 2048 and 256 spp; a Cycles sample costs
 # about 5 of nkrender's), THREADS (default 2), WIDTH x HEIGHT (default 256 x 192); CYCLES_ONLY=1 keeps the nkrender
 # renders already in OUT_DIR and redoes Cycles'.
 # nkrender runs with its CLI defaults (path tracing, Sobol, --max-depth 8) but --seed, --threads and the size.
@@ -19,7 +19,7 @@ out=${1:-out/cycles}
 nk_spps=${NK_SPP:-16 64 256}
 nk_ref=${NK_REF_SPP:-1024}
 cy_spps=${CYCLES_SPP:-16 64}
-cy_ref=${CYCLES_REF_SPP:-256}
+cy_ref=${CYCLES_REF_SPP:-128}
 threads=${THREADS:-2}
 width=${WIDTH:-256}
 height=${HEIGHT:-192}
