@@ -93,7 +93,8 @@ TEST(Vcm, BptConvergesToThePathTracer) {
 }
 
 TEST(Vcm, VcmConvergesToThePathTracer) {
-  // The default radius (0.3% of the scene's) is small: its bias is far below the noise of these renders.
+  // The default radius (a pixel's footprint, shrinking) blurs the light over about a pixel: its bias is below
+  // the noise of these renders' 8 × 8-pixel blocks.
   expect_same_image(diffuse_box(), 32, 128, 32, named("vcm"));
   expect_same_image(default_scene(compiled_metals()), 32, 128, 32, named("vcm"));
   expect_same_image(load_scene_file(kScenes + "smallpt_quad_light.json", compiled_metals()), 32, 128, 32, named("vcm"));
@@ -146,6 +147,27 @@ TEST(Vcm, ImageIsIdenticalForOneTwoAndThreeThreads) {
   }
 }
 
+TEST(Vcm, RenderForSumsItsIterationsIntoTheSppRenderOfTheCountReached) {
+  // --time with vcm continues one run of iterations (the radius schedule with them) instead of re-rendering
+  // per pass: the image after k iterations is the --spp k image, byte for byte (Sobol's point sets included:
+  // iterations come in rounds of 1, 2, 4, ... of their own sets).
+  const Scene s = default_scene(compiled_metals());
+  for (const char* mode : {"vcm", "vm"}) {
+    SCOPED_TRACE(mode);
+    RenderSettings rs = settings(24, 20, 1, mode);
+    rs.sampler = "sobol";
+    RenderStats timed_stats;
+    const Image timed = render_for(0.5, s, rs, timed_stats);
+    ASSERT_GT(timed_stats.spp, 7) << "half a second is many iterations of 480 pixels";
+    EXPECT_LE(timed_stats.seconds, 5.0);  // the iteration running at the end is dropped, not waited for
+    rs.spp = timed_stats.spp;
+    const Image fixed = render_scene(s, rs);
+    ASSERT_EQ(timed.rgb.size(), fixed.rgb.size());
+    EXPECT_EQ(std::memcmp(timed.rgb.data(), fixed.rgb.data(), timed.rgb.size() * sizeof(float)), 0)
+        << timed_stats.spp << " iterations";
+  }
+}
+
 TEST(Vcm, AbsurdRadiusOrAlphaIsAnErrorNamingTheOption) {
   auto message = [](float radius, float alpha) {
     IntegratorSettings is = named("vcm");
@@ -161,21 +183,33 @@ TEST(Vcm, AbsurdRadiusOrAlphaIsAnErrorNamingTheOption) {
   EXPECT_NE(message(NAN, 0.75f).find("--vcm-radius"), std::string::npos);
   EXPECT_NE(message(INFINITY, 0.75f).find("--vcm-radius"), std::string::npos);
   for (float alpha : {0.0f, -0.5f, 1.01f, NAN}) EXPECT_NE(message(0, alpha).find("--vcm-alpha"), std::string::npos);
+  for (float pixels : {0.0f, -1.0f, NAN, INFINITY}) {
+    IntegratorSettings is = named("vcm");
+    is.vcm_radius_pixels = pixels;
+    EXPECT_THROW(make_integrator(is), std::invalid_argument) << pixels;
+  }
   EXPECT_EQ(message(0, 1), "");
   EXPECT_EQ(message(0.2f, 0.01f), "");
 }
 
-TEST(Vcm, RadiusFollowsTheSceneTheCameraSees) {
+TEST(Vcm, RadiusFollowsThePixelFootprintTheCameraSees) {
   // The built-in box is [-1, 1] × [0, 2] × [-1, 1], open towards the camera: the first hits of the camera's
   // grid of rays span most of it (back wall, floor, ceiling and both side walls), half the diagonal √3 at most.
   const Scene s = default_scene(compiled_metals());
   const float r = vcm_scene_radius(s, 1);
   EXPECT_GT(r, 1.2f);
   EXPECT_LE(r, std::sqrt(3.0f) + 1e-4f);
+  // A pixel's footprint: the camera (vfov 40°, at z = 3.8) sees the back wall (z = −1) from 4.8 away, the
+  // floor and walls nearer; the image plane spans 2 tan 20° at unit distance over `height` pixels.
+  const float pixel_angle = 2 * std::tan(20 * kPi / 180) / 64;
+  const float f = vcm_pixel_footprint(s, 64, 64);
+  EXPECT_GT(f, 2.5f * pixel_angle);
+  EXPECT_LT(f, 4.8f * pixel_angle);
+  EXPECT_NEAR(vcm_pixel_footprint(s, 128, 128), f / 2, 0.01f * f);  // a footprint halves with twice the pixels
   IntegratorSettings is;
-  EXPECT_FLOAT_EQ(vcm_base_radius(s, is, 1), kVcmRadiusFactor * r);
+  EXPECT_FLOAT_EQ(vcm_base_radius(s, is, 64, 64), is.vcm_radius_pixels * f);
   is.vcm_radius = 0.25f;
-  EXPECT_FLOAT_EQ(vcm_base_radius(s, is, 1), 0.25f);
+  EXPECT_FLOAT_EQ(vcm_base_radius(s, is, 64, 64), 0.25f);
 }
 
 TEST(Vcm, SpecularDiffuseSpecularCausticHasFarLessVarianceThanBdptAtEqualTime) {

@@ -70,9 +70,13 @@ void add_render_options(CLI::App& app, RenderOptions& o) {
       ->capture_default_str()
       ->check(CLI::IsMember(nkr::integrator_names()));
   app.add_option("--vcm-radius", o.rs.integrator.vcm_radius,
-                 "vcm, vm: the first iteration's merge radius in scene units (0: 0.003 x the scene's radius)")
+                 "vcm, vm: the first iteration's merge radius in scene units (0: --vcm-radius-pixels)")
       ->capture_default_str()
       ->check(non_negative());
+  app.add_option("--vcm-radius-pixels", o.rs.integrator.vcm_radius_pixels,
+                 "vcm, vm: with --vcm-radius 0, the first radius in pixel footprints at the first hit")
+      ->capture_default_str()
+      ->check(positive());
   app.add_option("--vcm-alpha", o.rs.integrator.vcm_alpha,
                  "vcm, vm: the merge radius shrinks as iteration^((alpha - 1) / 2); spp is the iteration count")
       ->capture_default_str()

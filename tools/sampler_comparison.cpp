@@ -72,9 +72,13 @@ struct Entry {
 
 std::vector<Entry> entries(const CompareOptions& o) {
   std::vector<Entry> v;
+  auto compared = [&](const std::string& name) {
+    return name == "random" || o.samplers.empty() ||
+           std::find(o.samplers.begin(), o.samplers.end(), name) != o.samplers.end();
+  };
   for (auto m : o.integrators)
     for (const auto& name : nkr::sampler_names())
-      v.push_back({m == "path" ? name : m + ":" + name, name, m});
+      if (compared(name)) v.push_back({m == "path" ? name : m + ":" + name, name, m});
   return v;
 }
 
@@ -103,6 +107,7 @@ void render_all(const CompareOptions& o, const nkr::Scene& scene, const nkr::Ima
       rs.sampler = en.sampler;
       rs.sampler_options = o.sampler_options;
       rs.integrator.name = en.integrator;
+      rs.integrator.vcm_radius_pixels = o.vcm_radius_pixels;
       nkr::RenderStats stats;
       const nkr::Image img = nkr::render(scene, rs, stats);
       const double e = nkr::rmse(img, ref), rel = nkr::relative_mse(img, ref);
@@ -167,9 +172,11 @@ std::string efficiency_tables(const CompareOptions& o, const std::vector<Entry>&
   std::printf("equal-time efficiency, 1 / (MSE x CPU time), relative to %s:\n", base.c_str());
   for (auto m : o.integrators) {
     md += "\n" + m + ":\n\n| spp |";
-    for (const auto& name : nkr::sampler_names()) md += " " + name + " |";
+    int columns = 0;
+    for (const Entry& en : all)
+      if (en.integrator == m) md += " " + en.sampler + " |", ++columns;  // the samplers compared (--samplers)
     md += "\n|---|";
-    for (size_t k = 0; k < nkr::sampler_names().size(); ++k) md += "---|";
+    for (int k = 0; k < columns; ++k) md += "---|";
     md += "\n";
     for (int spp : o.spp) {
       auto& at = res.by_spp[std::to_string(spp)];
@@ -319,6 +326,13 @@ CLI::App* add_compare_command(CLI::App& app, CompareCommand& c) {
       ->delimiter(',')
       ->capture_default_str()
       ->check(CLI::IsMember(nkr::integrator_names()));
+  cmd->add_option("--samplers", co.samplers,
+                  "samplers compared, comma-separated (random, the baseline, always; default: all)")
+      ->delimiter(',')
+      ->check(CLI::IsMember(nkr::sampler_names()));
+  cmd->add_option("--vcm-radius-pixels", co.vcm_radius_pixels, "vcm, vm: the merge radius in pixel footprints")
+      ->capture_default_str()
+      ->check(positive());
   cmd->add_option("--capitulum-random", c.randomise,
                   "the capitulum's randomisation per pixel (capitulum and capitulum-sobol)")
       ->capture_default_str()

@@ -25,6 +25,8 @@ struct CompareOptions {
   // The compared renders' integrators, each with every sampler; the reference is always path traced (its
   // cache key does not change). Every ratio is to random sampling with the first integrator.
   std::vector<std::string> integrators{"path"};  // registered integrator names
+  std::vector<std::string> samplers;             // the samplers compared (empty: all; random always, the baseline)
+  float vcm_radius_pixels = nkr::IntegratorSettings{}.vcm_radius_pixels;  // vcm, vm: the merge radius
 };
 
 // Equal-time efficiency, 1 / (MSE × time), of a render relative to a baseline's, both MSEs corrected for

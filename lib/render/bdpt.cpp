@@ -1,5 +1,8 @@
 #include "bdpt.h"
 
+#include <mutex>
+#include <optional>
+
 #include "scene.h"
 
 namespace nkr {
@@ -74,26 +77,10 @@ Color connect(const PathContext& c, const Vertex* light, int si, const Vertex* c
   return contrib * mis_weight(c, light, si, cam, t, sampled);
 }
 
-class Bdpt final : public PixelIntegrator {
- public:
-  Bdpt(const IntegratorSettings& settings, Strategies strategies)
-      : PixelIntegrator(bdpt_layout(settings)), settings_(settings), strategies_(strategies) {}
-
- private:
-  Color li(const Scene& s, const RenderSettings& rs, const Ray& ray, Sampler& sampler,
-           std::vector<Splat>& splats) const override {
-    return bdpt_radiance(s, ray, sampler, settings_, rs.width, rs.height, splats, nullptr, strategies_);
-  }
-  IntegratorSettings settings_;
-  Strategies strategies_;
-};
-
-}  // namespace
-
-Color bdpt_radiance(const Scene& s, const Ray& ray, Sampler& sampler, const IntegratorSettings& settings, int width,
-                    int height, std::vector<Splat>& splats, std::vector<StrategyRecord>* record,
-                    Strategies strategies) {
-  const PathContext c{s, settings, static_cast<float>(width) / height, strategies};
+Color radiance(const PathContext& c, const Ray& ray, Sampler& sampler, int width, int height,
+               std::vector<Splat>& splats, std::vector<StrategyRecord>* record) {
+  const Scene& s = c.s;
+  const IntegratorSettings& settings = c.set;
   thread_local std::vector<Vertex> cam_path, light_path;  // reused: no allocation per sample
   cam_path.resize(settings.max_depth + 2), light_path.resize(settings.max_depth + 1);
   Vertex *cam = cam_path.data(), *light = light_path.data();
@@ -126,6 +113,37 @@ Color bdpt_radiance(const Scene& s, const Ray& ray, Sampler& sampler, const Inte
       if (keep(si, t, v)) l += v;
     }
   return finite(l) ? l : Color{0, 0, 0};
+}
+
+class Bdpt final : public PixelIntegrator {
+ public:
+  Bdpt(const IntegratorSettings& settings, Strategies strategies)
+      : PixelIntegrator(bdpt_layout(settings)), settings_(settings), strategies_(strategies) {}
+
+ private:
+  Color li(const Scene& s, const RenderSettings& rs, const Ray& ray, Sampler& sampler,
+           std::vector<Splat>& splats) const override {
+    const float aspect = static_cast<float>(rs.width) / rs.height;
+    // The context (its EmitterChoice allocates) is made once, for the first render's scene and film; another
+    // render of the same integrator with others makes its own per sample.
+    std::call_once(once_, [&] { context_.emplace(PathContext{s, settings_, aspect, strategies_}); });
+    if (&context_->s == &s && context_->aspect == aspect)
+      return radiance(*context_, ray, sampler, rs.width, rs.height, splats, nullptr);
+    return bdpt_radiance(s, ray, sampler, settings_, rs.width, rs.height, splats, nullptr, strategies_);
+  }
+  IntegratorSettings settings_;
+  Strategies strategies_;
+  mutable std::once_flag once_;
+  mutable std::optional<PathContext> context_;
+};
+
+}  // namespace
+
+Color bdpt_radiance(const Scene& s, const Ray& ray, Sampler& sampler, const IntegratorSettings& settings, int width,
+                    int height, std::vector<Splat>& splats, std::vector<StrategyRecord>* record,
+                    Strategies strategies) {
+  return radiance(PathContext{s, settings, static_cast<float>(width) / height, strategies}, ray, sampler, width, height,
+                  splats, record);
 }
 
 SampleLayout bdpt_layout(const IntegratorSettings& settings) {

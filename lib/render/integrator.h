@@ -17,11 +17,12 @@
 namespace nkr {
 
 struct IntegratorSettings {
-  std::string name = "path";  // a registered integrator: path, bdpt, path+light, ... (integrator_names())
-  int max_depth = 8;          // bounces
-  int rr_depth = 3;           // Russian roulette starts after this many bounces
-  float vcm_radius = 0;       // vcm, vm: the first iteration's merge radius (0: from the scene's size, vcm.h)
-  float vcm_alpha = 0.75f;    // vcm, vm: the radius shrinks as iteration^((alpha - 1) / 2)
+  std::string name = "path";    // a registered integrator: path, bdpt, path+light, ... (integrator_names())
+  int max_depth = 8;            // bounces
+  int rr_depth = 3;             // Russian roulette starts after this many bounces
+  float vcm_radius = 0;         // vcm, vm: the first iteration's merge radius (0: vcm_radius_pixels, vcm.h)
+  float vcm_radius_pixels = 1;  // vcm, vm: with vcm_radius = 0, the radius in pixel footprints at the first hit
+  float vcm_alpha = 0.75f;      // vcm, vm: the radius shrinks as iteration^((alpha - 1) / 2)
 };
 
 struct RenderSettings {

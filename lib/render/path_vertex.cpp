@@ -210,7 +210,7 @@ int walk(const PathContext& c, Ray ray, Sampler& sampler, Color beta, float pdf_
     Vertex& prev = path[n - 1];
     const SurfaceHit sh = resolve_hit(s, h, -ray.d);
     v = Vertex{};
-    v.m = sh.m, v.ns = sh.ns;
+    v.m = sh.m, v.ns = sh.ns, v.material = h.material;
     v.p = h.p, v.ng = h.n, v.front = h.front, v.wo = -ray.d, v.beta = beta;
     v.pdf_fwd = to_area(pdf_dir, prev, v);
     // Only outsides of listed lights are reachable by light sampling, the rest is found by camera paths alone

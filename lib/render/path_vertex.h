@@ -23,6 +23,7 @@ struct Vertex {
   Color beta;  // the subpath's throughput up to here
   Color le;    // radiance a surface emits towards the previous vertex
   Material m;
+  int material = -1;   // surfaces: m's index in Scene::materials (what vcm's stored light vertices keep)
   bool front = true;   // the path arrived on the shape's front (dielectrics care)
   bool delta = false;  // specular (or stochastic) scattering here: no connection possible
   int light = -1;      // index into Scene::lights of the emitter at this vertex, when strategies s ≥ 1 can find it

@@ -14,6 +14,7 @@
 #include "path_vertex.h"
 #include "pixel_integrator.h"
 #include "spectral.h"
+#include "surface_hit.h"
 
 namespace nkr {
 namespace {
@@ -44,14 +45,49 @@ struct Mis {
   double eta;
 };
 
+// A light-subpath vertex as an iteration keeps it for joins and merges: the Vertex less its material, remade
+// from the scene's by index (resolve_material: the same film thickness, the same lanes within the iteration),
+// and its emitted radiance, which no strategy reads from a light subpath's vertex. A third of the Vertex.
+struct StoredVertex {
+  V3 p, ng, ns, wo;
+  Color beta;
+  float pdf_fwd, pdf_rev;
+  int32_t material, light;
+  uint8_t type, flags;  // flags: front, delta, infinite
+};
+
+StoredVertex store(const Vertex& v) {
+  return {v.p,
+          v.ng,
+          v.ns,
+          v.wo,
+          v.beta,
+          v.pdf_fwd,
+          v.pdf_rev,
+          v.material,
+          v.light,
+          v.type,
+          static_cast<uint8_t>((v.front ? 1 : 0) | (v.delta ? 2 : 0) | (v.infinite ? 4 : 0))};
+}
+
+Vertex expand(const Scene& s, const StoredVertex& x) {
+  Vertex v;
+  v.type = static_cast<Vertex::Type>(x.type);
+  v.p = x.p, v.ng = x.ng, v.ns = x.ns, v.wo = x.wo, v.beta = x.beta;
+  v.pdf_fwd = x.pdf_fwd, v.pdf_rev = x.pdf_rev, v.light = x.light, v.material = x.material;
+  v.front = x.flags & 1, v.delta = x.flags & 2, v.infinite = x.flags & 4;
+  if (x.material >= 0) v.m = resolve_material(s, x.material, x.p);
+  return v;
+}
+
 // Every pixel's light subpath of one iteration, kept in the tiles' own arrays (no copy into one: the pass's
 // memory is the vertices once), and the vertices among them that merges gather.
 struct LightPaths {
-  std::vector<std::vector<Vertex>> tiles;  // tile t's subpaths, pixel after pixel
-  std::vector<const Vertex*> path;         // per pixel: its subpath's light vertex
-  std::vector<uint16_t> count;             // and its vertex count
-  std::vector<const Vertex*> merge_v;      // per grid point: its vertex
-  std::vector<uint16_t> merge_j;           // and that vertex's index in its subpath (≥ 1)
+  std::vector<std::vector<StoredVertex>> tiles;  // tile t's subpaths, pixel after pixel
+  std::vector<const StoredVertex*> path;         // per pixel: its subpath's light vertex
+  std::vector<uint16_t> count;                   // and its vertex count
+  std::vector<const StoredVertex*> merge_v;      // per grid point: its vertex
+  std::vector<uint16_t> merge_j;                 // and that vertex's index in its subpath (≥ 1)
   HashGrid grid;
   long long vertices() const {
     long long n = 0;
@@ -59,6 +95,14 @@ struct LightPaths {
     return n;
   }
 };
+
+// stored[0 .. n) as full vertices, into a buffer of the calling thread's (valid until its next call).
+const Vertex* expanded(const Scene& s, const StoredVertex* stored, int n) {
+  thread_local std::vector<Vertex> buffer;
+  if (buffer.size() < static_cast<size_t>(n)) buffer.resize(n);
+  for (int i = 0; i < n; ++i) buffer[i] = expand(s, stored[i]);
+  return buffer.data();
+}
 
 struct Pass {
   PathContext pc;
@@ -226,11 +270,11 @@ Color merge(const Pass& p, const Vertex* cam, int t) {
   lp.grid.for_each_near(z.p, p.radius, [&](uint32_t i) {
     const int j = lp.merge_j[i];
     if (j + t > p.pc.set.max_depth + 2) return;
-    const Vertex& y = *lp.merge_v[i];
+    const StoredVertex& y = *lp.merge_v[i];
     if (dot(y.ng, z.ng) <= 0) return;  // the other side of a thin wall
     const Color f = bsdf_f(p.pc.s, z, y.wo, false);
     if (!nonzero(f)) return;
-    const Vertex* light = &y - j;
+    const Vertex* light = expanded(p.pc.s, &y - j, j);
     build_chain(p.pc, light, j, cam, t, light[0], ch);
     ch.fwd[j] = y.pdf_fwd;  // the merged vertex as the light subpath sampled it
     const Color c = z.beta * f * y.beta * static_cast<float>(mis_weight_vcm(ch, p.mis, j, true) / norm);
@@ -247,8 +291,11 @@ Color camera_estimate(const Pass& p, const Ray& ray, Sampler& sampler, uint32_t 
   const Vertex* cam = cam_path.data();
   Color l{};
   const int nc = camera_subpath(p.pc, ray, sampler, cam_path.data(), l);
-  const Vertex* light = p.light->path[pixel];
   const int nl = p.light->count[pixel];
+  thread_local std::vector<Vertex> light_path;  // the pixel's light subpath, for its joins
+  light_path.resize(set.max_depth + 1);
+  for (int i = 0; i < nl; ++i) light_path[i] = expand(p.pc.s, p.light->path[pixel][i]);
+  const Vertex* light = light_path.data();
   const bool nee = p.pc.s.light_count() > 0;
   for (int t = 2; t <= nc; ++t) {
     const Vertex& pt = cam[t - 1];
@@ -308,10 +355,24 @@ struct Workers {
   std::vector<std::unique_ptr<Sampler>> camera, light;
 };
 
+// Iteration `it`'s sample: sample `it` of a set of the next power of two above it + 1 points (2^(r + 1) for
+// the iterations 2^r − 1 ... 2^(r + 1) − 2), so that it does not depend on how many iterations follow: the
+// first k are the same whether k is --spp or what --time reached. The random sampler's streams are those of
+// sample `it` whatever the count; a structured sampler's stratification then holds within a set only.
+struct IterationSample {
+  int index, count;
+};
+IterationSample sample_of(int it) {
+  int count = 2;
+  while (count <= it + 1) count *= 2;
+  return {it, count};
+}
+
 // The light pass of iteration `it`: every pixel's light subpath (in tile order), its light-tracing splats
 // into `film`, and the grid of its mergeable vertices.
-long long light_pass(const Pass& p, const RenderSettings& rs, int it, int threads, Workers& w, LightPaths& lp,
-                     SplatFilm* film, const std::atomic<bool>* cancel, const std::function<void(int)>& tick) {
+long long light_pass(const Pass& p, const RenderSettings& rs, IterationSample sample, int threads, Workers& w,
+                     LightPaths& lp, SplatFilm* film, const std::atomic<bool>* cancel,
+                     const std::function<void(int)>& tick) {
   const Tiles tiles(rs.width, rs.height);
   struct PathRecord {
     uint32_t pixel, offset;
@@ -323,21 +384,20 @@ long long light_pass(const Pass& p, const RenderSettings& rs, int it, int thread
   const long long cpu = for_each_tile(threads, tiles.count, cancel, tick, [&](int t, int wi) {
     Sampler& sampler = *w.light[wi];
     const PathSpectrumScope scope(p.spectrum);  // per worker thread: the context is thread-local
-    std::vector<Vertex>& v = lp.tiles[t];
+    std::vector<StoredVertex>& v = lp.tiles[t];
     v.clear();
     std::vector<Splat> splats;
+    std::vector<Vertex> path(max_n);
     tiles.for_each_pixel(t, rs.width, rs.height, [&](int x, int y) {
-      sampler.start(x, y, it, rs.spp);
-      const size_t base = v.size();
-      v.resize(base + max_n);
-      const int n = light_subpath(p.pc, sampler, &v[base]);
-      v.resize(base + n);
+      sampler.start(x, y, sample.index, sample.count);
+      const int n = light_subpath(p.pc, sampler, path.data());
       records[t].push_back(
-          {static_cast<uint32_t>(y * rs.width + x), static_cast<uint32_t>(base), static_cast<uint16_t>(n)});
+          {static_cast<uint32_t>(y * rs.width + x), static_cast<uint32_t>(v.size()), static_cast<uint16_t>(n)});
+      for (int i = 0; i < n; ++i) v.push_back(store(path[i]));
       if (!film) return;
       Splat splat;
       for (int si = 2; si <= n; ++si)
-        if (light_tracing(p, &v[base], si, sampler, splat) && nonzero(splat.l))
+        if (light_tracing(p, path.data(), si, sampler, splat) && nonzero(splat.l))
           splat.l = p.to_rgb(splat.l), splats.push_back(splat);
     });
     v.shrink_to_fit();
@@ -348,10 +408,10 @@ long long light_pass(const Pass& p, const RenderSettings& rs, int it, int thread
   std::vector<V3> points;
   for (int t = 0; t < tiles.count; ++t)
     for (const PathRecord& r : records[t]) {
-      const Vertex* path = lp.tiles[t].data() + r.offset;
+      const StoredVertex* path = lp.tiles[t].data() + r.offset;
       lp.path[r.pixel] = path, lp.count[r.pixel] = r.count;
       for (int j = 1; p.mis.merge && j < r.count; ++j)
-        if (!path[j].delta)
+        if (!(path[j].flags & 2))  // not delta
           lp.merge_v.push_back(&path[j]), lp.merge_j.push_back(static_cast<uint16_t>(j)), points.push_back(path[j].p);
     }
   // Cells of twice the radius: a query visits 2 × 2 × 2 of them, not 3 × 3 × 3 (SmallVCM's choice; one
@@ -360,14 +420,14 @@ long long light_pass(const Pass& p, const RenderSettings& rs, int it, int thread
   return cpu;
 }
 
-long long camera_pass(const Pass& p, const RenderSettings& rs, int it, int threads, Workers& w,
+long long camera_pass(const Pass& p, const RenderSettings& rs, IterationSample sample, int threads, Workers& w,
                       std::vector<double>& sum, const std::atomic<bool>* cancel, const std::function<void(int)>& tick) {
   const Tiles tiles(rs.width, rs.height);
   return for_each_tile(threads, tiles.count, cancel, tick, [&](int t, int wi) {
     Sampler& sampler = *w.camera[wi];
     const PathSpectrumScope scope(p.spectrum);
     tiles.for_each_pixel(t, rs.width, rs.height, [&](int x, int y) {
-      sampler.start(x, y, it, rs.spp);
+      sampler.start(x, y, sample.index, sample.count);
       const P2 pixel = sampler.get2d(Dim::pixel), lens = sampler.get2d(Dim::lens);
       const Ray ray = p.pc.s.camera.ray((x + pixel.x) / rs.width, (y + pixel.y) / rs.height, p.pc.aspect, lens);
       const uint32_t px = static_cast<uint32_t>(y * rs.width + x);
@@ -377,17 +437,6 @@ long long camera_pass(const Pass& p, const RenderSettings& rs, int it, int threa
     });
   });
 }
-
-class Vcm final : public Integrator {
- public:
-  Vcm(const IntegratorSettings& settings, VcmMode mode) : settings_(settings), mode_(mode) {}
-  Image render(const Scene& scene, const RenderSettings& rs, RenderStats& stats, const ProgressFn& progress,
-               const std::atomic<bool>* cancel) const override;
-
- private:
-  IntegratorSettings settings_;
-  VcmMode mode_;
-};
 
 Pass make_pass(const Scene& scene, const RenderSettings& rs, const IntegratorSettings& set, VcmMode mode, int it,
                float base_radius) {
@@ -400,17 +449,18 @@ Pass make_pass(const Scene& scene, const RenderSettings& rs, const IntegratorSet
   return p;
 }
 
-Workers make_workers(const RenderSettings& rs, int threads, const SampleLayout& camera, const SampleLayout& light) {
+Workers make_workers(const RenderSettings& rs, uint64_t seed, int threads, const SampleLayout& camera,
+                     const SampleLayout& light) {
   Workers w;
   // Each iteration visits every pixel once: a structured sampler's per-pixel tables (made for a pixel's run
   // of consecutive samples) would be remade per sample, so its points are computed per call instead.
   SamplerOptions options = rs.sampler_options;
   options.max_table = 0;
   for (int i = 0; i < threads; ++i) {
-    w.camera.push_back(make_sampler(rs.sampler, rs.seed, options));
+    w.camera.push_back(make_sampler(rs.sampler, seed, options));
     w.camera.back()->set_layout(camera);
     // Another seed: the light subpaths must not be correlated with the camera subpaths they are joined to.
-    w.light.push_back(make_sampler(rs.sampler, rs.seed ^ 0x9e3779b97f4a7c15ULL, options));
+    w.light.push_back(make_sampler(rs.sampler, seed ^ 0x9e3779b97f4a7c15ULL, options));
     w.light.back()->set_layout(light);
   }
   return w;
@@ -420,52 +470,133 @@ int thread_count(const RenderSettings& rs) {
   return rs.threads > 0 ? rs.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
+// A run of iterations: what they share (samplers, the light pass's storage) and the sum of their images.
+struct Run {
+  const Scene& scene;
+  const RenderSettings& rs;
+  const IntegratorSettings& set;
+  VcmMode mode;
+  int threads = thread_count(rs), tiles = Tiles(rs.width, rs.height).count;
+  float base_radius = vcm_base_radius(scene, set, rs.width, rs.height);
+  SampleLayout camera_layout = bdpt_layout(set), light_layout = light_pass_layout();
+  Workers workers;
+  LightPaths lp;
+  std::vector<double> sum = std::vector<double>(static_cast<size_t>(rs.width) * rs.height * 3, 0.0);
+  long long cpu = 0;
+  int done = 0;  // iterations summed
+};
+
+// Iteration run.done, added to run.sum unless `cancel` stops it (then dropped whole); false when stopped.
+// tick(phase, tiles done) reports progress (phase 0: the light pass, 1: the camera pass).
+bool iterate(Run& run, const std::atomic<bool>* cancel, const std::function<void(int, int)>& tick) {
+  const int it = run.done;
+  const IterationSample sample = sample_of(it);
+  if (run.workers.camera.empty())
+    run.workers = make_workers(run.rs, run.rs.seed, run.threads, run.camera_layout, run.light_layout);
+  auto phase = [&](int ph) {
+    return std::function<void(int)>([&, ph](int d) {
+      if (tick) tick(ph, d);
+    });
+  };
+  Pass p = make_pass(run.scene, run.rs, run.set, run.mode, it, run.base_radius);
+  PathSpectrum spectrum;
+  if (run.scene.spectral) {
+    // One wavelength set per iteration, stratified over the iterations (the golden-ratio sequence, offset
+    // per seed), since merging needs every subpath of an iteration on the same lanes.
+    const double u = (it + 1) * 0.6180339887498949 + (run.rs.seed % 1000003) / 1000003.0;
+    spectrum = run.scene.spectral->path(static_cast<float>(u - std::floor(u)));
+    p.spectrum = &spectrum;
+  }
+  const RenderSettings& rs = run.rs;
+  SplatFilm film(rs.width, rs.height);
+  run.cpu +=
+      light_pass(p, rs, sample, run.threads, run.workers, run.lp, p.mis.connect ? &film : nullptr, cancel, phase(0));
+  Pass q = p;
+  q.light = &run.lp;
+  std::vector<double> pass_sum(run.sum.size(), 0.0);
+  run.cpu += camera_pass(q, rs, sample, run.threads, run.workers, pass_sum, cancel, phase(1));
+  if (cancel && cancel->load()) return false;
+  for (size_t i = 0; i < run.sum.size(); ++i) run.sum[i] += pass_sum[i] + film.sum()[i];
+  ++run.done;
+  return true;
+}
+
+Image average(const Run& run) {
+  Image img{run.rs.width, run.rs.height, std::vector<float>(run.sum.size(), 0.0f)};
+  for (size_t i = 0; run.done > 0 && i < run.sum.size(); ++i) img.rgb[i] = static_cast<float>(run.sum[i] / run.done);
+  return img;
+}
+
+class Vcm final : public Integrator {
+ public:
+  Vcm(const IntegratorSettings& settings, VcmMode mode) : settings_(settings), mode_(mode) {}
+  Image render(const Scene& scene, const RenderSettings& rs, RenderStats& stats, const ProgressFn& progress,
+               const std::atomic<bool>* cancel) const override;
+  Image render_for(double seconds, const Scene& scene, const RenderSettings& rs, RenderStats& stats,
+                   const ProgressFn& progress, const PassFn& on_pass, const std::atomic<bool>* cancel) const override;
+
+ private:
+  IntegratorSettings settings_;
+  VcmMode mode_;
+};
+
+void fill_stats(const Run& run, double seconds, RenderStats& stats) {
+  stats.seconds = seconds;
+  stats.cpu_seconds = static_cast<double>(run.cpu) * 1e-9;
+  stats.paths = static_cast<long long>(run.rs.width) * run.rs.height * run.done;
+  stats.spp = run.done;
+}
+
 Image Vcm::render(const Scene& scene, const RenderSettings& rs, RenderStats& stats, const ProgressFn& progress,
                   const std::atomic<bool>* cancel) const {
   const auto start = std::chrono::steady_clock::now();
-  const int threads = thread_count(rs);
-  const SampleLayout camera_layout = bdpt_layout(settings_), light_layout = light_pass_layout();
-  Workers workers = make_workers(rs, threads, camera_layout, light_layout);
-  const float base_radius = vcm_base_radius(scene, settings_, static_cast<float>(rs.width) / rs.height);
-  const size_t pixels = static_cast<size_t>(rs.width) * rs.height;
-  std::vector<double> sum(pixels * 3, 0.0);
-  const int tiles = Tiles(rs.width, rs.height).count;
-  long long cpu = 0;
-  int done = 0;
-  LightPaths lp;
-  for (int it = 0; it < rs.spp && !(cancel && cancel->load()); ++it) {
-    auto tick = [&](int phase) {
-      return std::function<void(int)>([&, phase](int d) {
-        if (progress) progress((2 * it + phase) * tiles + d, 2 * rs.spp * tiles);
-      });
-    };
-    Pass p = make_pass(scene, rs, settings_, mode_, it, base_radius);
-    PathSpectrum spectrum;
-    if (scene.spectral) {
-      // One wavelength set per iteration, stratified over the iterations (the golden-ratio sequence, offset
-      // per seed), since merging needs every subpath of an iteration on the same lanes.
-      const double u = (it + 1) * 0.6180339887498949 + (rs.seed % 1000003) / 1000003.0;
-      spectrum = scene.spectral->path(static_cast<float>(u - std::floor(u)));
-      p.spectrum = &spectrum;
-    }
-    SplatFilm film(rs.width, rs.height);
-    cpu += light_pass(p, rs, it, threads, workers, lp, p.mis.connect ? &film : nullptr, cancel, tick(0));
-    Pass q = p;
-    q.light = &lp;
-    std::vector<double> pass_sum(pixels * 3, 0.0);
-    cpu += camera_pass(q, rs, it, threads, workers, pass_sum, cancel, tick(1));
-    if (cancel && cancel->load()) break;  // an unfinished iteration is dropped whole
-    for (size_t i = 0; i < sum.size(); ++i) sum[i] += pass_sum[i] + film.sum()[i];
-    ++done;
+  Run run{scene, rs, settings_, mode_};
+  const int tiles = run.tiles;
+  auto tick = [&](int phase, int d) {
+    if (progress) progress((2 * run.done + phase) * tiles + d, 2 * rs.spp * tiles);
+  };
+  while (run.done < rs.spp && iterate(run, cancel, tick)) {
   }
-  Image img{rs.width, rs.height, std::vector<float>(pixels * 3, 0.0f)};
-  for (size_t i = 0; done > 0 && i < sum.size(); ++i) img.rgb[i] = static_cast<float>(sum[i] / done);
-  if (progress) progress(2 * done * tiles, 2 * rs.spp * tiles);
-  stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  stats.cpu_seconds = static_cast<double>(cpu) * 1e-9;
-  stats.interrupted = done < rs.spp;
-  stats.paths = static_cast<long long>(pixels) * done;
-  return img;
+  if (progress) progress(2 * run.done * tiles, 2 * rs.spp * tiles);
+  fill_stats(run, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), stats);
+  stats.interrupted = run.done < rs.spp;
+  return average(run);
+}
+
+// Iterations add up, so the time is spent on one run of them: the first always finishes, each next one
+// starts while time is left, and the one still running when it is up is dropped. The image is the --spp
+// render of the iterations done (an iteration's samples do not depend on how many follow: sample_of).
+Image Vcm::render_for(double seconds, const Scene& scene, const RenderSettings& rs, RenderStats& stats,
+                      const ProgressFn& progress, const PassFn& on_pass, const std::atomic<bool>* cancel) const {
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  std::atomic<bool> stop{false}, finished{false}, first{true};
+  std::thread watch([&] {  // stops the iteration running at the end of the budget (not the first)
+    while (!finished.load()) {
+      if ((cancel && cancel->load()) || (!first.load() && elapsed() >= seconds)) stop.store(true);
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  });
+  Run run{scene, rs, settings_, mode_};
+  int estimate = 1;  // the iterations expected to fit, for the progress bar
+  auto tick = [&](int phase, int d) {
+    if (progress) progress((2 * run.done + phase) * run.tiles + d, 2 * estimate * run.tiles);
+  };
+  if (on_pass) on_pass(1, 1, seconds);
+  iterate(run, &stop, tick);
+  first.store(false);
+  if (run.done > 0 && elapsed() < seconds) {
+    estimate = std::max(2, static_cast<int>(seconds / elapsed()));
+    if (on_pass) on_pass(2, estimate, seconds - elapsed());
+    while (!stop.load() && elapsed() < seconds && iterate(run, &stop, tick)) estimate = std::max(estimate, run.done);
+  }
+  finished.store(true);
+  watch.join();
+  fill_stats(run, elapsed(), stats);
+  stats.passes = run.done + (stop.load() && !(cancel && cancel->load()) ? 1 : 0);
+  stats.interrupted = run.done == 0 && cancel && cancel->load();
+  return average(run);
 }
 
 }  // namespace
@@ -485,23 +616,41 @@ float vcm_scene_radius(const Scene& s, float aspect) {
   return r > 0 ? r : 1;
 }
 
-float vcm_base_radius(const Scene& s, const IntegratorSettings& settings, float aspect) {
-  return settings.vcm_radius > 0 ? settings.vcm_radius : kVcmRadiusFactor * vcm_scene_radius(s, aspect);
+float vcm_pixel_footprint(const Scene& s, int width, int height) {
+  const float aspect = static_cast<float>(width) / height;
+  double sum = 0;
+  int hits = 0;
+  for (int j = 0; j < 16; ++j)
+    for (int i = 0; i < 16; ++i) {
+      const float sx = (i + 0.5f) / 16, sy = (j + 0.5f) / 16;
+      const Ray r = s.camera.ray(sx, sy, aspect, {0.5f, 0.5f});
+      const V3 d1 = s.camera.ray(sx + 1.0f / width, sy, aspect, {0.5f, 0.5f}).d;
+      Hit h;
+      if (!s.intersect(r, 1e30f, h)) continue;
+      sum += static_cast<double>(length(h.p - r.o)) * length(d1 - r.d), ++hits;
+    }
+  const float f = hits > 0 ? static_cast<float>(sum / hits) : 0;
+  return f > 0 ? f : vcm_scene_radius(s, aspect) / std::max(width, height);
+}
+
+float vcm_base_radius(const Scene& s, const IntegratorSettings& settings, int width, int height) {
+  return settings.vcm_radius > 0 ? settings.vcm_radius
+                                 : settings.vcm_radius_pixels * vcm_pixel_footprint(s, width, height);
 }
 
 VcmLightPassStats vcm_light_pass_stats(const Scene& s, const RenderSettings& rs) {
-  const Pass p = make_pass(s, rs, rs.integrator, VcmMode::vcm, 0,
-                           vcm_base_radius(s, rs.integrator, static_cast<float>(rs.width) / rs.height));
+  const Pass p =
+      make_pass(s, rs, rs.integrator, VcmMode::vcm, 0, vcm_base_radius(s, rs.integrator, rs.width, rs.height));
   const int threads = thread_count(rs);
   const SampleLayout camera_layout = bdpt_layout(rs.integrator), light_layout = light_pass_layout();
-  Workers w = make_workers(rs, threads, camera_layout, light_layout);
+  Workers w = make_workers(rs, rs.seed, threads, camera_layout, light_layout);
   LightPaths lp;
-  light_pass(p, rs, 0, threads, w, lp, nullptr, nullptr, {});
+  light_pass(p, rs, sample_of(0), threads, w, lp, nullptr, nullptr, {});
   VcmLightPassStats st;
   st.vertices = lp.vertices(), st.merge_points = static_cast<long long>(lp.merge_v.size());
-  st.vertex_bytes = sizeof(Vertex);
-  st.grid_bytes = lp.grid.bytes() + lp.merge_v.size() * (sizeof(const Vertex*) + sizeof(uint16_t)) +
-                  lp.path.size() * (sizeof(const Vertex*) + sizeof(uint16_t));
+  st.vertex_bytes = sizeof(StoredVertex);
+  st.grid_bytes = lp.grid.bytes() + lp.merge_v.size() * (sizeof(const StoredVertex*) + sizeof(uint16_t)) +
+                  lp.path.size() * (sizeof(const StoredVertex*) + sizeof(uint16_t));
   return st;
 }
 
@@ -537,6 +686,9 @@ std::unique_ptr<Integrator> make_vcm(const IntegratorSettings& settings, VcmMode
                                 std::to_string(settings.vcm_radius));
   if (!(settings.vcm_alpha > 0 && settings.vcm_alpha <= 1))
     throw std::invalid_argument("--vcm-alpha: expected a number in (0, 1], got " + std::to_string(settings.vcm_alpha));
+  if (!(settings.vcm_radius_pixels > 0) || !std::isfinite(settings.vcm_radius_pixels))
+    throw std::invalid_argument("--vcm-radius-pixels: expected a positive number, got " +
+                                std::to_string(settings.vcm_radius_pixels));
   return std::make_unique<Vcm>(settings, mode);
 }
 

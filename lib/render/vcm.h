@@ -23,20 +23,24 @@ namespace nkr {
 
 enum class VcmMode { vcm, vm, bpt };
 
-// SmallVCM's default: the first iteration's radius is this fraction of the scene's radius.
-constexpr float kVcmRadiusFactor = 0.003f;
-
 // The scene's radius as the camera sees it: half the diagonal of the bounding box of the first hits of a
 // 16 × 16 grid of camera rays (a bounding sphere of the geometry would be useless for smallpt's 1e5 walls).
 float vcm_scene_radius(const Scene& s, float aspect);
-// The first iteration's merge radius: settings.vcm_radius, or kVcmRadiusFactor · vcm_scene_radius.
-float vcm_base_radius(const Scene& s, const IntegratorSettings& settings, float aspect);
+// A pixel's footprint at the first hit, in scene units: over the same 16 × 16 grid of camera rays, the mean
+// of the distance to the first hit times the angle between the rays of two neighbouring pixels.
+float vcm_pixel_footprint(const Scene& s, int width, int height);
+// The first iteration's merge radius: settings.vcm_radius, or settings.vcm_radius_pixels pixel footprints.
+// A radius of a few pixels gathers the same number of light vertices per merge at any resolution (one light
+// subpath per pixel: about π k² · (vertices per pixel) of them on a surface facing the camera), and its bias
+// is a blur of the diffuse light over k pixels, which the radius's shrinking then removes; SmallVCM's
+// 0.003 × the scene's radius is about one footprint at 512², a tenth of one at 64².
+float vcm_base_radius(const Scene& s, const IntegratorSettings& settings, int width, int height);
 
 // What one iteration's light pass stores (for the memory report): light-subpath vertices kept for the
 // connections, and how many of them are in the grid for merging.
 struct VcmLightPassStats {
   long long vertices = 0, merge_points = 0;
-  size_t vertex_bytes = 0;  // per stored vertex (the full Vertex)
+  size_t vertex_bytes = 0;  // per stored vertex (vcm.cpp: StoredVertex, the Vertex less its material)
   size_t grid_bytes = 0;    // the hash grid's own memory
   size_t total_bytes() const { return static_cast<size_t>(vertices) * vertex_bytes + grid_bytes; }
 };
