@@ -156,6 +156,7 @@ void render_all(const CompareOptions& o, const Transports& tr, const std::vector
       rs.sampler = en.sampler;
       rs.sampler_options = o.sampler_options;
       rs.integrator.name = en.integrator;
+      rs.integrator.vcm_radius_pixels = o.vcm_radius_pixels;
       nkr::RenderStats stats;
       const nkr::Image img = nkr::render(t.scene, rs, stats);
       const double e = nkr::rmse(img, t.ref), rel = nkr::relative_mse(img, t.ref);
@@ -492,6 +493,9 @@ CLI::App* add_compare_command(CLI::App& app, CompareCommand& c) {
       ->delimiter(',')
       ->capture_default_str()
       ->check(CLI::IsMember(nkr::sampler_names()));
+  cmd->add_option("--vcm-radius-pixels", co.vcm_radius_pixels, "vcm, vm: the merge radius in pixel footprints")
+      ->capture_default_str()
+      ->check(positive());
   cmd->add_option("--capitulum-random", c.randomise,
                   "the capitulum's randomisation per pixel (capitulum and capitulum-sobol)")
       ->capture_default_str()

@@ -32,6 +32,7 @@ struct CompareOptions {
   // reported apart as the ΔE00 between the two references.
   std::vector<std::string> transports{"rgb"};
   std::string data_dir;  // dataset root for spectral transport
+  float vcm_radius_pixels = nkr::IntegratorSettings{}.vcm_radius_pixels;  // vcm, vm: the merge radius
 };
 
 // Equal-time efficiency, 1 / (MSE × time), of a render relative to a baseline's, both MSEs corrected for
