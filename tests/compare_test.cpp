@@ -17,6 +17,7 @@
 #include "image_io.h"
 #include "metal_library.h"
 #include "recipe.h"
+#include "periscope.h"
 #include "sampler.h"
 #include "spectral_fresnel.h"
 #include "test_support.h"
@@ -123,20 +124,11 @@ TEST(Compare, TransportReachesTheRendersAndTheReferences) {
   const nkr::MetalLibrary lib = nkr::compiled_metals();
   const int gold = lib.find("gold");
   ASSERT_GE(gold, 0);
-  const nk::SpectralFresnel exact =
-      nk::spectral_fresnel(nk::recipe_of(lib.luts[gold].meta, lib.catalog, lib.cie_catalog), lib.luts[gold].meta.source,
-                           nk::data_search_path(nk::test::data_root()));
-  const float c45[2] = {std::sqrt(0.5f), std::sqrt(0.5f)};
-  const std::array<double, 3> two = exact.walk_rgb(c45, 2);
-  const nkr::Color lut = lib.fresnel(gold, c45[0]);
-  const nk::Vec3 lut2{lut.r * lut.r, lut.g * lut.g, lut.b * lut.b}, spectral2{two[0], two[1], two[2]};
+  const auto [lut2, spectral2] = nk::test::periscope_closed_form(lib, gold);
   const double closed_form = nk::delta_e_rgb(lut2, spectral2, nk::color_space(lib.color_space()));
 
   ScratchDir dir("compare_transport");
-  const std::string scene = nk::test::write_file(dir.path, "periscope.json", R"({"camera": {"position": [0, 0, 10],
-  "look_at": [0, 0, 0], "fov": 2}, "environment": [1, 1, 1], "objects": [
-    {"type": "quad", "corner": [-0.7071, -1, -0.7071], "u": [1.4142, 0, 1.4142], "v": [0, 2, 0], "material": {"metal": "gold"}},
-    {"type": "quad", "corner": [-5.7071, -1, 0.7071], "u": [1.4142, 0, -1.4142], "v": [0, 2, 0], "material": {"metal": "gold"}}]})");
+  const std::string scene = nk::test::write_file(dir.path, "periscope.json", nk::test::kPeriscope);
   std::string out;
   ASSERT_EQ(run(std::string(NKRENDER_EXE) + " compare " + scene +
                     " --width 8 --height 8 --spp 8,32 --grid-spp 32 --reference-spp 256 --crop 0,0,4,4 --threads 1 "

@@ -12,6 +12,7 @@
 
 #include "ciede2000.h"
 #include "environment_generators.h"
+#include "periscope.h"
 #include "render_output.h"
 #include "image_stats.h"
 #include "renderer.h"
@@ -200,29 +201,15 @@ TEST(Spectral, RoughGoldMatchesRgbTransportWhereTransportIsLinearInF) {
   }
 }
 
-// Two smooth gold mirrors at 45°: the camera sees the first, which shows the second, which shows the sky.
-const char* kPeriscope = R"({"camera": {"position": [0, 0, 10], "look_at": [0, 0, 0], "fov": 2},
-  "environment": [1, 1, 1],
-  "objects": [
-    {"type": "quad", "corner": [-0.7071, -1, -0.7071], "u": [1.4142, 0, 1.4142], "v": [0, 2, 0], "material": {"metal": "gold"}},
-    {"type": "quad", "corner": [-5.7071, -1, 0.7071], "u": [1.4142, 0, -1.4142], "v": [0, 2, 0], "material": {"metal": "gold"}}]})";
-
 TEST(Spectral, PeriscopeOfTwoGoldMirrorsGivesTheSpectralClosedForm) {
   REQUIRE_DATA();
   const MetalLibrary lib = compiled_metals();
   const int gold = lib.find("gold");
   ASSERT_GE(gold, 0);
-  // The closed forms: the compiler's own per-wavelength product Σ_λ w(λ) R(λ, 45°)², and the LUT squared.
-  const nk::SpectralFresnel exact =
-      nk::spectral_fresnel(nk::recipe_of(lib.luts[gold].meta, lib.catalog, lib.cie_catalog), lib.luts[gold].meta.source,
-                           nk::data_search_path(nk::test::data_root()));
-  const float c45[2] = {std::sqrt(0.5f), std::sqrt(0.5f)};
-  const std::array<double, 3> two = exact.walk_rgb(c45, 2);
-  const Color lut = lib.fresnel(gold, c45[0]);
-  const nk::Vec3 lut2{lut.r * lut.r, lut.g * lut.g, lut.b * lut.b}, spectral2{two[0], two[1], two[2]};
+  const auto [lut2, spectral2] = nk::test::periscope_closed_form(lib, gold);
 
-  const Scene rgb = load_scene_text("periscope.json", kPeriscope, compiled_metals());
-  const Scene spec = spectral_scene(kPeriscope);
+  const Scene rgb = load_scene_text("periscope.json", nk::test::kPeriscope, compiled_metals());
+  const Scene spec = spectral_scene(nk::test::kPeriscope);
   const Image a = render_scene(rgb, settings(8, 4)), b = render_scene(spec, settings(8, 1024));
   for (int c = 0; c < 3; ++c) {
     EXPECT_NEAR(mean(a, c, 0, 8), lut2[c], 1e-4) << "channel " << c;

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ciede2000.h"
+#include "periscope.h"
 #include "recipe.h"
 #include "spectral_fresnel.h"
 #include "test_support.h"
@@ -57,23 +58,13 @@ TEST(TransportMaps, PeriscopeMapIsTheClosedFormTwoBounceError) {
   const nkr::MetalLibrary lib = nkr::compiled_metals();
   const int gold = lib.find("gold");
   ASSERT_GE(gold, 0);
-  const nk::SpectralFresnel exact =
-      nk::spectral_fresnel(nk::recipe_of(lib.luts[gold].meta, lib.catalog, lib.cie_catalog), lib.luts[gold].meta.source,
-                           nk::data_search_path(nk::test::data_root()));
-  const float c45[2] = {std::sqrt(0.5f), std::sqrt(0.5f)};
-  const std::array<double, 3> two = exact.walk_rgb(c45, 2);
-  const nkr::Color lut = lib.fresnel(gold, c45[0]);
-  const double closed_form = nk::delta_e_rgb({lut.r * lut.r, lut.g * lut.g, lut.b * lut.b}, {two[0], two[1], two[2]},
-                                             nk::color_space(lib.color_space()));
+  const auto [lut2, spectral2] = nk::test::periscope_closed_form(lib, gold);
+  const double closed_form = nk::delta_e_rgb(lut2, spectral2, nk::color_space(lib.color_space()));
   EXPECT_NEAR(closed_form, 3.1, 0.1);
 
   ScratchDir dir("transport_maps_periscope");
   const std::string scene = dir / "periscope.json";
-  std::ofstream(scene) << R"({"camera": {"position": [0, 0, 10], "look_at": [0, 0, 0], "fov": 2},
-  "environment": [1, 1, 1],
-  "objects": [
-    {"type": "quad", "corner": [-0.7071, -1, -0.7071], "u": [1.4142, 0, 1.4142], "v": [0, 2, 0], "material": {"metal": "gold"}},
-    {"type": "quad", "corner": [-5.7071, -1, 0.7071], "u": [1.4142, 0, -1.4142], "v": [0, 2, 0], "material": {"metal": "gold"}}]})";
+  std::ofstream(scene) << nk::test::kPeriscope;
   const nlohmann::json r = transport_maps(dir, scene, "--width 8 --height 8 --spp 256");
   const auto& rgb = r["maps"]["rgb"]["metal_pixels"];
   const auto& noise = r["maps"]["noise_floor"]["all_pixels"];
