@@ -46,12 +46,16 @@ def reset():
         bpy.data.objects.remove(o, do_unlink=True)
 
 
-def diffuse(name, albedo, emission=None, one_sided=False):
+def node_material(name):
+    """A new node material with nothing but its output node: (material, node tree, output)."""
     m = bpy.data.materials.new(name)
     m.use_nodes = True
-    nt = m.node_tree
-    nt.nodes.clear()
-    out = nt.nodes.new("ShaderNodeOutputMaterial")
+    m.node_tree.nodes.clear()
+    return m, m.node_tree, m.node_tree.nodes.new("ShaderNodeOutputMaterial")
+
+
+def diffuse(name, albedo, emission=None, one_sided=False):
+    m, nt, out = node_material(name)
     if emission is not None and max(emission) > 0:
         # An emitter of albedo 0 (nkrender's lamp): emission only, front side only (strength x (1 - backfacing)).
         em = nt.nodes.new("ShaderNodeEmission")
@@ -75,11 +79,7 @@ def diffuse(name, albedo, emission=None, one_sided=False):
 
 
 def glass(name, ior):
-    m = bpy.data.materials.new(name)
-    m.use_nodes = True
-    nt = m.node_tree
-    nt.nodes.clear()
-    out = nt.nodes.new("ShaderNodeOutputMaterial")
+    m, nt, out = node_material(name)
     g = nt.nodes.new("ShaderNodeBsdfGlass")
     g.distribution = "SHARP"
     g.inputs["Color"].default_value = (1, 1, 1, 1)
@@ -89,11 +89,7 @@ def glass(name, ior):
 
 
 def metal(name, f0):
-    m = bpy.data.materials.new(name)
-    m.use_nodes = True
-    nt = m.node_tree
-    nt.nodes.clear()
-    out = nt.nodes.new("ShaderNodeOutputMaterial")
+    m, nt, out = node_material(name)
     p = nt.nodes.new("ShaderNodeBsdfPrincipled")
     p.distribution = "GGX"
     p.inputs["Base Color"].default_value = (*f0, 1)
