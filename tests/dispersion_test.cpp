@@ -1,7 +1,7 @@
 // Dispersive dielectrics ("ior_dataset", dispersion.h): Malitson's fused silica against his Sellmeier formula
 // written here, a prism's exit directions against Snell's law applied twice, the secondary lanes' termination
 // unbiased (a glass slab in a white furnace and over a coloured plane), RGB transport at n_d, the scene
-// file's errors, determinism, and vcm's refusal.
+// file's errors, determinism, and vcm's subpaths, each terminating its own lanes.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,8 +9,10 @@
 
 #include <fmt/format.h>
 
+#include "bdpt.h"
 #include "bsdf.h"
 #include "image_stats.h"
+#include "path_vertex.h"
 #include "renderer.h"
 #include "scene_file.h"
 #include "spectral.h"
@@ -260,19 +262,136 @@ TEST(Dispersion, SpectralRenderIsDeterministicAcrossThreads) {
   }
 }
 
-// vcm's iteration shares its wavelengths among all subpaths: a dispersive scene is refused there, named.
-TEST(Dispersion, VcmRefusesDispersionInSpectralTransport) {
-  REQUIRE_DATA();
-  const Scene rgb = slab(dataset_ior(), true), spec = spectral(slab(dataset_ior(), true));
-  for (const char* integrator : {"vcm", "vm", "bpt"}) {
-    try {
-      render_scene(spec, settings(8, 8, 1, integrator));
-      ADD_FAILURE() << integrator << " rendered";
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find("SiO2-Malitson.yml"), std::string::npos) << e.what();
-    }
-    EXPECT_NO_THROW(render_scene(rgb, settings(8, 8, 1, integrator)));
+// The image mean over `seeds` renders and its standard error from their spread. vcm's iteration shares one
+// wavelength set among all its pixels, so its colour noise is correlated across the image: a per-pixel variance
+// (mean_error) would understate it.
+struct SeedMean {
+  Color mean;
+  double error[3];
+};
+SeedMean seed_mean(const Scene& s, int size, int spp, const std::string& integrator, int seeds) {
+  std::vector<Color> m;
+  for (int k = 0; k < seeds; ++k) m.push_back(image_mean(render_scene(s, settings(size, size, spp, integrator, 11 + k, 1))));
+  SeedMean r{};
+  for (const Color& c : m) r.mean += c * (1.0f / seeds);
+  for (int c = 0; c < 3; ++c) {
+    double v = 0;
+    for (const Color& x : m) v += (x[c] - r.mean[c]) * (x[c] - r.mean[c]);
+    r.error[c] = std::sqrt(v / (seeds - 1) / seeds);
   }
+  return r;
+}
+
+// The slab over the coloured plane, the environment black, the camera and a lamp placed so that the paths
+// that carry the image cross the glass on the camera's side:
+// - "camera above": the camera looks down through the slab, a small spherical lamp under it lights the plane
+//   directly; merges (vm, vcm) and next-event estimation (bpt, vcm) at the plane carry the image, their camera
+//   subpaths hero-only from the first vertex on;
+// - "lamp above": a lamp over the slab lights the plane through it, the camera under the slab looks at the
+//   plane; camera paths that find the lamp (s = 0) carry it, hero-only from the plane's bounce on.
+const char* kSandwich = R"({
+  "camera": { "position": %s, "look_at": [0, 0, 0], "up": [0, 0, -1], "fov": 30 },
+  "environment": [0, 0, 0],
+  "materials": { "glass": { "type": "dielectric", "ior_dataset": "nk/refractiveindex/SiO2-Malitson.yml" },
+                 "plane": { "type": "diffuse", "albedo": [0.2, 0.5, 0.8] },
+                 "lamp": { "type": "diffuse", "albedo": [0, 0, 0], "emission": %s } },
+  "objects": [
+    { "type": "quad", "corner": [-5, 1, 5], "u": [10, 0, 0], "v": [0, 0, -10], "material": "glass" },
+    { "type": "quad", "corner": [-5, 0.5, -5], "u": [10, 0, 0], "v": [0, 0, 10], "material": "glass" },
+    { "type": "quad", "corner": [-5, 0, 5], "u": [10, 0, 0], "v": [0, 0, -10], "material": "plane" },
+    %s
+  ]
+})";
+Scene sandwich(bool camera_above) {
+  char text[4096];
+  if (camera_above)
+    std::snprintf(text, sizeof text, kSandwich, "[0, 3, 0]", "[40, 40, 40]",
+                  R"({ "type": "sphere", "center": [1, 0.25, 0], "radius": 0.1, "material": "lamp" })");
+  else
+    std::snprintf(text, sizeof text, kSandwich, "[0, 0.4, 1.6]", "[8, 8, 8]",
+                  R"({ "type": "quad", "corner": [-1, 4, -1], "u": [2, 0, 0], "v": [0, 0, 2], "material": "lamp" })");
+  return spectral(load_scene_text("sandwich.json", text, compiled_metals(), nk::test::data_root()));
+}
+
+// vcm, merging alone and its bidirectional path tracer against the path tracer (whose termination the furnace
+// above checks), in spectral transport through the dispersive slab. Each subpath terminates its own copy of
+// the iteration's lanes, and a path that lost them on either side counts the hero four times, once
+// (lanes.h: hero_lanes): without the 4 the glass's light is a quarter, counted per side it is 4× too bright
+// (checked: either change, or dropping the camera side's flag in a merge, next-event estimation or s = 0,
+// fails this test; the light side's flags are LightSubpathVerticesRecordTheirLanes's).
+TEST(Dispersion, VcmSubpathsTerminateTheirOwnLanes) {
+  REQUIRE_DATA();
+  for (const bool camera_above : {true, false}) {
+    const Scene s = sandwich(camera_above);
+    const char* name = camera_above ? "camera above" : "lamp above";
+    const SeedMean ref = seed_mean(s, 8, 1024, "path", 8);
+    for (const char* integrator : {"vcm", "vm", "bpt"}) {
+      const SeedMean m = seed_mean(s, 6, 512, integrator, 8);
+      for (int c = 0; c < 3; ++c) {
+        const double sigma = std::hypot(ref.error[c], m.error[c]);
+        // Green has the least colour noise (one wavelength's red or blue is often negative in sRGB).
+        if (c == 1) {
+          EXPECT_LT(sigma, 0.05 * ref.mean[c]) << name << ", " << integrator << ": too noisy to tell";
+        }
+        EXPECT_NEAR(m.mean[c], ref.mean[c], 5 * sigma) << name << ", " << integrator << " channel " << c;
+      }
+    }
+    EXPECT_GT(ref.mean[2], 1.5 * ref.mean[0]) << name << ": the plane's blue";
+  }
+}
+
+// Light subpaths through the slab: a vertex records whether the subpath's own lanes were terminated before it
+// (Vertex::hero_only, which vcm's joins, merges and light tracing read), that is whether an earlier vertex is
+// the dispersive glass; never in RGB transport. (The renders above barely weigh light tracing and merges of
+// such subpaths: the path tracer's strategies take almost all the weight of paths through the glass.)
+TEST(Dispersion, LightSubpathVerticesRecordTheirLanes) {
+  REQUIRE_DATA();
+  const Scene spec = sandwich(false);
+  Scene rgb = spec;
+  rgb.spectral.reset();
+  IntegratorSettings set;
+  int through_glass = 0;
+  for (const Scene* s : {&spec, static_cast<const Scene*>(&rgb)}) {
+    const PathContext pc{*s, set, 1.0f};
+    const auto sampler = make_sampler("random", 5);
+    sampler->set_layout(bdpt_layout(set));
+    std::vector<Vertex> path(set.max_depth + 1);
+    for (int k = 0; k < 200; ++k) {
+      PathSpectrum lanes = s->spectral ? s->spectral->path((k + 0.5f) / 200) : PathSpectrum{};
+      const PathSpectrumScope scope(s->spectral ? &lanes : nullptr);
+      sampler->start(k % 8, k / 8, 0, 1);
+      const int n = light_subpath(pc, *sampler, path.data());
+      bool crossed = false;
+      for (int i = 0; i < n; ++i) {
+        EXPECT_EQ(path[i].hero_only, crossed && s == &spec) << "path " << k << " vertex " << i;
+        crossed = crossed || (path[i].type == Vertex::kSurface && path[i].m.type == MaterialType::dielectric);
+      }
+      if (s != &spec) continue;
+      through_glass += crossed && n > 3;
+      EXPECT_EQ(lanes.hero_only, crossed);
+    }
+  }
+  EXPECT_GT(through_glass, 50);
+}
+
+// vcm's light and camera subpaths end in the white furnace's uniform environment through the lossless slab.
+TEST(Dispersion, VcmFurnaceIsWhite) {
+  REQUIRE_DATA();
+  const Scene s = spectral(slab(dataset_ior(), false));
+  const SeedMean m = seed_mean(s, 8, 64, "vcm", 6);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_LT(m.error[c], 0.02) << c;
+    EXPECT_NEAR(m.mean[c], 1, 4 * m.error[c] + 2e-3) << c;  // 2e-3: depth 8 truncates
+  }
+}
+
+// The prism scene in vcm (its light tracing and merges through the prism) on 1 and 2 threads.
+TEST(Dispersion, VcmSpectralRenderIsDeterministicAcrossThreads) {
+  REQUIRE_DATA();
+  const Scene s = spectral(
+      load_scene_file(std::string(TESTS_DIR) + "/../scenes/prism.json", compiled_metals(), nk::test::data_root()));
+  const Image one = render_scene(s, settings(32, 18, 2, "vcm", 3, 1)), two = render_scene(s, settings(32, 18, 2, "vcm", 3, 2));
+  EXPECT_EQ(one.rgb, two.rgb);
 }
 
 }  // namespace

@@ -87,18 +87,14 @@ bool sample_random_walk(const Material& m, const MetalLibrary& lib, V3 wo, P2 u,
 
 // A smooth dielectric's index for this scattering and the lanes that go on: its constant index and every
 // lane, or for a dispersive one in spectral transport the hero wavelength's index and the hero alone (the
-// sample's secondary lanes terminated: lanes.h). False when the wavelengths are shared by many subpaths
-// (vcm's iteration), which cannot drop lanes: render() refuses dispersive scenes there, so this ends the path.
-bool dielectric_ior(const Material& m, float& ior, Color& lanes) {
+// sample's secondary lanes terminated: lanes.h).
+void dielectric_ior(const Material& m, float& ior, Color& lanes) {
   ior = m.ior, lanes = {1, 1, 1};
-  const PathSpectrum* p = path_spectrum();
-  if (m.dispersion < 0 || !p) return true;
-  PathSpectrum* own = own_path_spectrum();
-  if (!own) return false;
+  PathSpectrum* p = own_path_spectrum();
+  if (m.dispersion < 0 || !p) return;
   ior = p->transport->dielectric_ior(m.dispersion, p->nm[0]);
-  own->terminate_secondary();
+  p->terminate_secondary();
   lanes = {1, 0, 0, 0};
-  return true;
 }
 
 }  // namespace
@@ -143,7 +139,7 @@ bool sample_bsdf(const Material& m, const MetalLibrary& metals, V3 wo, bool ente
     case MaterialType::dielectric: {
       float ior;
       Color lanes;
-      if (!dielectric_ior(m, ior, lanes)) return false;
+      dielectric_ior(m, ior, lanes);
       const float eta = entering ? ior : 1 / ior;
       const float f = fresnel_dielectric(wo.z, eta);
       if (u1 < f) {

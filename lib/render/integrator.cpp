@@ -34,10 +34,6 @@ std::vector<Entry>& registry() {
 
 }  // namespace
 
-bool shares_wavelengths(const std::string& integrator) {
-  return integrator == "vcm" || integrator == "vm" || integrator == "bpt";
-}
-
 Image Integrator::render_for(double seconds, const Scene& scene, const RenderSettings& settings, RenderStats& stats,
                              const ProgressFn& progress, const PassFn& on_pass, const std::atomic<bool>* cancel) const {
   using Clock = std::chrono::steady_clock;

@@ -85,8 +85,5 @@ struct IntegratorRegistrar {
 // Throws std::invalid_argument naming the registered integrators ("unknown integrator 'x': expected path, ...").
 std::unique_ptr<Integrator> make_integrator(const IntegratorSettings& settings);
 std::vector<std::string> integrator_names();  // in registration order, the built-in ones first
-// Whether the integrator draws one wavelength set for many subpaths in spectral transport (vcm, vm, bpt: one
-// per iteration, so that merges see the same lanes), which a dispersive refraction cannot terminate.
-bool shares_wavelengths(const std::string& integrator);
 
 }  // namespace nkr

@@ -1,7 +1,8 @@
 // What a colour is in the current path's lanes (color.h). In spectral transport every camera path carries
 // four wavelengths (spectral.h); the few places that make a colour from scene data (a hit's albedo and
 // emission, a light, the environment, a conductor's Fresnel) ask `path_spectrum()` for them. It is a
-// per-thread context that the tile loop (pixel_integrator.cpp) sets for each pixel sample, so integrators
+// per-thread context that the tile loop (pixel_integrator.cpp) sets for each pixel sample and vcm for each
+// subpath, so integrators
 // keep multiplying Colors without passing wavelengths through every call; null in RGB transport, where
 // those places return their RGB value unchanged.
 #pragma once
@@ -53,32 +54,28 @@ struct PathSpectrum {
   Color lanes(const RgbSpectrum& s) const { return {value(s, 0), value(s, 1), value(s, 2), value(s, 3)}; }
 };
 
-// The current thread's path, or null (RGB transport).
-extern thread_local const PathSpectrum* g_path_spectrum;
+// The current thread's path, or null (RGB transport): read-only where colours are made, mutable where a
+// dispersive refraction terminates its secondary lanes. Every sample (a pixel sample, or one of vcm's
+// subpaths: each has its own copy of the iteration's wavelengths) owns its lanes.
+extern thread_local PathSpectrum* g_path_spectrum;
 inline const PathSpectrum* path_spectrum() { return g_path_spectrum; }
-// The same when this sample owns its wavelengths and may terminate its secondary lanes (a pixel sample); null
-// when they are shared by many subpaths (vcm's iteration), which must then keep all four lanes.
-extern thread_local PathSpectrum* g_own_path_spectrum;
-inline PathSpectrum* own_path_spectrum() { return g_own_path_spectrum; }
+inline PathSpectrum* own_path_spectrum() { return g_path_spectrum; }
 
-// Sets the current path for a scope (the tile loop's pixel sample); restores the previous one after. A
-// const path is shared (own_path_spectrum() is then null), a mutable one is the sample's own.
+// Sets the current path for a scope (a sample); restores the previous one after.
 class PathSpectrumScope {
  public:
-  explicit PathSpectrumScope(const PathSpectrum* p) : PathSpectrumScope(p, nullptr) {}
-  explicit PathSpectrumScope(PathSpectrum* p) : PathSpectrumScope(p, p) {}
-  ~PathSpectrumScope() { g_path_spectrum = previous_, g_own_path_spectrum = previous_own_; }
+  explicit PathSpectrumScope(PathSpectrum* p) : previous_(g_path_spectrum) { g_path_spectrum = p; }
+  ~PathSpectrumScope() { g_path_spectrum = previous_; }
   PathSpectrumScope(const PathSpectrumScope&) = delete;
   PathSpectrumScope& operator=(const PathSpectrumScope&) = delete;
 
  private:
-  PathSpectrumScope(const PathSpectrum* p, PathSpectrum* own)
-      : previous_(g_path_spectrum), previous_own_(g_own_path_spectrum) {
-    g_path_spectrum = p, g_own_path_spectrum = own;
-  }
-  const PathSpectrum* previous_;
-  PathSpectrum* previous_own_;
+  PathSpectrum* previous_;
 };
+
+// A sample whose secondary lanes were terminated, read through the film of wavelengths that were not: the
+// hero's radiance four times, the others none (terminate_secondary's weights moved onto the lanes).
+inline Color hero_lanes(Color l) { return {4 * l.r, 0, 0, 0}; }
 
 // Conductor `metal`'s reflectance at the path's wavelengths (SpectralTransport::fresnel).
 Color lane_fresnel(const PathSpectrum& p, int metal, float cos_theta, float film_nm);

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "bsdf.h"
+#include "lanes.h"
 #include "surface_hit.h"
 #include "warp.h"
 
@@ -181,6 +182,12 @@ struct WalkDims {
 constexpr WalkDims kCameraWalk{Dim::bsdf_dir, Dim::bsdf_pick, Dim::roulette};
 constexpr WalkDims kLightWalk{Dim::light_bsdf_dir, Dim::light_bsdf_pick, Dim::light_roulette};
 
+// Whether the sample's own wavelengths are down to the hero (a dispersive refraction terminated the others).
+bool hero_only() {
+  const PathSpectrum* own = own_path_spectrum();
+  return own && own->hero_only;
+}
+
 // Extends a subpath from path[n − 1] along `ray` (pbrt-v3's RandomWalk): beta is its throughput, pdf_dir the
 // solid-angle density of ray's direction. Returns the vertex count. A camera path escaping to an emitting map
 // ends on an environment vertex (its radiance weighed by mis_weight like any light's); the uniform environment
@@ -201,6 +208,7 @@ int walk(const PathContext& c, Ray ray, Sampler& sampler, Color beta, float pdf_
         v.type = Vertex::kLight, v.infinite = true, v.light = c.emitters.env;
         v.p = ray.o + ray.d, v.ng = v.ns = -ray.d, v.beta = beta, v.le = s.environment_map->eval(ray.d);
         v.pdf_fwd = pdf_dir;  // per unit solid angle (to_area)
+        v.hero_only = hero_only();
       } else if (!s.environment_map) {
         escaped += beta * environment_radiance(s);
       }
@@ -213,6 +221,7 @@ int walk(const PathContext& c, Ray ray, Sampler& sampler, Color beta, float pdf_
     v.m = sh.m, v.ns = sh.ns, v.material = h.material;
     v.p = h.p, v.ng = h.n, v.front = h.front, v.wo = -ray.d, v.beta = beta;
     v.pdf_fwd = to_area(pdf_dir, prev, v);
+    v.hero_only = hero_only();
     // Only outsides of listed lights are reachable by light sampling, the rest is found by camera paths alone
     // (light = -1: weight 1).
     if (!importance && sh.emitting) {

@@ -31,6 +31,10 @@ struct Vertex {
   // its light travels (into the scene), p is only a ray origin. As in pbrt-v3's BDPT, its "area" density is
   // per unit solid angle, and the next vertex's density from it is per unit area of the disk it starts on.
   bool infinite = false;
+  // Spectral transport: the subpath's secondary lanes were terminated before this vertex (a dispersive
+  // refraction earlier on it, lanes.h), so beta and le hold the hero wavelength alone. vcm reads it: its
+  // subpaths share the iteration's wavelengths and only the joined path knows whether it lost them.
+  bool hero_only = false;
   float pdf_fwd = 0, pdf_rev = 0;
 };
 

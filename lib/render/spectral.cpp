@@ -16,8 +16,7 @@
 
 namespace nkr {
 
-thread_local const PathSpectrum* g_path_spectrum = nullptr;
-thread_local PathSpectrum* g_own_path_spectrum = nullptr;
+thread_local PathSpectrum* g_path_spectrum = nullptr;
 
 const nk::EnumNames<Transport>& transport_names() {
   static const nk::EnumNames<Transport> names{"transport",

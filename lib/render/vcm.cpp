@@ -12,6 +12,7 @@
 #include "bdpt.h"
 #include "hash_grid.h"
 #include "path_vertex.h"
+#include "pcg.h"
 #include "pixel_integrator.h"
 #include "spectral.h"
 #include "surface_hit.h"
@@ -53,7 +54,7 @@ struct StoredVertex {
   Color beta;
   float pdf_fwd, pdf_rev;
   int32_t material, light;
-  uint8_t type, flags;  // flags: front, delta, infinite
+  uint8_t type, flags;  // flags: front, delta, infinite, hero_only
 };
 
 StoredVertex store(const Vertex& v) {
@@ -67,7 +68,7 @@ StoredVertex store(const Vertex& v) {
           v.material,
           v.light,
           v.type,
-          static_cast<uint8_t>((v.front ? 1 : 0) | (v.delta ? 2 : 0) | (v.infinite ? 4 : 0))};
+          static_cast<uint8_t>((v.front ? 1 : 0) | (v.delta ? 2 : 0) | (v.infinite ? 4 : 0) | (v.hero_only ? 8 : 0))};
 }
 
 Vertex expand(const Scene& s, const StoredVertex& x) {
@@ -75,7 +76,7 @@ Vertex expand(const Scene& s, const StoredVertex& x) {
   v.type = static_cast<Vertex::Type>(x.type);
   v.p = x.p, v.ng = x.ng, v.ns = x.ns, v.wo = x.wo, v.beta = x.beta;
   v.pdf_fwd = x.pdf_fwd, v.pdf_rev = x.pdf_rev, v.light = x.light, v.material = x.material;
-  v.front = x.flags & 1, v.delta = x.flags & 2, v.infinite = x.flags & 4;
+  v.front = x.flags & 1, v.delta = x.flags & 2, v.infinite = x.flags & 4, v.hero_only = x.flags & 8;
   if (x.material >= 0) v.m = resolve_material(s, x.material, x.p);
   return v;
 }
@@ -115,6 +116,19 @@ struct Pass {
   const PathSpectrum* spectrum = nullptr;
   Color to_rgb(Color l) const { return spectrum ? spectrum->transport->to_rgb(l, *spectrum) : l; }
 };
+
+// A subpath's own copy of the iteration's wavelengths, current for its scope. A dispersive refraction on the
+// subpath terminates the copy's secondary lanes, which its later vertices record (Vertex::hero_only); a
+// joined or merged path that lost them on either side is read through hero_lanes, once (the film keeps the
+// iteration's lanes, which every other path of the iteration shares).
+struct OwnLanes {
+  PathSpectrum copy;
+  PathSpectrumScope scope;
+  explicit OwnLanes(const PathSpectrum* shared)
+      : copy(shared ? *shared : PathSpectrum{}), scope(shared ? &copy : nullptr) {}
+};
+
+Color lanes_of(Color l, bool hero_only) { return hero_only ? hero_lanes(l) : l; }
 
 // The densities of one full path x_0 (on a light) ... x_{n−1} (the camera) as the strategies sample it: fwd
 // from the light's side, rev from the camera's, per unit area (pbrt-v3 §16.3.4's pdfFwd / pdfRev).
@@ -218,7 +232,7 @@ bool light_tracing(const Pass& p, const Vertex* light, int si, Sampler& sampler,
   const int px = std::min(p.width - 1, static_cast<int>(raster.x * p.width)),
             py = std::min(p.height - 1, static_cast<int>(raster.y * p.height));
   splat = {static_cast<uint32_t>(py * p.width + px),
-           finite_or_zero(contrib * static_cast<float>(weigh(p, light, si, nullptr, 1, cam)))};
+           finite_or_zero(lanes_of(contrib, qs.hero_only) * static_cast<float>(weigh(p, light, si, nullptr, 1, cam)))};
   return true;
 }
 
@@ -244,7 +258,7 @@ Color next_event(const Pass& p, const Vertex* cam, int t, Sampler& sampler) {
     sampled.light = ls.light, sampled.p = ls.p, sampled.ng = sampled.ns = ls.n;
   }
   sampled.pdf_fwd = pdf_light_origin(p.pc, sampled);
-  return contrib * static_cast<float>(weigh(p, nullptr, 1, cam, t, sampled));
+  return lanes_of(contrib, pt.hero_only) * static_cast<float>(weigh(p, nullptr, 1, cam, t, sampled));
 }
 
 // s, t ≥ 2: light vertex si − 1 joined to camera vertex t − 1.
@@ -255,7 +269,7 @@ Color connect(const Pass& p, const Vertex* light, int si, const Vertex* cam, int
   const Color contrib =
       qs.beta * bsdf_f(p.pc.s, qs, w, true) * bsdf_f(p.pc.s, pt, -w, false) * pt.beta * geometry(qs, pt);
   if (!nonzero(contrib) || !visible(p.pc.s, qs, pt)) return {};
-  return contrib * static_cast<float>(weigh(p, light, si, cam, t, Vertex{}));
+  return lanes_of(contrib, qs.hero_only || pt.hero_only) * static_cast<float>(weigh(p, light, si, cam, t, Vertex{}));
 }
 
 // The merges at camera vertex t − 1: every stored light vertex y within the radius, as the density estimate
@@ -277,7 +291,8 @@ Color merge(const Pass& p, const Vertex* cam, int t) {
     const Vertex* light = expanded(p.pc.s, &y - j, j);
     build_chain(p.pc, light, j, cam, t, light[0], ch);
     ch.fwd[j] = y.pdf_fwd;  // the merged vertex as the light subpath sampled it
-    const Color c = z.beta * f * y.beta * static_cast<float>(mis_weight_vcm(ch, p.mis, j, true) / norm);
+    const Color c = lanes_of(z.beta * f * y.beta, z.hero_only || (y.flags & 8)) *
+                    static_cast<float>(mis_weight_vcm(ch, p.mis, j, true) / norm);
     if (finite(c)) sum += c;
   });
   return sum;
@@ -291,6 +306,8 @@ Color camera_estimate(const Pass& p, const Ray& ray, Sampler& sampler, uint32_t 
   const Vertex* cam = cam_path.data();
   Color l{};
   const int nc = camera_subpath(p.pc, ray, sampler, cam_path.data(), l);
+  const PathSpectrum* own = own_path_spectrum();
+  l = lanes_of(l, own && own->hero_only);  // the uniform environment's, found after the last vertex
   const int nl = p.light->count[pixel];
   thread_local std::vector<Vertex> light_path;  // the pixel's light subpath, for its joins
   light_path.resize(set.max_depth + 1);
@@ -301,7 +318,7 @@ Color camera_estimate(const Pass& p, const Ray& ray, Sampler& sampler, uint32_t 
     const Vertex& pt = cam[t - 1];
     if (nonzero(pt.le)) {  // s = 0
       const float w = pt.light < 0 ? 1 : static_cast<float>(weigh(p, nullptr, 0, cam, t, Vertex{}));
-      l += finite_or_zero(pt.beta * pt.le * w);
+      l += finite_or_zero(lanes_of(pt.beta * pt.le, pt.hero_only) * w);
     }
     if (pt.infinite) break;  // the environment vertex ends the path: only s = 0
     if (nee && t - 1 <= set.max_depth) l += finite_or_zero(next_event(p, cam, t, sampler));
@@ -383,13 +400,13 @@ long long light_pass(const Pass& p, const RenderSettings& rs, IterationSample sa
   const int max_n = p.pc.set.max_depth + 1;
   const long long cpu = for_each_tile(threads, tiles.count, cancel, tick, [&](int t, int wi) {
     Sampler& sampler = *w.light[wi];
-    const PathSpectrumScope scope(p.spectrum);  // per worker thread: the context is thread-local
     std::vector<StoredVertex>& v = lp.tiles[t];
     v.clear();
     std::vector<Splat> splats;
     std::vector<Vertex> path(max_n);
     tiles.for_each_pixel(t, rs.width, rs.height, [&](int x, int y) {
       sampler.start(x, y, sample.index, sample.count);
+      const OwnLanes lanes(p.spectrum);
       const int n = light_subpath(p.pc, sampler, path.data());
       records[t].push_back(
           {static_cast<uint32_t>(y * rs.width + x), static_cast<uint32_t>(v.size()), static_cast<uint16_t>(n)});
@@ -425,9 +442,9 @@ long long camera_pass(const Pass& p, const RenderSettings& rs, IterationSample s
   const Tiles tiles(rs.width, rs.height);
   return for_each_tile(threads, tiles.count, cancel, tick, [&](int t, int wi) {
     Sampler& sampler = *w.camera[wi];
-    const PathSpectrumScope scope(p.spectrum);
     tiles.for_each_pixel(t, rs.width, rs.height, [&](int x, int y) {
       sampler.start(x, y, sample.index, sample.count);
+      const OwnLanes lanes(p.spectrum);
       const P2 pixel = sampler.get2d(Dim::pixel), lens = sampler.get2d(Dim::lens);
       const Ray ray = p.pc.s.camera.ray((x + pixel.x) / rs.width, (y + pixel.y) / rs.height, p.pc.aspect, lens);
       const uint32_t px = static_cast<uint32_t>(y * rs.width + x);
@@ -472,6 +489,8 @@ int thread_count(const RenderSettings& rs) {
 
 // A run of iterations: what they share (samplers, the light pass's storage) and the sum of their images.
 struct Run {
+  Run(const Scene& sc, const RenderSettings& r, const IntegratorSettings& st, VcmMode m)
+      : scene(sc), rs(r), set(st), mode(m) {}
   const Scene& scene;
   const RenderSettings& rs;
   const IntegratorSettings& set;
@@ -502,8 +521,9 @@ bool iterate(Run& run, const std::atomic<bool>* cancel, const std::function<void
   PathSpectrum spectrum;
   if (run.scene.spectral) {
     // One wavelength set per iteration, stratified over the iterations (the golden-ratio sequence, offset
-    // per seed), since merging needs every subpath of an iteration on the same lanes.
-    const double u = (it + 1) * 0.6180339887498949 + (run.rs.seed % 1000003) / 1000003.0;
+    // per seed by a hash: neighbouring seeds must not start on neighbouring wavelengths), since merging needs
+    // every subpath of an iteration on the same lanes.
+    const double u = (it + 1) * 0.6180339887498949 + static_cast<double>(mix64(run.rs.seed) >> 11) * 0x1p-53;
     spectrum = run.scene.spectral->path(static_cast<float>(u - std::floor(u)));
     p.spectrum = &spectrum;
   }
@@ -550,7 +570,7 @@ void fill_stats(const Run& run, double seconds, RenderStats& stats) {
 Image Vcm::render(const Scene& scene, const RenderSettings& rs, RenderStats& stats, const ProgressFn& progress,
                   const std::atomic<bool>* cancel) const {
   const auto start = std::chrono::steady_clock::now();
-  Run run{scene, rs, settings_, mode_};
+  Run run(scene, rs, settings_, mode_);
   const int tiles = run.tiles;
   auto tick = [&](int phase, int d) {
     if (progress) progress((2 * run.done + phase) * tiles + d, 2 * rs.spp * tiles);
@@ -578,7 +598,7 @@ Image Vcm::render_for(double seconds, const Scene& scene, const RenderSettings& 
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
   });
-  Run run{scene, rs, settings_, mode_};
+  Run run(scene, rs, settings_, mode_);
   int estimate = 1;  // the iterations expected to fit, for the progress bar
   auto tick = [&](int phase, int d) {
     if (progress) progress((2 * run.done + phase) * run.tiles + d, 2 * estimate * run.tiles);
