@@ -334,6 +334,31 @@ TEST(EnvSpectral, DamagedSpectralChannelsAreErrorsNamingFileAndChannel) {
   expect_error(damaged(dir, "garbled.exr", garbled), {"S0.5x0nm", "decimal comma"});
 }
 
+// A scene file's map keeps only its RGB until spectral transport asks for its bands (RGB transport never reads
+// them); a damaged band is then the error, naming the file and the channel.
+TEST(EnvSpectral, SceneFileMapsReadTheirBandsForSpectralTransportOnly) {
+  REQUIRE_DATA();
+  const nk::test::ScratchDir dir("env_spectral_deferred");
+  damaged(dir, "good.exr", band_names(360, 830, 10));
+  const std::string bad = damaged(dir, "bad.exr", band_names(360, 830, 10), "S0.600,000000nm");
+  Scene s = load_scene_text(dir / "scene.json", plane_scene("good.exr", {1, 1, 1}), compiled_metals());
+  EXPECT_FALSE(s.environment_map->has_spectra());
+  EXPECT_NE(s.environment_map->deferred_spectra().find("good.exr"), std::string::npos);
+  enable_spectral_transport(s, nk::test::data_root());
+  ASSERT_TRUE(s.environment_map->has_spectra());
+  EXPECT_EQ(s.environment_map->bands_nm().size(), 48u);
+  EXPECT_TRUE(s.environment_map->deferred_spectra().empty());
+  Scene b = load_scene_text(dir / "b.json", plane_scene("bad.exr", {1, 1, 1}), compiled_metals());  // RGB: fine
+  try {
+    enable_spectral_transport(b, nk::test::data_root());
+    ADD_FAILURE() << "a negative band was accepted";
+  } catch (const nk::InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(bad), std::string::npos) << what;
+    EXPECT_NE(what.find("S0.600,000000nm"), std::string::npos) << what;
+  }
+}
+
 TEST(EnvSpectral, DeterministicAndRgbTransportUnchanged) {
   REQUIRE_DATA();
   const nk::test::ScratchDir dir("env_spectral_determinism");

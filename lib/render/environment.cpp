@@ -278,7 +278,8 @@ void read_spectra(const std::string& path, EnvironmentMap& map) {
 
 }  // namespace
 
-EnvironmentMap load_environment_map(const std::string& path, float rotation_deg, float intensity) {
+EnvironmentMap load_environment_map(const std::string& path, float rotation_deg, float intensity,
+                                    EnvSpectra spectra) {
   int width = 0, height = 0;
   std::vector<float> rgb = nk::read_exr_rgb(path, width, height);
   for (size_t i = 0; i < rgb.size(); ++i)  // radiance: a NaN, an infinity or a negative value is a broken map
@@ -290,8 +291,17 @@ EnvironmentMap load_environment_map(const std::string& path, float rotation_deg,
                                ": expected finite, non-negative radiance");
     }
   EnvironmentMap map(width, height, std::move(rgb), rotation_deg, intensity);
-  read_spectra(path, map);
+  if (spectra == EnvSpectra::read)
+    read_spectra(path, map);
+  else
+    map.defer_spectra(path);
   return map;
+}
+
+void read_environment_spectra(EnvironmentMap& map) {
+  if (map.deferred_spectra().empty()) return;
+  read_spectra(map.deferred_spectra(), map);
+  map.defer_spectra({});
 }
 
 }  // namespace nkr

@@ -92,6 +92,10 @@ class EnvironmentMap {
   void set_spectra(std::vector<float> bands_nm, std::vector<float> values);
   void set_band_scale(float s) { band_scale_ = s; }
   bool has_spectra() const { return band_values_ != nullptr; }
+  // The EXR a map was read from without its spectral channels (load_environment_map's EnvSpectra::later),
+  // which read_environment_spectra reads when spectral transport needs them; empty otherwise.
+  const std::string& deferred_spectra() const { return deferred_spectra_; }
+  void defer_spectra(std::string path) { deferred_spectra_ = std::move(path); }
   const std::vector<float>& bands_nm() const { return bands_nm_; }
   int width() const { return width_; }
   int height() const { return height_; }
@@ -103,6 +107,7 @@ class EnvironmentMap {
   std::vector<float> bands_nm_;
   std::shared_ptr<const std::vector<float>> band_values_;  // shared: the spectral copy of the map keeps them
   float band_scale_ = 1;
+  std::string deferred_spectra_;
   Color band_lanes(size_t texel, const PathSpectrum& p) const;
   float cos_rot_, sin_rot_, intensity_;
   Distribution2D distribution_;
@@ -121,6 +126,11 @@ inline float luminance(V3 c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * 
 // and reflective channels are ignored) are read too: they must parse, have distinct, uniformly spaced
 // wavelengths covering 360-830 nm (a gap is a missing band) and finite, non-negative values, or the error names
 // the file and the channel.
-EnvironmentMap load_environment_map(const std::string& path, float rotation_deg, float intensity);
+// EnvSpectra::later skips the spectral channels (RGB transport never reads them, and a 1024 × 512 map's 48
+// bands are 100 MB) and leaves the path for read_environment_spectra, which spectral transport calls.
+enum class EnvSpectra { read, later };
+EnvironmentMap load_environment_map(const std::string& path, float rotation_deg, float intensity,
+                                    EnvSpectra spectra = EnvSpectra::read);
+void read_environment_spectra(EnvironmentMap& map);
 
 }  // namespace nkr

@@ -214,7 +214,7 @@ void parse_environment(const Reader& r, const json& j, const std::filesystem::pa
                 intensity = r.number(e, "environment", "intensity", 1.0f);
     if (intensity < 0) r.fail("environment.intensity", "expected a non-negative scale");
     try {
-      s.environment_map = std::make_shared<const EnvironmentMap>(load_environment_map(file, rotation, intensity));
+      s.environment_map = std::make_shared<const EnvironmentMap>(load_environment_map(file, rotation, intensity, EnvSpectra::later));
     } catch (const std::exception& ex) {
       r.fail("environment.file", ex.what());
     }

@@ -267,6 +267,7 @@ void enable_spectral_transport(Scene& s, const std::string& data_dir) {
   s.environment_spectrum = emitter(s.environment);
   if (s.environment_map) {
     auto map = std::make_shared<EnvironmentMap>(*s.environment_map);
+    read_environment_spectra(*map);  // a scene file's map was read without them
     if (map->has_spectra())
       map->set_band_scale(static_cast<float>(t->band_scale()));  // its own spectra: no uplift of its RGB
     else
