@@ -322,6 +322,97 @@ TEST(FilmLut, SearchStopsWhenTheAngleAxisAloneMissesTheTarget) {
   EXPECT_GT(capped.error.thickness_only, 0.5);
 }
 
+// The search as nkc runs it (film_tables.cpp: 33 angle entries to start, the angle axis up to 256, ΔE00 0.5) on a
+// shipped film, with the float estimates and with every point exact: the same entry counts, table and error to the
+// bit, and the estimates did save exact evaluations.
+void expect_estimated_search_is_exact(const char* substrate, const char* film, double d_max_nm) {
+  const FilmSpectrum sp = film_spectrum(on_grid(substrate), on_grid(film), kGrid, 1.0);
+  FilmSearch search;
+  search.max_mu_count = 256;
+  search.max_d_count = 2049;
+  FilmSearch exact = search;
+  exact.estimates = false;
+  const FilmAxes start{33, 0, d_max_nm, 0};
+  const FilmThicknessChoice a = film_thickness_count(sp, srgb_d65(), start, 2, search);
+  const FilmThicknessChoice b = film_thickness_count(sp, srgb_d65(), start, 2, exact);
+  EXPECT_TRUE(a.met);
+  EXPECT_EQ(a.met, b.met);
+  EXPECT_EQ(a.axes.mu_count, b.axes.mu_count);
+  EXPECT_EQ(a.axes.d_count, b.axes.d_count);
+  ASSERT_EQ(a.table.size(), b.table.size());
+  EXPECT_EQ(std::memcmp(a.table.data(), b.table.data(), a.table.size() * sizeof(Vec3)), 0);
+  const FilmLutError &x = a.error, &y = b.error;
+  EXPECT_EQ(std::memcmp(&x.worst, &y.worst, sizeof(double)), 0) << x.worst << " " << y.worst;
+  EXPECT_EQ(std::memcmp(&x.worst_mu, &y.worst_mu, sizeof(double)), 0) << x.worst_mu << " " << y.worst_mu;
+  EXPECT_EQ(std::memcmp(&x.worst_d_nm, &y.worst_d_nm, sizeof(double)), 0) << x.worst_d_nm << " " << y.worst_d_nm;
+  EXPECT_EQ(std::memcmp(&x.angle_only, &y.angle_only, sizeof(double)), 0) << x.angle_only << " " << y.angle_only;
+  EXPECT_EQ(std::memcmp(&x.thickness_only, &y.thickness_only, sizeof(double)), 0)
+      << x.thickness_only << " " << y.thickness_only;
+  EXPECT_EQ(x.points, y.points);
+  EXPECT_EQ(b.estimated, 0);
+  // Half the fine points lie between table columns; most of those are never computed exactly.
+  const long fine = (2L * a.axes.mu_count - 1) * (2L * a.axes.d_count - 1);
+  EXPECT_GT(a.estimated, fine / 3);
+  EXPECT_LT(a.made_exact, a.estimated / 2);
+  ::testing::Test::RecordProperty(std::string(film) + "_estimated", std::to_string(a.estimated));
+  ::testing::Test::RecordProperty(std::string(film) + "_made_exact", std::to_string(a.made_exact));
+}
+
+TEST(FilmLut, EstimatedSearchIsTheExactSearch) {
+  REQUIRE_DATA();
+  expect_estimated_search_is_exact("nk/freesnell/ti.nk", "nk/refractiveindex/TiO2-Sarkar.yml", 300);
+  expect_estimated_search_is_exact("nk/freesnell/ag.nk", "nk/refractiveindex/SiO2-Malitson.yml", 500);
+}
+
+TEST(FilmLut, FloatEstimatesStayWithinTheirBound) {
+  // Every estimate between table columns of a 65 x 65 table's fine grid, anodised titanium and silica on silver
+  // (a lossless film on a bright metal: the sharpest resonances near grazing), against the exact values.
+  REQUIRE_DATA();
+  const std::pair<const char*, const char*> films[] = {{"nk/freesnell/ti.nk", "nk/refractiveindex/TiO2-Sarkar.yml"},
+                                                       {"nk/freesnell/ag.nk", "nk/refractiveindex/SiO2-Malitson.yml"}};
+  for (const auto& [substrate, film] : films) {
+    const FilmSpectrum sp = film_spectrum(on_grid(substrate), on_grid(film), kGrid, 1.0);
+    const FilmEstimateCheck r = film_estimate_check(sp, srgb_d65(), FilmAxes{65, 0, 500, 65});
+    EXPECT_GT(r.points, 60 * 129);  // nearly every odd column estimated
+    EXPECT_LE(r.worst_ratio, 1.0) << film;
+    EXPECT_GT(r.largest_error, 0) << film;  // the estimates are float, not the exact values
+    RecordProperty(std::string(film) + "_worst_ratio", sci(r.worst_ratio));
+    RecordProperty(std::string(film) + "_largest_bound", sci(r.largest_bound));
+    RecordProperty(std::string(film) + "_largest_error", sci(r.largest_error));
+  }
+}
+
+TEST(FilmLut, DeltaE00MovesWithinItsMargin) {
+  // The margin the search allows an estimate's ΔE00, 5 (1 + ΔE00) eps + 0.02, against the largest move measured
+  // here: random pairs (near-neutral to saturated, near and far apart), one colour moved by eps in a random
+  // direction, pairs near the discontinuities left out as the search leaves them out.
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0, 1);
+  double worst_slope = 0;
+  long tested = 0, excluded = 0;
+  for (int n = 0; n < 200000; ++n) {
+    const double scale = std::pow(10.0, 2 * u(rng) - 1.5);  // chroma scale 0.03 to 3, and up to 100 below
+    const Lab a{100 * u(rng), (2 * u(rng) - 1) * 100 * u(rng), (2 * u(rng) - 1) * 100 * u(rng)};
+    const Lab near{a.l + scale * (2 * u(rng) - 1), a.a + scale * (2 * u(rng) - 1), a.b + scale * (2 * u(rng) - 1)};
+    const Lab b = n % 2 ? near : Lab{100 * u(rng), (2 * u(rng) - 1) * 60, (2 * u(rng) - 1) * 60};
+    const double eps = std::pow(10.0, -5 + 2 * u(rng));
+    const double t = 2 * M_PI * u(rng), p = std::acos(2 * u(rng) - 1);
+    const Lab moved{b.l + eps * std::cos(p), b.a + eps * std::sin(p) * std::cos(t), b.b + eps * std::sin(p) * std::sin(t)};
+    if (film_near_discontinuity(a, moved, eps)) {
+      ++excluded;
+      continue;
+    }
+    const double e = ciede2000(a, b), moved_e = ciede2000(a, moved);
+    worst_slope = std::max(worst_slope, std::abs(moved_e - e) / ((1 + moved_e) * eps));
+    EXPECT_LE(std::abs(moved_e - e), film_delta_e_margin(moved_e, eps));
+    ++tested;
+  }
+  EXPECT_GT(tested, 150000);
+  EXPECT_LT(worst_slope, 5.0 / 3);  // the margin's slope, 5, is at least three times the largest measured
+  RecordProperty("worst_slope", sci(worst_slope));
+  RecordProperty("excluded", std::to_string(excluded));
+}
+
 TEST(FilmLut, RejectsInvalidInput) {
   EXPECT_THROW(validate(FilmAxes{1, 0, 100, 5}), std::invalid_argument);
   EXPECT_THROW(validate(FilmAxes{8, 0, 100, 1}), std::invalid_argument);
