@@ -15,7 +15,6 @@
 #include <cstdint>
 #include <vector>
 
-#include "ciede2000.h"
 #include "colorimetry.h"
 #include "spectral_grid.h"
 #include "thin_film.h"
@@ -81,10 +80,6 @@ struct FilmSearch {
   int max_mu_count = 0;      // above the given mu_count: the angle axis may grow too (n → 2n − 1), up to this
   int random_points = 2048;
   uint64_t seed = 0x5eed;
-  // Estimate the points that are only checked (between table columns) in float first, and compute exactly only
-  // those whose ΔE00 the estimate's bound cannot keep below the worst found (film_lut.cpp): the same choice, table
-  // and error, bit for bit, as with every point exact (false).
-  bool estimates = true;
 };
 
 // The thickness count: d_count = 2^k + 1 for k = 1, 2, … (each grid contains the last, so every exact value
@@ -100,22 +95,7 @@ struct FilmThicknessChoice {
   FilmLutError error;       // at those axes
   bool met = false;         // error.worst ≤ max_delta_e
   std::vector<Vec3> table;  // compile_film_lut at those axes to rounding (its rows were stepped in nested grids)
-  long estimated = 0;       // fine points first estimated (FilmSearch::estimates) over the whole search
-  long made_exact = 0;      // of those, how many the checks then needed exactly
 };
-// What the search's float estimates rest on, exposed for their tests (film_lut.cpp explains each):
-// - the estimates of the points between table columns of the fine grid of `axes` against their exact values: the
-//   largest CIELAB distance over its bound (≤ 1 when the bound holds), and the largest bound and distance;
-struct FilmEstimateCheck {
-  double worst_ratio = 0, largest_bound = 0, largest_error = 0;
-  long points = 0, unbounded = 0;  // points estimated with a finite bound, and with an infinite one
-};
-FilmEstimateCheck film_estimate_check(const FilmSpectrum&, const Colorimetry&, const FilmAxes&);
-// - how far ΔE00 may move when one colour moves by eps in CIELAB, away from CIEDE2000's discontinuities, and
-//   whether a pair is near them (then its estimate is never trusted).
-double film_delta_e_margin(double delta_e, double eps);
-bool film_near_discontinuity(const Lab& a, const Lab& b, double eps);
-
 FilmThicknessChoice film_thickness_count(const FilmSpectrum&, const Colorimetry&, FilmAxes axes, int threads,
                                          const FilmSearch& search = {});
 
