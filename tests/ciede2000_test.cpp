@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdint>
+
 namespace nk {
 namespace {
 
@@ -49,6 +52,39 @@ TEST(Ciede2000, SharmaWuDalalTestPairs) {
     EXPECT_NEAR(ciede2000(a, b), kPairs[i][6], 5e-5) << "pair " << i + 1;
     EXPECT_NEAR(ciede2000(b, a), kPairs[i][6], 5e-5) << "pair " << i + 1 << " reversed";
   }
+}
+
+TEST(Ciede2000, BoundIsAboveEveryDifference) {
+  // The bound against ΔE00 on the published pairs (both orders), and on random pairs from near-neutral to
+  // saturated, near and far apart, across the hue discontinuity (opposite hues) and with a zero chroma. It is
+  // also not loose beyond its derivation: on a pure lightness difference in mid-grey, S_L = 1 and ΔE00 = |ΔL|.
+  for (int i = 0; i < 34; ++i) {
+    const Lab a{kPairs[i][0], kPairs[i][1], kPairs[i][2]}, b{kPairs[i][3], kPairs[i][4], kPairs[i][5]};
+    EXPECT_LE(ciede2000(a, b), ciede2000_bound(a, b)) << "pair " << i + 1;
+    EXPECT_LE(ciede2000(b, a), ciede2000_bound(b, a)) << "pair " << i + 1;
+  }
+  uint64_t s = 12345;
+  auto u = [&] {  // splitmix64 in [0, 1)
+    uint64_t z = (s += 0x9e3779b97f4a7c15ull);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+  };
+  double tightest = 0;
+  for (int n = 0; n < 300000; ++n) {
+    const double c = std::pow(10.0, 4 * u() - 2), h = 2 * M_PI * u();
+    const Lab a{100 * u(), c * std::cos(h), c * std::sin(h)};
+    const double r = std::pow(10.0, 4 * u() - 3), k = n % 3;
+    Lab b{a.l + r * (2 * u() - 1), a.a + r * (2 * u() - 1), a.b + r * (2 * u() - 1)};
+    if (k == 1) b = Lab{a.l + r * (2 * u() - 1), -a.a * u(), -a.b * u()};  // opposite hue, near 180° apart
+    if (n % 101 == 0) b.a = b.b = 0;                                         // neutral
+    const double e = ciede2000(a, b), bound = ciede2000_bound(a, b);
+    ASSERT_LE(e, bound) << a.l << " " << a.a << " " << a.b << " / " << b.l << " " << b.a << " " << b.b;
+    tightest = std::max(tightest, e / bound);
+  }
+  EXPECT_GT(tightest, 0.9);  // some pair comes within 10% of the bound
+  EXPECT_NEAR(ciede2000({49.5, 0, 0}, {50.5, 0, 0}), 1.0, 1e-12);
+  EXPECT_NEAR(ciede2000_bound({49.5, 0, 0}, {50.5, 0, 0}), 1.0, 1e-8);
 }
 
 TEST(Ciede2000, WhiteIsLightnessHundredAndIdenticalColoursDoNotDiffer) {

@@ -51,6 +51,16 @@ double ciede2000(const Lab& p, const Lab& q) {
   return std::sqrt(std::pow(dl / sl, 2) + std::pow(dc / sc, 2) + std::pow(dH / sh, 2) + rt * (dc / sc) * (dH / sh));
 }
 
+// S_L, S_C, S_H ≥ 1 (T ≥ 1 − 0.17 − 0.24 − 0.32 − 0.20 > 0), and |R_T| ≤ R_C < 2, so the cross term R_T x y is at
+// most x² + y² (x = ΔC'/S_C, y = ΔH'/S_H): ΔE00² ≤ ΔL² + 2 (ΔC'² + ΔH'²). With ΔH' = 2 √(C'₁C'₂) sin(Δh'/2),
+// ΔC'² + ΔH'² = C'₁² + C'₂² − 2 C'₁C'₂ cos Δh' = |Δ(a', b)|² (the law of cosines; 0 ≤ ΔH'² ≤ that when a chroma is
+// 0), and a' = (1 + G) a with 0 ≤ G ≤ 1/2 the same for both: ΔE00² ≤ ΔL² + 2 (2.25 Δa² + Δb²). The slack covers
+// the rounding of both formulas (~1e-15 relative).
+double ciede2000_bound(const Lab& p, const Lab& q) {
+  const double dl = q.l - p.l, da = q.a - p.a, db = q.b - p.b;
+  return std::sqrt(dl * dl + 2 * (2.25 * da * da + db * db)) * (1 + 1e-9) + 1e-12;
+}
+
 double delta_e_rgb(const Vec3& rgb1, const Vec3& rgb2, const ColorSpace& space) {
   const Mat3 m = rgb_to_xyz(space);
   const Vec3 white = xyz_from_chromaticity(space.white);

@@ -277,25 +277,52 @@ struct Worst {
   }
 };
 
+// The three kinds of check point: μ-midpoints on grid rows (angle_only), d-midpoints on grid columns
+// (thickness_only), cell centres (only in the worst of all).
+enum Kind { kAngle, kThickness, kCentre, kKinds };
+
 // ΔE00 at every fine point that is not a table node, one fine row per work item: delta_e_rgb(interpolated, exact),
-// the exact value's Lab kept in the grid for the next checks.
-FilmLutError midpoint_error(const std::vector<Vec3>& table, FineGrid& g, const ColorSpace& space, int threads) {
+// the exact value's Lab kept in the grid for the next checks. What the check records is each row's largest ΔE00
+// per kind and where it first occurs, so a point whose bound (ciede2000_bound) is below an exact ΔE00 already
+// found in its row, of its kind (of any kind, for a centre), cannot change it: its ΔE00 is not computed unless
+// `exhaustive` (FilmSearch::exhaustive). Each row's floor is the exact ΔE00 at its largest bound per kind.
+FilmLutError midpoint_error(const std::vector<Vec3>& table, FineGrid& g, const ColorSpace& space, bool exhaustive,
+                            int threads) {
   const FilmAxes f = fine_axes(g.axes);
   const LabOf lab(space);
   std::vector<Worst> all(g.rows.size()), angle(g.rows.size()), thickness(g.rows.size());
   parallel_for(g.rows.size(), threads, [&](size_t J) {
     const double d = film_axis_d(f, static_cast<int>(J));
     const bool grid_row = J % 2 == 0;
-    for (size_t I = grid_row ? 1 : 0; I < g.columns.size(); I += grid_row ? 2 : 1) {
-      const double mu = film_axis_mu(f, static_cast<int>(I));
+    const size_t first = grid_row ? 1 : 0, stride = grid_row ? 2 : 1;
+    const size_t n = (g.columns.size() - first + stride - 1) / stride;
+    std::vector<Lab> interp(n);
+    std::vector<double> bound(n), de(n, -1);
+    auto kind = [&](size_t k) { return grid_row ? kAngle : (first + k * stride) % 2 == 0 ? kThickness : kCentre; };
+    double top[kKinds] = {-1, -1, -1}, floor[kKinds] = {-1, -1, -1};
+    size_t at[kKinds] = {0, 0, 0};
+    for (size_t k = 0; k < n; ++k) {
+      const size_t I = first + k * stride;
       Lab& exact = g.labs[J][I];
       if (std::isnan(exact.l)) exact = lab(g.rows[J][I]);
-      const double e = ciede2000(lab(film_lookup_bilinear(table, g.axes, mu, d)), exact);
-      all[J].take(e, mu, d);
-      if (grid_row)
-        angle[J].take(e, mu, d);
-      else if (I % 2 == 0)
-        thickness[J].take(e, mu, d);
+      interp[k] = lab(film_lookup_bilinear(table, g.axes, film_axis_mu(f, static_cast<int>(I)), d));
+      bound[k] = exhaustive ? std::numeric_limits<double>::infinity() : ciede2000_bound(interp[k], exact);
+      if (bound[k] > top[kind(k)]) top[kind(k)] = bound[k], at[kind(k)] = k;
+    }
+    for (int c = 0; c < kKinds; ++c)
+      if (top[c] >= 0) floor[c] = de[at[c]] = ciede2000(interp[at[c]], g.labs[J][first + at[c] * stride]);
+    const double floor_all = std::max({floor[kAngle], floor[kThickness], floor[kCentre]});
+    for (size_t k = 0; k < n; ++k) {
+      const size_t I = first + k * stride;
+      if (de[k] < 0 && bound[k] >= (kind(k) == kCentre ? floor_all : floor[kind(k)]))
+        de[k] = ciede2000(interp[k], g.labs[J][I]);
+      // A point left out counts, below every computed value (ΔE00 ≥ 0 > −1): it is not its row's worst.
+      const double mu = film_axis_mu(f, static_cast<int>(I));
+      all[J].take(de[k], mu, d);
+      if (kind(k) == kAngle)
+        angle[J].take(de[k], mu, d);
+      else if (kind(k) == kThickness)
+        thickness[J].take(de[k], mu, d);
     }
   });
   Worst w, a, t;
@@ -439,7 +466,7 @@ FilmLutError film_lut_error(const FilmSpectrum& sp, const Colorimetry& c, const 
   if (table.size() != static_cast<size_t>(axes.mu_count) * axes.d_count)
     throw std::invalid_argument("film_lut_error: the table's size is not mu_count x d_count");
   FineGrid g = make_fine(sp, c, axes, threads);
-  return with_random(midpoint_error(table, g, c.space, threads),
+  return with_random(midpoint_error(table, g, c.space, false, threads),
                      random_error(table, sp, c, axes, random_points, seed, threads));
 }
 
@@ -455,7 +482,7 @@ FilmThicknessChoice film_thickness_count(const FilmSpectrum& sp, const Colorimet
     FilmThicknessChoice choice;
     choice.axes = g.axes;
     choice.table = table_from_fine(g);
-    choice.error = midpoint_error(choice.table, g, c.space, threads);
+    choice.error = midpoint_error(choice.table, g, c.space, search.exhaustive, threads);
     if (choice.error.worst <= target)  // random points only once the midpoints pass: they need fresh Airy terms
       choice.error = with_random(choice.error,
                                  random_error(choice.table, sp, c, g.axes, search.random_points, search.seed, threads));

@@ -80,6 +80,9 @@ struct FilmSearch {
   int max_mu_count = 0;      // above the given mu_count: the angle axis may grow too (n → 2n − 1), up to this
   int random_points = 2048;
   uint64_t seed = 0x5eed;
+  // Compute ΔE00 at every check point (the reference): otherwise a point whose cheap upper bound of ΔE00 is below
+  // an exact value already found in its row is left out (film_lut.cpp), which cannot change the error recorded.
+  bool exhaustive = false;
 };
 
 // The thickness count: d_count = 2^k + 1 for k = 1, 2, … (each grid contains the last, so every exact value

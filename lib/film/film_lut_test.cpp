@@ -322,6 +322,40 @@ TEST(FilmLut, SearchStopsWhenTheAngleAxisAloneMissesTheTarget) {
   EXPECT_GT(capped.error.thickness_only, 0.5);
 }
 
+// The search as nkc runs it (film_tables.cpp: 33 angle entries to start, the angle axis up to 256, ΔE00 0.5) on a
+// shipped film, skipping the ΔE00 its bound rules out and computing every one: the same entry counts, table and
+// error to the bit (worst, where, angle_only, thickness_only, points).
+void expect_same_search(const char* substrate, const char* film, double d_max_nm, int threads) {
+  const FilmSpectrum sp = film_spectrum(on_grid(substrate), on_grid(film), kGrid, 1.0);
+  FilmSearch search;
+  search.max_mu_count = 256;
+  search.max_d_count = 2049;
+  FilmSearch exhaustive = search;
+  exhaustive.exhaustive = true;
+  const FilmAxes start{33, 0, d_max_nm, 0};
+  const FilmThicknessChoice a = film_thickness_count(sp, srgb_d65(), start, threads, search);
+  const FilmThicknessChoice b = film_thickness_count(sp, srgb_d65(), start, 1, exhaustive);
+  EXPECT_TRUE(a.met);
+  EXPECT_EQ(a.met, b.met);
+  EXPECT_EQ(a.axes.mu_count, b.axes.mu_count);
+  EXPECT_EQ(a.axes.d_count, b.axes.d_count);
+  ASSERT_EQ(a.table.size(), b.table.size());
+  EXPECT_EQ(std::memcmp(a.table.data(), b.table.data(), a.table.size() * sizeof(Vec3)), 0);
+  const FilmLutError &x = a.error, &y = b.error;
+  const double xs[] = {x.worst, x.worst_mu, x.worst_d_nm, x.angle_only, x.thickness_only};
+  const double ys[] = {y.worst, y.worst_mu, y.worst_d_nm, y.angle_only, y.thickness_only};
+  EXPECT_EQ(std::memcmp(xs, ys, sizeof xs), 0) << x.worst << " " << y.worst << ", " << x.worst_mu << " " << y.worst_mu
+                                               << ", " << x.worst_d_nm << " " << y.worst_d_nm;
+  EXPECT_EQ(x.points, y.points);
+  EXPECT_GT(x.worst, 0.05);  // a real error, not an empty check
+}
+
+TEST(FilmLut, BoundedCheckIsTheExhaustiveCheck) {
+  REQUIRE_DATA();
+  expect_same_search("nk/freesnell/ti.nk", "nk/refractiveindex/TiO2-Sarkar.yml", 300, 2);
+  expect_same_search("nk/freesnell/ag.nk", "nk/refractiveindex/SiO2-Malitson.yml", 500, 3);
+}
+
 TEST(FilmLut, RejectsInvalidInput) {
   EXPECT_THROW(validate(FilmAxes{1, 0, 100, 5}), std::invalid_argument);
   EXPECT_THROW(validate(FilmAxes{8, 0, 100, 1}), std::invalid_argument);
