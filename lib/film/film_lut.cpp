@@ -355,10 +355,26 @@ Worst random_error(const std::vector<Vec3>& table, const FilmSpectrum& sp, const
     const double mu = rng.next();
     const Terms terms = film_angle_terms(sp, mu);
     const int count = std::min(kPerAngle, points - static_cast<int>(a) * kPerAngle);
-    for (int k = 0; k < count; ++k) {
-      const double d = axes.d_min_nm + (axes.d_max_nm - axes.d_min_nm) * rng.next();
-      const Vec3 exact = mul(c.xyz_to_rgb, xyz_sum(terms, c, d));
-      worst[a].take(ciede2000(lab(film_lookup_bilinear(table, axes, mu, d)), lab(exact)), mu, d);
+    double d[kPerAngle];
+    for (int k = 0; k < count; ++k) d[k] = axes.d_min_nm + (axes.d_max_nm - axes.d_min_nm) * rng.next();
+    // xyz_sum's values in fill_grid's kernels: the phase factor as reflectance_at forms it (film_round_trip), the
+    // same Airy operations 4 wavelengths a vector, the same sequential sums, 4 thicknesses side by side.
+    ColumnArrays arrays(terms);
+    for (int k0 = 0; k0 < count; k0 += static_cast<int>(kRowGroup)) {
+      const size_t group = std::min(kRowGroup, static_cast<size_t>(count - k0));
+      for (size_t b = 0; b < group; ++b) {
+        for (size_t l = 0; l < terms.size(); ++l) {
+          const std::complex<double> e = film_round_trip(terms[l].phase_per_nm, d[k0 + b]);
+          arrays.e_re[l] = e.real(), arrays.e_im[l] = e.imag();
+        }
+        reflectances(arrays, b);
+      }
+      Vec3 exact[kRowGroup];
+      rgb_of(arrays, group, c, exact);
+      for (size_t b = 0; b < group; ++b) {
+        const double dd = d[k0 + b];
+        worst[a].take(ciede2000(lab(film_lookup_bilinear(table, axes, mu, dd)), lab(exact[b])), mu, dd);
+      }
     }
   });
   Worst w;

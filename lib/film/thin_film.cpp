@@ -79,6 +79,10 @@ FilmAngleTerms film_angle_terms(double n0, C film, C substrate, double lambda_nm
   return t;
 }
 
+std::complex<double> film_round_trip(std::complex<double> phase_per_nm, double thickness_nm) {
+  return round_trip(phase_per_nm, thickness_nm);
+}
+
 double reflectance_at(const FilmAngleTerms& t, double thickness_nm) {
   const C e = round_trip(t.phase_per_nm, thickness_nm);
   return 0.5 * (airy_reflectance(t.r01s, t.r12s, t.r0112s, e) + airy_reflectance(t.r01p, t.r12p, t.r0112p, e));

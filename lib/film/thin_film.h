@@ -45,6 +45,9 @@ struct FilmAngleTerms {
 FilmAngleTerms film_angle_terms(double n0, std::complex<double> film, std::complex<double> substrate, double lambda_nm,
                                 double cos_i);
 
+// The round-trip phase factor exp(i phase_per_nm d) that reflectance_at uses (an exp and a sincos).
+std::complex<double> film_round_trip(std::complex<double> phase_per_nm, double thickness_nm);
+
 // Unpolarised R = (|r_s|² + |r_p|²)/2 from precomputed terms, in real arithmetic (the LUT hot path).
 double reflectance_at(const FilmAngleTerms& terms, double thickness_nm);
 
