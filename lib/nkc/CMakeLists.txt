@@ -10,6 +10,8 @@ target_link_libraries(nkcore PUBLIC nk_util nk_datasets nk_color nk_optics nk_mi
 # selects of FresnelMedium::reflectance may then be if-converted): the Fresnel loops over angles and wavelengths
 # (lut.cpp, rough_tables.cpp) vectorise. Neither option changes a value (IEEE sqrt is exact; -fopt-info-vec).
 target_compile_options(nkcore PRIVATE -fno-math-errno -fno-trapping-math)
+# The film kernels have AVX-512 clones, whose target implies FMA: no contraction, so every clone gives the baseline's bits.
+set_source_files_properties(${PROJECT_SOURCE_DIR}/lib/film/film_lut.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
 # The cache's tests compare every output byte for byte, so they link the emit stage above this library, and run
 # nkc itself for its options.
