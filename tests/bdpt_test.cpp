@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <memory>
 #include <set>
@@ -358,10 +359,17 @@ TEST(Bdpt, MisWeightsOfAllStrategiesSumToOneWithAreaLightsAndAnEnvironmentMap) {
   switch_off_lamps(dark_box);
   Scene glass = load_scene_file(kScenes + "caustic.json", compiled_metals());  // delta vertices in the glass
   glass.environment_map = banded_map();
+  // Light subpaths from the map on the whole scene's disk only (1), or aimed at the metals and the glass
+  // (0.3): the emission density in the weights is then the mixture's, 0.3 / (π R²) + 0.7 / A per aim covering
+  // the line.
+  for (const float fraction : {1.0f, 0.3f})
   for (const Scene* s : {&box, &dark_box, &glass})
     for (Strategies strategies : {Strategies::all, Strategies::path_and_light}) {
+      SCOPED_TRACE(fraction);
       IntegratorSettings is;
+      is.env_scene_fraction = fraction;
       const PathContext c{*s, is, 1.0f, strategies};
+      ASSERT_EQ(c.emitters.aims.size(), fraction < 1 ? (s == &glass ? 1u : 3u) : 0u);
       auto sampler = make_sampler("random", 11);
       std::vector<Vertex> cam(is.max_depth + 2), light;
       int area = 0, env = 0;
@@ -424,6 +432,101 @@ TEST(Bdpt, CausticLitByTheMapAloneConvergesWithLessVarianceThanPathTracing) {
     const double dp = region_mean(p1, x0, y0, x1, y1) - region_mean(p2, x0, y0, x1, y1);
     const double dq = region_mean(q1, x0, y0, x1, y1) - region_mean(q2, x0, y0, x1, y1);
     EXPECT_LT(std::abs(mp - mq), 4 * std::sqrt((dp * dp + dq * dq) / 4) + 1e-3) << mp << " " << mq;
+  }
+}
+
+// A small rough silver sphere on a wide diffuse floor (8 × 8, the sphere's radius 0.5) under the sun map: the
+// scene's bounding disk is 130 times the sphere's, so few light subpaths from it reach the metal.
+Scene metal_under_sun_scene() {
+  Scene s = sun_caustic_scene();
+  s.metals = compiled_metals();
+  Material& m = s.materials[s.spheres[0].material];
+  m = Material{};
+  m.type = MaterialType::conductor, m.metal = s.metals.find("silver"), m.roughness = 0.1f;
+  s.quads[0] = Quad(V3{-4, 0, 4}, V3{8, 0, 0}, V3{0, 0, -8}, 0);
+  s.collect_lights();
+  return s;
+}
+
+TEST(Bdpt, EnvironmentEmissionDensityIsTheMixturesAndIntegratesToOne) {
+  const Scene s = metal_under_sun_scene();
+  ASSERT_GE(s.metals.find("silver"), 0);
+  const EmitterChoice e = EmitterChoice::of(s, 0.3f);
+  // The aim: the sphere's bounding box's bounding sphere; the scene's: the floor's (z from -4 to 4).
+  ASSERT_EQ(e.aims.size(), 1u);
+  EXPECT_NEAR(e.aims[0].radius, 0.5f * std::sqrt(3.0f), 1e-5f);
+  EXPECT_NEAR(e.radius, 0.5f * std::sqrt(8 * 8 * 2 + 1.5f * 1.5f), 1e-4f);
+  const float big = 1 / (kPi * e.radius * e.radius), small = 1 / (kPi * 0.75f);
+  // A line through the sphere's centre and one passing 1 from it: both disks, then the big one alone.
+  EXPECT_NEAR(e.line_density({0, 3, 0}, {0, -1, 0}), 0.3f * big + 0.7f * small, 1e-6f);
+  EXPECT_NEAR(e.line_density({1, 3, 0}, {0, -1, 0}), 0.3f * big, 1e-7f);
+  // Over the scene's disk perpendicular to any direction, the density integrates to 1 (the aim's disk lies
+  // inside it): a midpoint sum over a 2000 × 2000 grid.
+  for (const V3 w : {V3{0, -1, 0}, normalize(V3{1, -2, 0.5f})}) {
+    const Frame f(w);
+    const int k = 2000;
+    double sum = 0;
+    for (int i = 0; i < k; ++i)
+      for (int j = 0; j < k; ++j) {
+        const float x = (2 * (i + 0.5f) / k - 1) * e.radius, y = (2 * (j + 0.5f) / k - 1) * e.radius;
+        if (x * x + y * y < e.radius * e.radius) sum += e.line_density(e.center + f.to_world(V3{x, y, 0}), w);
+      }
+    EXPECT_NEAR(sum * (2 * e.radius / k) * (2 * e.radius / k), 1.0, 1e-3);
+  }
+  // p = 1, and no aim at all in a scene without non-diffuse shapes: the old disk.
+  EXPECT_TRUE(EmitterChoice::of(s, 1).aims.empty());
+  Scene diffuse = s;
+  diffuse.materials[diffuse.spheres[0].material] = Material{};
+  const EmitterChoice d = EmitterChoice::of(diffuse, 0.3f);
+  EXPECT_TRUE(d.aims.empty());
+  EXPECT_EQ(d.scene_fraction, 1);
+  EXPECT_THROW(EmitterChoice::of(s, 0), std::invalid_argument);
+  EXPECT_THROW(EmitterChoice::of(s, 1.5f), std::invalid_argument);
+}
+
+TEST(Bdpt, AimedEnvironmentEmissionMakesTheSameImage) {
+  // The map's light subpaths all from the whole scene's disk (p = 1) or 70% aimed at the sphere (p = 0.3):
+  // the same image within the noise (the block test on 4 renders of each), for every integrator that starts
+  // light subpaths on the map.
+  const Scene s = metal_under_sun_scene();
+  const int n = 32;
+  for (const std::string m : {"bdpt", "path+light", "vcm", "bpt"}) {
+    SCOPED_TRACE(m);
+    std::vector<Image> p, q;
+    for (int i = 0; i < 4; ++i) {
+      RenderSettings rs = settings(n, n, 32, m, 1 + i);
+      rs.integrator.env_scene_fraction = 1;
+      p.push_back(render_scene(s, rs));
+      rs.seed = 5 + i, rs.integrator.env_scene_fraction = 0.3f;
+      q.push_back(render_scene(s, rs));
+    }
+    EXPECT_LT(test::block_chi2(p, q, n, 8), 4.0);
+  }
+}
+
+TEST(Bdpt, AimedEnvironmentEmissionLowersTheVarianceOfAGlassCausticOnAWideFloor) {
+  // The metal scene with a glass sphere: under it the floor is lit only through the glass, by light
+  // subpaths that reach the sphere. Aimed (p = 0.3), their density on the lines through it is
+  // 0.3 + 0.7 R² / r² = 30.7 times the whole scene disk's (R² = 130.25 / 4, r² = 0.75): the variance there
+  // falls about as much.
+  Scene s = metal_under_sun_scene();
+  Material& m = s.materials[s.spheres[0].material];
+  m = Material{};
+  m.type = MaterialType::dielectric, m.ior = 1.5f;
+  const int w = 32, h = 32, x0 = 8, y0 = 20, x1 = 24, y1 = 32;  // the caustic (sun_caustic_scene's test)
+  for (const std::string integrator : {"bdpt", "path+light"}) {
+    SCOPED_TRACE(integrator);
+    double var[2];
+    for (int k = 0; k < 2; ++k) {
+      RenderSettings rs = settings(w, h, 64, integrator, 1);
+      rs.integrator.env_scene_fraction = k == 0 ? 1 : 0.3f;
+      const Image a = render_scene(s, rs);
+      rs.seed = 2;
+      var[k] = pixel_variance(a, render_scene(s, rs), x0, y0, x1, y1);
+    }
+    std::printf("%s: caustic pixel variance p = 1 %.4g, p = 0.3 %.4g (ratio %.3g)\n", integrator.c_str(), var[0],
+                var[1], var[0] / var[1]);
+    EXPECT_GT(var[0] / var[1], 10.0);  // measured: 27.6 (seeds 1, 2)
   }
 }
 

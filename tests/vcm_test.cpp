@@ -242,13 +242,11 @@ TEST(Vcm, SpecularDiffuseSpecularCausticHasFarLessVarianceThanBdptAtEqualTime) {
   EXPECT_GT(ratio, 15.0);  // measured 58 (cpu time varies with the machine's load: a margin of about 4)
 }
 
-TEST(Vcm, WeightsOfEveryStrategyOfRandomPathsSumToOne) {
-  // Random paths in the built-in box (its gold mirror sphere makes delta vertices): a camera subpath closed by
-  // a light sample on the lamp, every density recomputed from scratch along the full path. Each strategy's
-  // weight comes from its own split of the path, with the four densities a join changes recomputed as the
-  // integrator does; over the strategies a mode uses they sum to one.
-  const Scene s = default_scene(compiled_metals());
-  const IntegratorSettings is;
+// Random paths in scene s: a camera subpath closed by a light sample (on the lamp, or on the map when
+// `env`), every density recomputed from scratch along the full path. Each strategy's weight comes from its
+// own split of the path, with the four densities a join changes recomputed as the integrator does; over the
+// strategies a mode uses they sum to one.
+void expect_weights_sum_to_one(const Scene& s, const IntegratorSettings& is, bool env) {
   const float aspect = 1;
   const PathContext pc{s, is, aspect};
   auto sampler = make_sampler("random", 3);
@@ -261,11 +259,15 @@ TEST(Vcm, WeightsOfEveryStrategyOfRandomPathsSumToOne) {
     const int nc = camera_subpath(pc, ray, *sampler, cam.data(), escaped);
     if (nc < 2 || cam[nc - 1].delta || cam[nc - 1].infinite) continue;
     const Vertex& last = cam[nc - 1];
+    const V3 x = last.p + last.ng * kRayEpsilon;
     LightSample ls;
-    if (!sample_light(s, last.p + last.ng * kRayEpsilon, sampler->next1(), sampler->next2(), ls) || ls.light < 0)
-      continue;
+    if (!sample_light(s, x, sampler->next1(), sampler->next2(), ls) || (ls.light < 0) != env) continue;
     std::vector<Vertex> v(1);
-    v[0].type = Vertex::kLight, v[0].light = ls.light, v[0].p = ls.p, v[0].ng = v[0].ns = ls.n, v[0].le = ls.le;
+    v[0].type = Vertex::kLight, v[0].le = ls.le;
+    if (env)  // at infinity, as the integrators' next-event estimation makes it
+      v[0].infinite = true, v[0].light = pc.emitters.env, v[0].p = x + ls.wi, v[0].ng = v[0].ns = -ls.wi;
+    else
+      v[0].light = ls.light, v[0].p = ls.p, v[0].ng = v[0].ns = ls.n;
     for (int j = nc - 1; j >= 0; --j) v.push_back(cam[j]);
     const int n = static_cast<int>(v.size());
     for (int i = 0; i < n; ++i) {
@@ -294,9 +296,34 @@ TEST(Vcm, WeightsOfEveryStrategyOfRandomPathsSumToOne) {
       ASSERT_NEAR(sum, 1.0, 1e-5) << "path " << k << ", " << n << " vertices, mode " << static_cast<int>(mode);
     }
   }
-  EXPECT_GT(tested, 300);
+  EXPECT_GT(tested, env ? 150 : 300);
   EXPECT_GT(with_delta, 20);
   EXPECT_GT(long_paths, 50);
+}
+
+TEST(Vcm, WeightsOfEveryStrategyOfRandomPathsSumToOne) {
+  // The built-in box (its gold mirror sphere makes delta vertices) closed on its lamp.
+  expect_weights_sum_to_one(default_scene(compiled_metals()), IntegratorSettings{}, false);
+}
+
+TEST(Vcm, WeightsSumToOneOnPathsFromAnEnvironmentMapWhoseLightSubpathsAimAtTheMetals) {
+  // The box under a map with a bright band behind the camera (through its open front), paths closed on the
+  // map: the emission density in every split is the mixture's (30% on the scene's disk, 70% on the three
+  // metal spheres'), as with the whole scene's disk alone.
+  Scene s = default_scene(compiled_metals());
+  const int w = 16, h = 8;
+  std::vector<float> rgb(w * h * 3, 0.2f);
+  for (int y = 2; y <= 4; ++y)
+    for (int x : {0, 1, 14, 15})
+      for (int c = 0; c < 3; ++c) rgb[(y * w + x) * 3 + c] = 20;
+  s.environment_map = std::make_shared<EnvironmentMap>(w, h, rgb);
+  for (const float fraction : {1.0f, 0.3f}) {
+    SCOPED_TRACE(fraction);
+    IntegratorSettings is;
+    is.env_scene_fraction = fraction;
+    ASSERT_EQ((PathContext{s, is, 1.0f}).emitters.aims.size(), fraction < 1 ? 3u : 0u);
+    expect_weights_sum_to_one(s, is, true);
+  }
 }
 
 }  // namespace

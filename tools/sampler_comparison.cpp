@@ -24,7 +24,22 @@
 
 namespace {
 
-using Method = std::string;  // an integrator's registered name
+using Method = std::string;  // an integrator's registered name, "@" and an env_scene_fraction when several
+
+Method with_fraction(const std::string& integrator, float fraction) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "@%g", fraction);
+  return integrator + buf;
+}
+// The integrator settings a method names (its name, and its fraction, else the options' only one).
+nkr::IntegratorSettings integrator_settings(const Method& m, const CompareOptions& o) {
+  nkr::IntegratorSettings is;
+  const size_t at = m.find('@');
+  is.name = m.substr(0, at);
+  is.env_scene_fraction = at == std::string::npos ? o.env_scene_fractions.front() : std::stof(m.substr(at + 1));
+  is.vcm_radius_pixels = o.vcm_radius_pixels;
+  return is;
+}
 using nlohmann::json;
 
 bool is_spectral(const std::string& transport) {
@@ -91,9 +106,13 @@ std::vector<std::string> samplers(const CompareOptions& o) {
 std::vector<Entry> entries(const CompareOptions& o) {
   std::vector<Entry> v;
   for (const auto& t : o.transports)
-    for (auto m : o.integrators)
-      for (const auto& name : samplers(o))
-        v.push_back({(is_spectral(t) ? t + ":" : "") + (m == "path" ? name : m + ":" + name), name, t, m});
+    for (const auto& integrator : o.integrators)
+      for (float f : o.env_scene_fractions) {
+        if (integrator == "path" && f != o.env_scene_fractions.front()) continue;  // the path tracer has none
+        const Method m = integrator == "path" || o.env_scene_fractions.size() == 1 ? integrator : with_fraction(integrator, f);
+        for (const auto& name : samplers(o))
+          v.push_back({(is_spectral(t) ? t + ":" : "") + (m == "path" ? name : m + ":" + name), name, t, m});
+      }
   return v;
 }
 
@@ -155,8 +174,7 @@ void render_all(const CompareOptions& o, const Transports& tr, const std::vector
       rs.width = o.width, rs.height = o.height, rs.spp = spp, rs.threads = o.threads, rs.seed = o.seed,
       rs.sampler = en.sampler;
       rs.sampler_options = o.sampler_options;
-      rs.integrator.name = en.integrator;
-      rs.integrator.vcm_radius_pixels = o.vcm_radius_pixels;
+      rs.integrator = integrator_settings(en.integrator, o);
       nkr::RenderStats stats;
       const nkr::Image img = nkr::render(t.scene, rs, stats);
       const double e = nkr::rmse(img, t.ref), rel = nkr::relative_mse(img, t.ref);
@@ -197,7 +215,7 @@ void correct_for_reference_noise(const CompareOptions& o, const std::vector<Entr
   json& r_at = res.by_spp;
   const std::string s0 = std::to_string(*std::min_element(o.spp.begin(), o.spp.end()));
   for (const Entry& en : all)  // the first entry of each transport is its random sampling, first integrator
-    if (en.sampler == "random" && en.integrator == o.integrators.front())
+    if (en.sampler == "random" && en.integrator == all.front().integrator)
       tr.at(en.transport).mse_ref =
           std::pow(r_at[s0][en.key]["rmse"].get<double>(), 2) * std::stoi(s0) / o.reference_spp;
   auto corrected = [&](const json& r, const std::string& t) {
@@ -395,6 +413,7 @@ json results_doc(const CompareOptions& o, const nkr::Scene& scene, const std::st
           {"reference_spp", o.reference_spp},
           {"seed", o.seed},
           {"integrators", o.integrators},
+          {"env_scene_fractions", o.env_scene_fractions},
           {"samplers", samplers(o)},
           {"transports", o.transports},
           {"baseline", base},
@@ -496,6 +515,13 @@ CLI::App* add_compare_command(CLI::App& app, CompareCommand& c) {
   cmd->add_option("--vcm-radius-pixels", co.vcm_radius_pixels, "vcm, vm: the merge radius in pixel footprints")
       ->capture_default_str()
       ->check(positive());
+  cmd->add_option("--env-scene-fraction", co.env_scene_fractions,
+                  "under an environment map, the fraction of light subpaths started on the whole scene's disk "
+                  "(the rest aim at metal and glass), comma-separated: several render each integrator but path "
+                  "with each, as bdpt@0.5 ...")
+      ->delimiter(',')
+      ->capture_default_str()
+      ->check(CLI::Range(0x1p-126, 1.0));
   cmd->add_option("--capitulum-random", c.randomise,
                   "the capitulum's randomisation per pixel (capitulum and capitulum-sobol)")
       ->capture_default_str()

@@ -33,6 +33,9 @@ struct CompareOptions {
   std::vector<std::string> transports{"rgb"};
   std::string data_dir;  // dataset root for spectral transport
   float vcm_radius_pixels = nkr::IntegratorSettings{}.vcm_radius_pixels;  // vcm, vm: the merge radius
+  // Light subpaths from an environment map: the fraction started on the whole scene's disk. With more than
+  // one, every integrator but path is rendered with each, named "bdpt@0.5" in the tables.
+  std::vector<float> env_scene_fractions{nkr::IntegratorSettings{}.env_scene_fraction};
 };
 
 // Equal-time efficiency, 1 / (MSE × time), of a render relative to a baseline's, both MSEs corrected for

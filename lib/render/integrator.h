@@ -23,6 +23,9 @@ struct IntegratorSettings {
   float vcm_radius = 0;         // vcm, vm: the first iteration's merge radius (0: vcm_radius_pixels, vcm.h)
   float vcm_radius_pixels = 1;  // vcm, vm: with vcm_radius = 0, the radius in pixel footprints at the first hit
   float vcm_alpha = 0.75f;      // vcm, vm: the radius shrinks as iteration^((alpha - 1) / 2)
+  // Light subpaths from an environment map (bdpt, path+light, vcm, vm, bpt): the fraction started on the disk
+  // covering the whole scene; the rest aim at the non-diffuse shapes (path_vertex.h, EmitterChoice).
+  float env_scene_fraction = 0.5f;
 };
 
 struct RenderSettings {

@@ -1,6 +1,8 @@
 #include "path_vertex.h"
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 
 #include "bsdf.h"
 #include "surface_hit.h"
@@ -36,33 +38,83 @@ namespace {
 // Luminance-weighted power of light l (see EmitterChoice).
 double light_power(const Scene& s, int l) { return luminance(s.lights[l].emission) * kPi * light_area(s, l); }
 
-// The scene's bounding sphere, from the box around its shapes (meshes by their BVH's root).
-void bounding_sphere(const Scene& s, V3& center, float& radius) {
-  V3 lo{1e30f, 1e30f, 1e30f}, hi = -lo;
-  auto add = [&](V3 p) {
+struct Box {
+  V3 lo{1e30f, 1e30f, 1e30f}, hi{-1e30f, -1e30f, -1e30f};
+  void add(V3 p) {
     lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
     hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
-  };
-  for (const Sphere& sp : s.spheres) add(sp.c - V3{sp.r, sp.r, sp.r}), add(sp.c + V3{sp.r, sp.r, sp.r});
-  for (const Quad& q : s.quads) add(q.p), add(q.p + q.u), add(q.p + q.v), add(q.p + q.u + q.v);
-  for (const Bvh& b : s.meshes)
-    if (!b.nodes.empty()) add(b.nodes[0].lo), add(b.nodes[0].hi);
-  if (!(lo.x <= hi.x)) lo = hi = V3{0, 0, 0};
-  center = (lo + hi) * 0.5f;
-  radius = std::max(1e-3f, 0.5f * length(hi - lo));
+  }
+  void add(const Box& b) { add(b.lo), add(b.hi); }
+  bool empty() const { return !(lo.x <= hi.x); }
+  EmitterChoice::Aim sphere() const {  // the box's bounding sphere (a point: radius 1e-3)
+    if (empty()) return {{0, 0, 0}, 1e-3f};
+    return {(lo + hi) * 0.5f, std::max(1e-3f, 0.5f * length(hi - lo))};
+  }
+};
+
+Box sphere_box(const Sphere& sp) { return {sp.c - V3{sp.r, sp.r, sp.r}, sp.c + V3{sp.r, sp.r, sp.r}}; }
+Box quad_box(const Quad& q) {
+  Box b;
+  b.add(q.p), b.add(q.p + q.u), b.add(q.p + q.v), b.add(q.p + q.u + q.v);
+  return b;
+}
+
+// The scene's bounding box, from its shapes (meshes by their BVH's root).
+Box scene_box(const Scene& s) {
+  Box b;
+  for (const Sphere& sp : s.spheres) b.add(sphere_box(sp));
+  for (const Quad& q : s.quads) b.add(quad_box(q));
+  for (const Bvh& m : s.meshes)
+    if (!m.nodes.empty()) b.add(m.nodes[0].lo), b.add(m.nodes[0].hi);
+  return b;
+}
+
+// The boxes of the non-diffuse shapes: each sphere and quad, and of each mesh its non-diffuse triangles.
+std::vector<Box> non_diffuse_boxes(const Scene& s) {
+  auto glossy = [&](int m) { return m >= 0 && m < static_cast<int>(s.materials.size()) && s.materials[m].type != MaterialType::diffuse; };
+  std::vector<Box> boxes;
+  for (const Sphere& sp : s.spheres)
+    if (glossy(sp.material)) boxes.push_back(sphere_box(sp));
+  for (const Quad& q : s.quads)
+    if (glossy(q.material)) boxes.push_back(quad_box(q));
+  for (const Bvh& m : s.meshes) {
+    Box b;
+    for (const Triangle& t : m.tris)
+      if (glossy(t.material)) b.add(t.a), b.add(t.b), b.add(t.c);
+    if (!b.empty()) boxes.push_back(b);
+  }
+  if (boxes.size() > EmitterChoice::kMaxAims) {  // one sphere around them all: line_density stays cheap
+    Box all;
+    for (const Box& b : boxes) all.add(b);
+    boxes = {all};
+  }
+  return boxes;
 }
 
 }  // namespace
 
-EmitterChoice EmitterChoice::of(const Scene& s) {
+EmitterChoice EmitterChoice::of(const Scene& s, float scene_fraction) {
+  if (!(scene_fraction > 0 && scene_fraction <= 1))
+    throw std::invalid_argument("--env-scene-fraction: expected a number in (0, 1], got " +
+                                std::to_string(scene_fraction));
   EmitterChoice e;
   std::vector<double> power;
   for (size_t l = 0; l < s.lights.size(); ++l) power.push_back(light_power(s, static_cast<int>(l)));
   if (s.environment_map && s.environment_map->emits()) {
-    bounding_sphere(s, e.center, e.radius);
+    const Aim all = scene_box(s).sphere();
+    e.center = all.center, e.radius = all.radius;
     e.pdf_pos = 1 / (kPi * e.radius * e.radius);
     e.env = static_cast<int>(power.size());
     power.push_back(kPi * e.radius * e.radius * s.environment_map->radiance_integral());
+    if (scene_fraction < 1)
+      for (const Box& b : non_diffuse_boxes(s)) {
+        e.aims.push_back(b.sphere());
+        e.aim_area += kPi * e.aims.back().radius * e.aims.back().radius;
+        e.aim_cdf.push_back(e.aim_area);
+      }
+    for (float& x : e.aim_cdf) x /= e.aim_area;
+    if (!e.aim_cdf.empty()) e.aim_cdf.back() = 1;
+    e.scene_fraction = e.aims.empty() ? 1 : scene_fraction;
   }
   double total = 0;
   for (double& p : power) total += p = std::isfinite(p) && p > 0 ? p : 0;
@@ -72,6 +124,20 @@ EmitterChoice EmitterChoice::of(const Scene& s) {
   }
   if (!e.cdf.empty()) e.cdf.back() = 1;
   return e;
+}
+
+// The big disk's term needs no test: every line through a point of the scene passes within R of its centre,
+// and only such lines reach this (from a vertex on a surface). An aim's disk of radius r, chosen with
+// probability (1 − f) π r² / A, has density 1 / (π r²) on the lines it covers: (1 − f) / A for each.
+float EmitterChoice::line_density(V3 x, V3 w) const {
+  float d = scene_fraction * pdf_pos;
+  if (scene_fraction >= 1) return d;
+  int covering = 0;
+  for (const Aim& a : aims) {
+    const V3 q = x - a.center, perp = q - w * dot(q, w);
+    covering += dot(perp, perp) < a.radius * a.radius;
+  }
+  return d + (1 - scene_fraction) * covering / aim_area;
 }
 
 int EmitterChoice::sample(float u, float& p) const {
@@ -107,9 +173,10 @@ float to_area(float pdf, const Vertex& from, const Vertex& to) {
 }
 
 // Emission leaves an area light cosine-distributed about its normal (pdf cos θ / π); the environment's light
-// subpaths start uniformly on a disk of radius R perpendicular to its direction (pbrt-v3's PdfLight).
+// subpaths start on a disk perpendicular to its direction, of the mixture's density (pbrt-v3's PdfLight).
 float pdf_emit(const PathContext& c, const Vertex& light, const Vertex& to) {
-  if (light.infinite) return c.emitters.pdf_pos * (to.type == Vertex::kCamera ? 1 : std::abs(dot(to.ng, light.ng)));
+  if (light.infinite)
+    return c.emitters.line_density(to.p, light.ng) * (to.type == Vertex::kCamera ? 1 : std::abs(dot(to.ng, light.ng)));
   const V3 d = normalize(to.p - light.p);
   const float cos = dot(light.ng, d);
   return cos > 0 ? to_area(cos / kPi, light, to) : 0;
@@ -284,23 +351,33 @@ int camera_subpath(const PathContext& c, const Ray& ray, Sampler& sampler, Verte
 namespace {
 
 // A light subpath from the environment map (pbrt-v3's InfiniteAreaLight::Sample_Le): a direction wi (towards
-// the sky) from the map's distribution, u_dir, then an origin uniform on the disk of the scene's bounding
-// radius perpendicular to it, u_disk, the ray leaving along −wi from one radius out.
-int environment_subpath(const PathContext& c, Sampler& sampler, float pick, P2 u_dir, P2 u_disk, Vertex* path) {
+// the sky) from the map's distribution, u_dir, then the disk (u_disk_pick: the whole scene's or an aim's, see
+// EmitterChoice) and an origin uniform on it, u_disk, perpendicular to wi, the ray leaving along −wi from
+// outside the scene's bounding sphere.
+int environment_subpath(const PathContext& c, Sampler& sampler, float pick, float u_disk_pick, P2 u_dir, P2 u_disk,
+                        Vertex* path) {
   const EmitterChoice& e = c.emitters;
   V3 wi;
   Color le;
   float pdf_dir;
   if (!c.s.environment_map->sample(u_dir, wi, le, pdf_dir)) return 0;
+  EmitterChoice::Aim disk{e.center, e.radius};
+  float out = e.radius;  // how far along wi the disk is from its centre: every shape is behind it
+  if (u_disk_pick >= e.scene_fraction) {
+    const float u = (u_disk_pick - e.scene_fraction) / (1 - e.scene_fraction);
+    const size_t i = std::min(e.aims.size() - 1,
+                              static_cast<size_t>(std::upper_bound(e.aim_cdf.begin(), e.aim_cdf.end(), u) - e.aim_cdf.begin()));
+    disk = e.aims[i], out = e.radius + length(disk.center - e.center);
+  }
   const P2 d = square_to_disk(u_disk);
   Vertex& v = path[0];
   v = Vertex{};
   v.type = Vertex::kLight, v.infinite = true, v.light = e.env, v.le = le;
-  v.p = e.center + Frame(wi).to_world(V3{d.x, d.y, 1} * e.radius), v.ng = v.ns = -wi;
+  v.p = disk.center + Frame(wi).to_world(V3{d.x * disk.radius, d.y * disk.radius, out}), v.ng = v.ns = -wi;
   v.pdf_fwd = pick * pdf_dir;  // per unit solid angle
   v.beta = le / v.pdf_fwd;
-  // Le cos θ / (p_pick p_pos p_dir): the disk is perpendicular to the ray, cos θ = 1.
-  const Color beta = le / (pick * e.pdf_pos * pdf_dir);
+  // Le cos θ / (p_pick p_pos p_dir): the disk is perpendicular to the ray, cos θ = 1; p_pos the mixture's.
+  const Color beta = le / (pick * e.line_density(v.p, v.ng) * pdf_dir);
   Color unused;
   const int n = walk(c, {v.p, v.ng}, sampler, beta, pdf_dir, true, path, 1, c.set.max_depth + 1, unused);
   if (n > 1) path[1].pdf_fwd = pdf_emit(c, path[0], path[1]);  // per unit area of the disk, projected
@@ -316,7 +393,12 @@ int light_subpath(const PathContext& c, Sampler& sampler, Vertex* path) {
   if (c.emitters.cdf.empty()) return 0;
   float pick;
   const int l = c.emitters.sample(u_pick, pick);
-  if (l == c.emitters.env) return environment_subpath(c, sampler, pick, u_pos, u_dir, path);
+  if (l == c.emitters.env) {
+    // u_pick within the map's share of the cdf, rescaled to [0, 1): uniform, and chooses its disk.
+    const float lo = l > 0 ? c.emitters.cdf[l - 1] : 0;
+    const float u_disk = std::clamp((u_pick - lo) / pick, 0.0f, 0x1.fffffep-1f);
+    return environment_subpath(c, sampler, pick, u_disk, u_pos, u_dir, path);
+  }
   Vertex& v = path[0];
   v = Vertex{};
   v.type = Vertex::kLight, v.light = l, v.le = emitted(s.lights[l]);

@@ -36,17 +36,35 @@ struct Vertex {
 
 // How light subpaths choose where to start: each of Scene::lights and the environment map (last, index
 // lights.size(), when it emits) with probability ∝ its power, luminance-weighted: Le π A for an area light
-// (one-sided quads; spheres 4π r²), π R² ∫ L dω for the map, R the radius of the scene's bounding sphere,
-// which the map's light subpaths start on a disk of (pbrt-v3's InfiniteAreaLight::Power and Sample_Le).
-// Next-event estimation keeps its uniform choice (scene.h); the MIS weights use both densities.
+// (one-sided quads; spheres 4π r²), π R² ∫ L dω for the map, R the radius of the scene's bounding sphere
+// (pbrt-v3's InfiniteAreaLight::Power). Next-event estimation keeps its uniform choice (scene.h); the MIS
+// weights use both densities.
+// The map's light subpaths start on a disk perpendicular to their direction, drawn from a mixture: with
+// probability scene_fraction the disk of radius R covering the whole scene (pbrt-v3's Sample_Le), else one
+// covering the bounding sphere of a non-diffuse shape (metal, glass), chosen by its projected area π r²: few
+// subpaths from the big disk would reach a small metal object and its caustics. The density of an emitted
+// line is the mixture's (line_density), whichever component drew it.
 struct EmitterChoice {
+  struct Aim {
+    V3 center;
+    float radius;
+  };
   std::vector<float> cdf;  // cdf[i] = P(choice ≤ i); empty: nothing emits
   int env = -1;            // the map's index, or -1
   V3 center;
-  float radius = 0, pdf_pos = 0;  // pdf_pos = 1 / (π R²), the disk's density
-  static EmitterChoice of(const Scene& s);
+  float radius = 0, pdf_pos = 0;  // pdf_pos = 1 / (π R²), the big disk's density
+  float scene_fraction = 1;       // 1 when there is nothing to aim at
+  std::vector<Aim> aims;          // the non-diffuse shapes' bounding spheres (one around all, beyond kMaxAims)
+  std::vector<float> aim_cdf;     // by π r²
+  float aim_area = 0;             // Σ π r²
+  static constexpr int kMaxAims = 16;
+  // scene_fraction in (0, 1] (a zero density for lines missing every aim would break the MIS weights).
+  static EmitterChoice of(const Scene& s, float scene_fraction = 1);
   float prob(int l) const { return l < 0 || l >= static_cast<int>(cdf.size()) ? 0 : cdf[l] - (l > 0 ? cdf[l - 1] : 0); }
   int sample(float u, float& prob) const;
+  // The map's positional density, per unit area perpendicular to w, of a light subpath along the line
+  // through x with direction w.
+  float line_density(V3 x, V3 w) const;
 };
 
 // Which connection strategies an estimator uses: all, or only path tracing's (s ≤ 1) and light tracing's
@@ -58,7 +76,7 @@ struct PathContext {
   const IntegratorSettings& set;
   float aspect;  // the film's width / height (the camera's densities depend on it)
   Strategies strategies = Strategies::all;
-  EmitterChoice emitters = EmitterChoice::of(s);
+  EmitterChoice emitters = EmitterChoice::of(s, set.env_scene_fraction);
   bool uses(int s, int t) const { return strategies == Strategies::all || s <= 1 || t == 1; }
 };
 
@@ -69,7 +87,7 @@ V3 direction(const Vertex& a, const Vertex& b);
 float to_area(float pdf, const Vertex& from, const Vertex& to);
 // The density at `to` of a light subpath leaving light vertex `light`: an area light emits cosine-distributed
 // about its normal (pdf cos θ / π, made per unit area at `to`); the environment from a disk perpendicular to
-// its direction (pdf_pos |cos θ_to|, pbrt-v3's PdfLight).
+// its direction (the mixture's line_density × |cos θ_to|, pbrt-v3's PdfLight).
 float pdf_emit(const PathContext& c, const Vertex& light, const Vertex& to);
 // Density of a light subpath's first vertex x0: the light's choice (EmitterChoice), then a uniform point on
 // it (per unit area), or for the environment its direction (per unit solid angle; pbrt-v3's PdfLightOrigin).
@@ -97,7 +115,7 @@ int camera_subpath(const PathContext& c, const Ray& ray, Sampler& sampler, Verte
 // A light subpath into path[0 ...] (at most max_depth + 1 vertices, the light first); returns its length
 // (0 when nothing emits). Draws Dim::emit_pick, emit_point (an area light's point; the map's direction) and
 // emit_dir (an area light's direction; the point on the map's disk), then light_bsdf_dir, light_bsdf_pick and
-// light_roulette per vertex.
+// light_roulette per vertex. The map's disk (whole scene or an aim) is chosen by emit_pick's remainder.
 int light_subpath(const PathContext& c, Sampler& sampler, Vertex* path);
 
 // The MIS weight of strategy (s, t) by the power heuristic: 1 / Σ_i (p_i / p_s)², the ratios walked outwards
