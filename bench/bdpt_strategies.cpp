@@ -1,11 +1,12 @@
 // Where BDPT's noise comes from: the variance of each connection strategy (s light vertices, t camera vertices)
 // in the pixel estimate, summed over the image, and its share of the total (docs/studies/integrators.md). One thread:
 //   (built with the project)
-//   build/bdpt_strategies <scene.json | box> <width> <height> <spp> [bdpt | path+light]
+//   build/bdpt_strategies <scene.json | box> <width> <height> <spp> [bdpt | path+light] [env_scene_fraction]
 // e.g. `build/bdpt_strategies tests/scenes/smallpt_quad_light.json 128 96 64`. A strategy's variance is that of its
 // MIS-weighted contribution per camera sample, luminance (channel mean); light tracing's (t = 1) lands in other
 // pixels, so it is counted per camera sample as well. Cross terms between strategies are left out: the shares
-// say which strategies are noisy, not an exact split of the image's variance.
+// say which strategies are noisy, not an exact split of the image's variance. The variance is also split by what
+// the pixel's centre sees first: a diffuse surface, a non-diffuse one (metal, glass), or nothing.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -21,7 +22,8 @@
 int main(int argc, char** argv) {
   using namespace nkr;
   if (argc < 5) {
-    std::fprintf(stderr, "usage: %s <scene.json|box> <width> <height> <spp> [bdpt|path+light]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s <scene.json|box> <width> <height> <spp> [bdpt|path+light] [env_scene_fraction]\n",
+                 argv[0]);
     return 2;
   }
   try {
@@ -32,9 +34,11 @@ int main(int argc, char** argv) {
     IntegratorSettings is;
     is.name = argc > 5 ? argv[5] : "bdpt";
     if (is.name != "bdpt" && is.name != "path+light") throw std::runtime_error("expected bdpt or path+light");
+    if (argc > 6) is.env_scene_fraction = std::strtof(argv[6], nullptr);
     const Strategies strategies = is.name == "bdpt" ? Strategies::all : Strategies::path_and_light;
     auto sampler = make_sampler("random", 1);
     std::map<std::pair<int, int>, double> variance, mean;
+    double by_surface[3] = {0, 0, 0};  // the pixel centre sees: diffuse, non-diffuse, nothing
     std::vector<Splat> splats;
     std::vector<StrategyRecord> record;
     const float aspect = static_cast<float>(w) / h;
@@ -53,10 +57,14 @@ int main(int argc, char** argv) {
             sum.first += l, sum.second += l * l;
           }
         }
+        Hit hit;
+        const bool seen = s.intersect(s.camera.ray((x + 0.5f) / w, (y + 0.5f) / h, aspect, {0.5f, 0.5f}), 1e30f, hit);
+        const int surface = !seen ? 2 : s.materials[hit.material].type == MaterialType::diffuse ? 0 : 1;
         for (const auto& [st, sum] : sums) {
-          const double m = sum.first / spp;
-          variance[st] += (sum.second / spp - m * m) / spp;  // of this pixel's mean over spp samples
+          const double m = sum.first / spp, v = (sum.second / spp - m * m) / spp;  // of the pixel's mean
+          variance[st] += v;
           mean[st] += m;
+          by_surface[surface] += v;
         }
       }
     double total = 0;
@@ -81,6 +89,8 @@ int main(int argc, char** argv) {
         "camera sees an emitter directly (s = 0, t = 2): %.1f%%; camera paths hitting an emitter after bounces (s = "
         "0, t > 2): %.1f%%; light tracing (t = 1): %.1f%%; the other joins: %.1f%%\n",
         100 * by_kind[0] / total, 100 * by_kind[1] / total, 100 * by_kind[2] / total, 100 * by_kind[3] / total);
+    std::printf("pixels whose centre sees a diffuse surface: %.1f%%, a non-diffuse one (metal, glass): %.1f%%, nothing: %.1f%%\n",
+                100 * by_surface[0] / total, 100 * by_surface[1] / total, 100 * by_surface[2] / total);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bdpt_strategies: %s\n", e.what());
     return 1;
