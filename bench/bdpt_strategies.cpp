@@ -6,7 +6,7 @@
 // MIS-weighted contribution per camera sample, luminance (channel mean); light tracing's (t = 1) lands in other
 // pixels, so it is counted per camera sample as well. Cross terms between strategies are left out: the shares
 // say which strategies are noisy, not an exact split of the image's variance. The variance is also split by what
-// the pixel's centre sees first: a diffuse surface, a non-diffuse one (metal, glass), or nothing.
+// the pixel's centre sees first: a diffuse surface, a smooth metal or glass (delta), a rough metal, or nothing.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
     const Strategies strategies = is.name == "bdpt" ? Strategies::all : Strategies::path_and_light;
     auto sampler = make_sampler("random", 1);
     std::map<std::pair<int, int>, double> variance, mean;
-    double by_surface[3] = {0, 0, 0};  // the pixel centre sees: diffuse, non-diffuse, nothing
+    double by_surface[4] = {0, 0, 0, 0};  // the pixel centre sees: diffuse, delta, rough metal, nothing
     std::vector<Splat> splats;
     std::vector<StrategyRecord> record;
     const float aspect = static_cast<float>(w) / h;
@@ -59,7 +59,11 @@ int main(int argc, char** argv) {
         }
         Hit hit;
         const bool seen = s.intersect(s.camera.ray((x + 0.5f) / w, (y + 0.5f) / h, aspect, {0.5f, 0.5f}), 1e30f, hit);
-        const int surface = !seen ? 2 : s.materials[hit.material].type == MaterialType::diffuse ? 0 : 1;
+        auto kind = [&](const Material& m) {
+          if (m.type == MaterialType::diffuse) return 0;
+          return m.type == MaterialType::dielectric || m.roughness == 0 ? 1 : 2;
+        };
+        const int surface = seen ? kind(s.materials[hit.material]) : 3;
         for (const auto& [st, sum] : sums) {
           const double m = sum.first / spp, v = (sum.second / spp - m * m) / spp;  // of the pixel's mean
           variance[st] += v;
@@ -89,8 +93,10 @@ int main(int argc, char** argv) {
         "camera sees an emitter directly (s = 0, t = 2): %.1f%%; camera paths hitting an emitter after bounces (s = "
         "0, t > 2): %.1f%%; light tracing (t = 1): %.1f%%; the other joins: %.1f%%\n",
         100 * by_kind[0] / total, 100 * by_kind[1] / total, 100 * by_kind[2] / total, 100 * by_kind[3] / total);
-    std::printf("pixels whose centre sees a diffuse surface: %.1f%%, a non-diffuse one (metal, glass): %.1f%%, nothing: %.1f%%\n",
-                100 * by_surface[0] / total, 100 * by_surface[1] / total, 100 * by_surface[2] / total);
+    std::printf(
+        "pixels whose centre sees a diffuse surface: %.1f%%, a smooth metal or glass: %.1f%%, a rough metal: %.1f%%, "
+        "nothing: %.1f%%\n",
+        100 * by_surface[0] / total, 100 * by_surface[1] / total, 100 * by_surface[2] / total, 100 * by_surface[3] / total);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bdpt_strategies: %s\n", e.what());
     return 1;

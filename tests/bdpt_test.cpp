@@ -160,12 +160,16 @@ TEST(Bdpt, ConvergesToThePathTracersImageOnTheBuiltInBox) {
 // The block test of the built-in box, for any scene: 8 × 8 block means of BDPT and path tracing agree within
 // the noise that four renders of each show (four, not two: with one degree of freedom per variance estimate
 // the statistic's tail is too heavy to test).
-void expect_same_image(const Scene& s, int n, int spp_path, int spp_bdpt, const std::string& m = "bdpt") {
+// env_scene_fraction: how the map's light subpaths start (IntegratorSettings).
+void expect_same_image(const Scene& s, int n, int spp_path, int spp_bdpt, const std::string& m = "bdpt",
+                       float env_scene_fraction = IntegratorSettings{}.env_scene_fraction) {
   const int b = 8, k = 4;
   std::vector<Image> p, q;
   for (int i = 0; i < k; ++i) {
     p.push_back(render_scene(s, settings(n, n, spp_path, false, 1 + i)));
-    q.push_back(render_scene(s, settings(n, n, spp_bdpt, m, 1 + k + i)));
+    RenderSettings rs = settings(n, n, spp_bdpt, m, 1 + k + i);
+    rs.integrator.env_scene_fraction = env_scene_fraction;
+    q.push_back(render_scene(s, rs));
   }
   EXPECT_LT(test::block_chi2(p, q, n, b), 4.0);
 }
@@ -305,20 +309,22 @@ void switch_off_lamps(Scene& s) {
 TEST(Bdpt, ConvergesToThePathTracerUnderAnEnvironmentMap) {
   // Every strategy now finds the map: camera paths escaping (s = 0), next-event estimation (s = 1), and light
   // subpaths starting on it (s ≥ 2, t = 1), the lamp and the map chosen by power. BDPT and path+light must
-  // agree with the path tracer, with the lamp and without.
-  for (const std::string m : {"bdpt", "path+light"}) {
-    SCOPED_TRACE(m);
-    Scene s = default_scene(compiled_metals());
-    const Image without = render_scene(s, settings(32, 32, 32, m));
-    s.environment_map = banded_map();
-    expect_same_image(s, 32, 128, 32, m);
-    // The map matters: it brightens the image by far more than the noise.
-    const Image with = render_scene(s, settings(32, 32, 32, m));
-    EXPECT_GT(region_mean(with, 0, 0, 32, 32), 1.5 * region_mean(without, 0, 0, 32, 32));
-    switch_off_lamps(s);  // the map alone: every light subpath starts on it
-    ASSERT_TRUE(s.lights.empty());
-    expect_same_image(s, 32, 128, 32, m);
-  }
+  // agree with the path tracer, with the lamp and without, the map's subpaths from the whole scene's disk
+  // (1) or half of them aimed at the three metal spheres (0.5).
+  for (const std::string m : {"bdpt", "path+light"})
+    for (const float fraction : {1.0f, 0.5f}) {
+      SCOPED_TRACE(m + " " + std::to_string(fraction));
+      Scene s = default_scene(compiled_metals());
+      const Image without = render_scene(s, settings(32, 32, 32, m));
+      s.environment_map = banded_map();
+      expect_same_image(s, 32, 128, 32, m, fraction);
+      // The map matters: it brightens the image by far more than the noise.
+      const Image with = render_scene(s, settings(32, 32, 32, m));
+      EXPECT_GT(region_mean(with, 0, 0, 32, 32), 1.5 * region_mean(without, 0, 0, 32, 32));
+      switch_off_lamps(s);  // the map alone: every light subpath starts on it
+      ASSERT_TRUE(s.lights.empty());
+      expect_same_image(s, 32, 128, 32, m, fraction);
+    }
 }
 
 // The MIS weights of every strategy that can make a path sum to 1. Paths come from camera subpaths that end

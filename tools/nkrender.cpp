@@ -90,7 +90,8 @@ void add_render_options(CLI::App& app, RenderOptions& o) {
   app.add_option("--env-scene-fraction", o.rs.integrator.env_scene_fraction,
                  "bdpt, path+light, vcm, vm, bpt under an environment map: the fraction of its light subpaths "
                  "started on a disk covering the whole scene; the rest on disks covering its metal and glass "
-                 "shapes (1: all on the scene's, as pbrt-v3)")
+                 "shapes (1: all on the scene's, as pbrt-v3: measured best on the shipped scenes; 0.3-0.5 where a "
+                 "small glass or metal object casts a caustic on a wide diffuse surface)")
       ->capture_default_str()
       ->check(CLI::Validator(
           [](std::string& in) {

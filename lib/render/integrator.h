@@ -24,8 +24,9 @@ struct IntegratorSettings {
   float vcm_radius_pixels = 1;  // vcm, vm: with vcm_radius = 0, the radius in pixel footprints at the first hit
   float vcm_alpha = 0.75f;      // vcm, vm: the radius shrinks as iteration^((alpha - 1) / 2)
   // Light subpaths from an environment map (bdpt, path+light, vcm, vm, bpt): the fraction started on the disk
-  // covering the whole scene; the rest aim at the non-diffuse shapes (path_vertex.h, EmitterChoice).
-  float env_scene_fraction = 0.5f;
+  // covering the whole scene; the rest aim at the non-diffuse shapes (path_vertex.h, EmitterChoice). 1 by
+  // measurement: on the shipped map-lit scenes aiming costs more time than it saves error (docs/nkrender.md).
+  float env_scene_fraction = 1;
 };
 
 struct RenderSettings {
