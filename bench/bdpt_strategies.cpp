@@ -96,7 +96,8 @@ int main(int argc, char** argv) {
     std::printf(
         "pixels whose centre sees a diffuse surface: %.1f%%, a smooth metal or glass: %.1f%%, a rough metal: %.1f%%, "
         "nothing: %.1f%%\n",
-        100 * by_surface[0] / total, 100 * by_surface[1] / total, 100 * by_surface[2] / total, 100 * by_surface[3] / total);
+        100 * by_surface[0] / total, 100 * by_surface[1] / total, 100 * by_surface[2] / total,
+        100 * by_surface[3] / total);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bdpt_strategies: %s\n", e.what());
     return 1;

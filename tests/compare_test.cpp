@@ -2,6 +2,7 @@
 // the efficiency figures recomputed here from the times and errors it reports.
 #include <ImfHeader.h>
 #include <ImfInputFile.h>
+#include <ImfDoubleAttribute.h>
 #include <ImfIntAttribute.h>
 #include <ImfStringAttribute.h>
 #include <gtest/gtest.h>
@@ -11,6 +12,7 @@
 #include <cstdlib>
 #include <array>
 #include <filesystem>
+#include <set>
 #include <nlohmann/json.hpp>
 
 #include "ciede2000.h"
@@ -80,6 +82,31 @@ TEST(Compare, SeveralIntegratorsInOneRunAgainstOneBaseline) {
   const std::string md = nk::test::read_file(dir / "efficiency.md");
   EXPECT_NE(md.find("\npath:\n"), std::string::npos) << md;
   EXPECT_NE(md.find("\nbdpt:\n"), std::string::npos) << md;
+}
+
+// Several --env-scene-fraction values: every integrator but path once with each, named by it, each render's
+// EXR recording the fraction it had.
+TEST(Compare, EnvSceneFractionsRenderEachIntegratorOncePerFraction) {
+  ScratchDir dir("compare_env");
+  std::string out;
+  ASSERT_EQ(run(std::string(NKRENDER_EXE) + " compare --width 16 --height 16 --spp 4 --grid-spp 4 --reference-spp 64 " +
+                    "--crop 4,4,8,8 --threads 1 --integrator path,bdpt --sampler sobol --env-scene-fraction 1,0.5 " +
+                    "--out " + dir.path,
+                dir, out),
+            0)
+      << out;
+  const nlohmann::json r = nlohmann::json::parse(nk::test::read_file(dir / "results.json"));
+  const auto& at = r["results"]["4"];
+  std::set<std::string> keys;
+  for (const auto& [k, v] : at.items()) keys.insert(k);
+  EXPECT_EQ(keys, (std::set<std::string>{"random", "sobol", "bdpt@1:random", "bdpt@1:sobol", "bdpt@0.5:random",
+                                         "bdpt@0.5:sobol"}));
+  EXPECT_EQ(at["bdpt@0.5:sobol"]["integrator"], "bdpt@0.5");
+  Imf::InputFile exr((dir / "sobol_bdpt@0.5_4spp.exr").c_str());
+  EXPECT_EQ(exr.header().typedAttribute<Imf::StringAttribute>("nkrender_integrator").value(), "bdpt");
+  EXPECT_EQ(exr.header().typedAttribute<Imf::DoubleAttribute>("nkrender_env_scene_fraction").value(), 0.5);
+  EXPECT_NE(run(std::string(NKRENDER_EXE) + " compare --env-scene-fraction 0 --out " + dir.path, dir, out), 0);
+  EXPECT_NE(out.find("--env-scene-fraction"), std::string::npos) << out;
 }
 
 // --fresnel reaches every render and the reference: the cache key changes with it (a second reference file),

@@ -25,6 +25,8 @@ Imf::Header render_header(int width, int height, const RenderRecord& r) {
   h.insert("nkrender_capitulum_randomisation",
            Imf::StringAttribute(nkr::capitulum_randomisation_name(r.settings.sampler_options.capitulum)));
   h.insert("nkrender_integrator", Imf::StringAttribute(r.settings.integrator.name));
+  if (r.settings.integrator.name != "path")  // how the map's light subpaths started (no other integrator has any)
+    h.insert("nkrender_env_scene_fraction", Imf::DoubleAttribute(r.settings.integrator.env_scene_fraction));
   h.insert("nkrender_fresnel", Imf::StringAttribute(nkr::to_string(r.fresnel)));
   h.insert("nkrender_multiscatter", Imf::StringAttribute(nkr::to_string(r.multiscatter)));
   h.insert("nkrender_seed", Imf::StringAttribute(std::to_string(r.settings.seed)));

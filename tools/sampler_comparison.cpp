@@ -109,7 +109,8 @@ std::vector<Entry> entries(const CompareOptions& o) {
     for (const auto& integrator : o.integrators)
       for (float f : o.env_scene_fractions) {
         if (integrator == "path" && f != o.env_scene_fractions.front()) continue;  // the path tracer has none
-        const Method m = integrator == "path" || o.env_scene_fractions.size() == 1 ? integrator : with_fraction(integrator, f);
+        const bool one = integrator == "path" || o.env_scene_fractions.size() == 1;
+        const Method m = one ? integrator : with_fraction(integrator, f);
         for (const auto& name : samplers(o))
           v.push_back({(is_spectral(t) ? t + ":" : "") + (m == "path" ? name : m + ":" + name), name, t, m});
       }

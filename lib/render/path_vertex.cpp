@@ -71,7 +71,9 @@ Box scene_box(const Scene& s) {
 
 // The boxes of the non-diffuse shapes: each sphere and quad, and of each mesh its non-diffuse triangles.
 std::vector<Box> non_diffuse_boxes(const Scene& s) {
-  auto glossy = [&](int m) { return m >= 0 && m < static_cast<int>(s.materials.size()) && s.materials[m].type != MaterialType::diffuse; };
+  auto glossy = [&](int m) {
+    return m >= 0 && m < static_cast<int>(s.materials.size()) && s.materials[m].type != MaterialType::diffuse;
+  };
   std::vector<Box> boxes;
   for (const Sphere& sp : s.spheres)
     if (glossy(sp.material)) boxes.push_back(sphere_box(sp));
@@ -365,8 +367,8 @@ int environment_subpath(const PathContext& c, Sampler& sampler, float pick, floa
   float out = e.radius;  // how far along wi the disk is from its centre: every shape is behind it
   if (u_disk_pick >= e.scene_fraction) {
     const float u = (u_disk_pick - e.scene_fraction) / (1 - e.scene_fraction);
-    const size_t i = std::min(e.aims.size() - 1,
-                              static_cast<size_t>(std::upper_bound(e.aim_cdf.begin(), e.aim_cdf.end(), u) - e.aim_cdf.begin()));
+    const auto it = std::upper_bound(e.aim_cdf.begin(), e.aim_cdf.end(), u);
+    const size_t i = std::min(e.aims.size() - 1, static_cast<size_t>(it - e.aim_cdf.begin()));
     disk = e.aims[i], out = e.radius + length(disk.center - e.center);
   }
   const P2 d = square_to_disk(u_disk);
