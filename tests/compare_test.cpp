@@ -186,8 +186,9 @@ TEST(Compare, TransportReachesTheRendersAndTheReferences) {
     const double rgb = exr_mean(dir / "sobol_32spp.exr", c), spectral = exr_mean(dir / "sobol_spectral_32spp.exr", c);
     EXPECT_NEAR(rgb, lut2[c], 1e-4) << "channel " << c;
     EXPECT_NEAR(spectral, spectral2[c], 0.01) << "channel " << c;
-    if (std::abs(spectral2[c] - lut2[c]) > 0.02)  // the direction the closed form says
+    if (std::abs(spectral2[c] - lut2[c]) > 0.02) {  // the direction the closed form says
       EXPECT_GT((spectral - rgb) * (spectral2[c] - lut2[c]), 0) << "channel " << c;
+    }
   }
   const auto& d = r["reference_distance"]["spectral"];
   EXPECT_EQ(d["from"], "rgb");

@@ -112,8 +112,9 @@ CompileResult compile_catalog(const CompileSettings& s, const std::function<void
   const auto roots = data_search_path(s.data_dir);
   const Catalog catalog = load_catalog(s.catalog);
   check_size(catalog, s);
-  CompileResult r{
-      s, load_colorimetry(s.cie_catalog, roots, s.grid, s.illuminant, color_space(s.space)), {}, {}, {}, {}, {}, {}};
+  CompileResult r;
+  r.recipe = s;
+  r.colorimetry = load_colorimetry(s.cie_catalog, roots, s.grid, s.illuminant, color_space(s.space));
   r.recipe.observer = r.colorimetry.observer.name;
   r.times.add("parse", thread_cpu_seconds() - setup);  // the catalog and the colorimetry tables
   // The cache (material_cache.h), if asked for and usable: what it holds costs no numerical work.
