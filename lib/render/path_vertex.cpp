@@ -135,7 +135,8 @@ Color bsdf_f(const Scene& s, const Vertex& v, V3 wi, bool importance) {
 
 // Solid-angle density with which surface vertex v (reached from `prev`) samples direction wn (unit).
 float pdf_dir(const PathContext& c, const Vertex& v, const Vertex& prev, V3 wn) {
-  if (v.delta || dot(wn, v.ng) <= 0) return 0;
+  if (v.delta) return 1;  // as the walk counts a specular direction (a merge asks it of the merged vertex's)
+  if (dot(wn, v.ng) <= 0) return 0;
   if (v.m.type == MaterialType::diffuse) {  // cos θ / π, as eval_bsdf has it, without the frame
     const float cos = dot(wn, v.ns);
     return cos > 0 && dot(direction(v, prev), v.ns) > 0 ? cos / kPi : 0;
@@ -248,7 +249,10 @@ int walk(const PathContext& c, Ray ray, Sampler& sampler, Color beta, float pdf_
     }
     float pdf_rev = 0;
     if (bs.specular) {
-      v.delta = true, pdf_dir = 0;
+      // A specular direction's density is a delta that every strategy sampling it shares: it counts as 1 per
+      // unit solid angle both ways (SmallVCM's convention), so that the next vertex's density per unit area
+      // is the segment's cos / d², not a 0 that MIS would read as 1 per unit area in the scene's units.
+      v.delta = true, pdf_dir = 1, pdf_rev = 1;
     } else {
       pdf_dir = bs.pdf;
       eval_bsdf(v.m, s.metals, bs.wi, wo, pdf_rev);
