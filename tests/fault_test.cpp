@@ -403,7 +403,9 @@ TEST(Faults, KilledDuringItsWritesTheFolderIsOldOrNew) {
   ASSERT_EQ(snapshot(out), new_set);
   ASSERT_EQ(run_tool(old_run).status, 0);
   int saw_old = 0, saw_new = 0;
-  for (int k = 0; k <= 12; ++k) {  // kills spread over 0 to 1.2 times the writes
+  // Kills spread over 0 to 1.2 times the writes, and later while none has come after the swap yet: on a loaded
+  // machine a run's writes may take several times the probe's.
+  for (int k = 0; k <= 12 || (saw_new == 0 && k <= 80); ++k) {
     const pid_t pid = launch(new_run);
     if (wait_for_staging(pid, out)) {
       ::usleep(static_cast<useconds_t>(writes_us * k / 10));
