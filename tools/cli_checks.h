@@ -53,6 +53,17 @@ inline CLI::Validator non_negative() {
       "NON-NEGATIVE");
 }
 
+// 0 < value ≤ 1.
+inline CLI::Validator fraction() {
+  return CLI::Validator(
+      [](std::string& in) {
+        double v = 0;
+        if (CLI::detail::lexical_cast(in, v) && v > 0 && v <= 1) return std::string();
+        return "expected a number in (0, 1], got " + in;
+      },
+      "(0, 1]");
+}
+
 // Worker threads: 0 (all cores) to 4096.
 inline CLI::Validator threads() { return range(0, 4096); }
 

@@ -80,26 +80,14 @@ void add_render_options(CLI::App& app, RenderOptions& o) {
   app.add_option("--vcm-alpha", o.rs.integrator.vcm_alpha,
                  "vcm, vm: the merge radius shrinks as iteration^((alpha - 1) / 2); spp is the iteration count")
       ->capture_default_str()
-      ->check(CLI::Validator(
-          [](std::string& in) {
-            double v = 0;
-            if (CLI::detail::lexical_cast(in, v) && v > 0 && v <= 1) return std::string();
-            return "expected a number in (0, 1], got " + in;
-          },
-          "(0, 1]"));
+      ->check(fraction());
   app.add_option("--env-scene-fraction", o.rs.integrator.env_scene_fraction,
                  "bdpt, path+light, vcm, vm, bpt under an environment map: the fraction of its light subpaths "
                  "started on a disk covering the whole scene; the rest on disks covering its metal and glass "
                  "shapes (1: all on the scene's, as pbrt-v3: measured best on the shipped scenes; 0.3-0.5 where a "
                  "small glass or metal object casts a caustic on a wide diffuse surface)")
       ->capture_default_str()
-      ->check(CLI::Validator(
-          [](std::string& in) {
-            double v = 0;
-            if (CLI::detail::lexical_cast(in, v) && v > 0 && v <= 1) return std::string();
-            return "expected a number in (0, 1], got " + in;
-          },
-          "(0, 1]"));
+      ->check(fraction());
   app.add_option("--sampler", o.rs.sampler,
                  "sampling strategy; the default is the most efficient measured on the shipped scenes "
                  "(1 / (MSE x time): docs/nkrender.md, Defaults)")

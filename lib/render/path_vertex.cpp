@@ -464,7 +464,7 @@ float mis_weight(const PathContext& c, const Vertex* light, int s, const Vertex*
   const float k = x1 && x1->type == Vertex::kSurface && origin > 0 ? pdf_nee(c.s, x0, *x1) / origin : 1;
   const float k2 = k * k;
   auto ratio = [](float rev, float fwd) {
-    const float r = (rev != 0 ? rev : 1) / (fwd != 0 ? fwd : 1);  // delta vertices: 0 stands for 1 (pbrt's remap0)
+    const float r = (rev != 0 ? rev : 1) / (fwd != 0 ? fwd : 1);  // a density the walk left 0 stands for 1 (pbrt's remap0)
     return r * r;
   };
   float sum = 0, r = 1;

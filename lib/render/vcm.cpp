@@ -172,9 +172,9 @@ void build_chain(const PathContext& c, const Vertex* light, int s, const Vertex*
 }
 
 // The power-heuristic weight of one strategy of the chain's path: the join with s = ref light vertices, or
-// with `merge`, the merge at x_ref. Densities relative to p_conn(ref) are walked outwards from it (delta
-// vertices: 0 stands for 1, pbrt's remap0); next-event estimation (s = 1) draws x_0 with nee0 instead of
-// the light subpath's density.
+// with `merge`, the merge at x_ref. Densities relative to p_conn(ref) are walked outwards from it (a specular
+// direction counts 1 per unit solid angle both ways, as path_vertex.cpp's walk has it; a 0 left stands for 1,
+// pbrt's remap0); next-event estimation (s = 1) draws x_0 with nee0 instead of the light subpath's density.
 double mis_weight_vcm(const Chain& ch, const Mis& m, int ref, bool merge) {
   const int n = ch.n;
   thread_local std::vector<double> r;
