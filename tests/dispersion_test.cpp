@@ -354,7 +354,8 @@ TEST(Dispersion, LightSubpathVerticesRecordTheirLanes) {
   for (const Scene* s : {&spec, static_cast<const Scene*>(&rgb)}) {
     const PathContext pc{*s, set, 1.0f};
     const auto sampler = make_sampler("random", 5);
-    sampler->set_layout(bdpt_layout(set));
+    const SampleLayout layout = bdpt_layout(set);  // the sampler keeps it by reference
+    sampler->set_layout(layout);
     std::vector<Vertex> path(set.max_depth + 1);
     for (int k = 0; k < 200; ++k) {
       PathSpectrum lanes = s->spectral ? s->spectral->path((k + 0.5f) / 200) : PathSpectrum{};
