@@ -522,7 +522,7 @@ CLI::App* add_compare_command(CLI::App& app, CompareCommand& c) {
                   "with each, as bdpt@0.5 ...")
       ->delimiter(',')
       ->capture_default_str()
-      ->check(CLI::Range(0x1p-126, 1.0));
+      ->check(fraction());
   cmd->add_option("--capitulum-random", c.randomise,
                   "the capitulum's randomisation per pixel (capitulum and capitulum-sobol)")
       ->capture_default_str()

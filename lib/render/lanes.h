@@ -2,9 +2,8 @@
 // four wavelengths (spectral.h); the few places that make a colour from scene data (a hit's albedo and
 // emission, a light, the environment, a conductor's Fresnel) ask `path_spectrum()` for them. It is a
 // per-thread context that the tile loop (pixel_integrator.cpp) sets for each pixel sample and vcm for each
-// subpath, so integrators
-// keep multiplying Colors without passing wavelengths through every call; null in RGB transport, where
-// those places return their RGB value unchanged.
+// subpath, so integrators keep multiplying Colors without passing wavelengths through every call; null in RGB
+// transport, where those places return their RGB value unchanged.
 #pragma once
 #include <array>
 #include <cmath>

@@ -54,8 +54,9 @@ struct StoredVertex {
   Color beta;
   float pdf_fwd, pdf_rev;
   int32_t material, light;
-  uint8_t type, flags;  // flags: front, delta, infinite, hero_only
+  uint8_t type, flags;  // Vertex's front, delta, infinite and hero_only: the bits below
 };
+enum : uint8_t { kFront = 1, kDelta = 2, kInfinite = 4, kHeroOnly = 8 };
 
 StoredVertex store(const Vertex& v) {
   return {v.p,
@@ -68,7 +69,8 @@ StoredVertex store(const Vertex& v) {
           v.material,
           v.light,
           v.type,
-          static_cast<uint8_t>((v.front ? 1 : 0) | (v.delta ? 2 : 0) | (v.infinite ? 4 : 0) | (v.hero_only ? 8 : 0))};
+          static_cast<uint8_t>((v.front ? kFront : 0) | (v.delta ? kDelta : 0) | (v.infinite ? kInfinite : 0) |
+                               (v.hero_only ? kHeroOnly : 0))};
 }
 
 Vertex expand(const Scene& s, const StoredVertex& x) {
@@ -76,7 +78,8 @@ Vertex expand(const Scene& s, const StoredVertex& x) {
   v.type = static_cast<Vertex::Type>(x.type);
   v.p = x.p, v.ng = x.ng, v.ns = x.ns, v.wo = x.wo, v.beta = x.beta;
   v.pdf_fwd = x.pdf_fwd, v.pdf_rev = x.pdf_rev, v.light = x.light, v.material = x.material;
-  v.front = x.flags & 1, v.delta = x.flags & 2, v.infinite = x.flags & 4, v.hero_only = x.flags & 8;
+  v.front = x.flags & kFront, v.delta = x.flags & kDelta, v.infinite = x.flags & kInfinite;
+  v.hero_only = x.flags & kHeroOnly;
   if (x.material >= 0) v.m = resolve_material(s, x.material, x.p);
   return v;
 }
@@ -291,7 +294,7 @@ Color merge(const Pass& p, const Vertex* cam, int t) {
     const Vertex* light = expanded(p.pc.s, &y - j, j);
     build_chain(p.pc, light, j, cam, t, light[0], ch);
     ch.fwd[j] = y.pdf_fwd;  // the merged vertex as the light subpath sampled it
-    const Color c = lanes_of(z.beta * f * y.beta, z.hero_only || (y.flags & 8)) *
+    const Color c = lanes_of(z.beta * f * y.beta, z.hero_only || (y.flags & kHeroOnly)) *
                     static_cast<float>(mis_weight_vcm(ch, p.mis, j, true) / norm);
     if (finite(c)) sum += c;
   });
@@ -428,7 +431,7 @@ long long light_pass(const Pass& p, const RenderSettings& rs, IterationSample sa
       const StoredVertex* path = lp.tiles[t].data() + r.offset;
       lp.path[r.pixel] = path, lp.count[r.pixel] = r.count;
       for (int j = 1; p.mis.merge && j < r.count; ++j)
-        if (!(path[j].flags & 2))  // not delta
+        if (!(path[j].flags & kDelta))
           lp.merge_v.push_back(&path[j]), lp.merge_j.push_back(static_cast<uint16_t>(j)), points.push_back(path[j].p);
     }
   // Cells of twice the radius: a query visits 2 × 2 × 2 of them, not 3 × 3 × 3 (SmallVCM's choice; one
